@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(hvcast VERSION 0.1.0 DESCRIPTION "Visual-auditory streaming of quantum chemistry fields"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HVCAST_WITH_CUDA "Build the CUDA backend where a CUDA compiler is found" ON)
+option(HVCAST_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+include(cmake/HvcastCuda.cmake)
+include(cmake/HvcastWarnings.cmake)
+
+find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Protobuf REQUIRED)
+pkg_check_modules(GRPCPP REQUIRED IMPORTED_TARGET grpc++)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(OPUS REQUIRED IMPORTED_TARGET opus)
+pkg_check_modules(OGG REQUIRED IMPORTED_TARGET ogg)
+
+# Where the built-in sample data lives; HVCAST_DATA_DIR in the environment overrides it.
+set(HVCAST_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+add_subdirectory(proto)
+add_subdirectory(kernels)
+add_subdirectory(core)
+
+if(HVCAST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+message(STATUS "hvcast: CUDA backend ${HVCAST_HAVE_CUDA} (architectures: ${CMAKE_CUDA_ARCHITECTURES})")

@@ -1,0 +1,22 @@
+# CUDA is optional: compiled and linked where a CUDA compiler exists (HVCAST_HAVE_CUDA),
+# for sm_90 (H100/H200) unless CMAKE_CUDA_ARCHITECTURES says otherwise.
+set(HVCAST_HAVE_CUDA OFF)
+if(HVCAST_WITH_CUDA)
+  if(NOT CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(ENV{CUDACXX} /usr/local/cuda/bin/nvcc)
+  endif()
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      set(CMAKE_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures to build for (90 = H100/H200)")
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)  # CMake 3.25 knows no CUDA 20 flag for nvcc
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    find_package(CUDAToolkit REQUIRED)
+    set(HVCAST_HAVE_CUDA ON)
+  else()
+    message(STATUS "hvcast: no CUDA compiler found; building the CPU backend only")
+  endif()
+endif()

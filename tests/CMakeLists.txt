@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per layer keeps link time low on 2-core machines.
+add_executable(hvcast_core_tests
+  core/util/status_test.cpp
+  core/util/numbers_test.cpp
+  core/field/grid_test.cpp
+  core/field/cube_reader_test.cpp
+  core/field/cube_writer_test.cpp
+  core/chem/molecule_test.cpp
+  core/chem/atom_centres_test.cpp
+  core/series/field_series_test.cpp
+  core/backend/backend_test.cpp
+  core/tools/inspect_cli_test.cpp
+  kernels/grid_index_test.cpp
+  kernels/trilinear_test.cpp
+)
+target_link_libraries(hvcast_core_tests PRIVATE hvcast::core GTest::gtest_main ZLIB::ZLIB)
+target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(hvcast_core_tests PRIVATE
+  HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HVCAST_INSPECT_EXE="$<TARGET_FILE:hvcast-inspect>")
+hvcast_warnings(hvcast_core_tests)
+gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)
