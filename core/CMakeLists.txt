@@ -13,8 +13,11 @@ add_library(hvcast_core STATIC
   chem/atom_centres.cpp
   series/field_series.cpp
   data/builtin.cpp
+  scene/scene.cpp
+  scene/evaluator.cpp
   backend/backend.cpp
   backend/cpu_backend.cpp
+  backend/thread_pool.cpp
 )
 add_library(hvcast::core ALIAS hvcast_core)
 target_include_directories(hvcast_core PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,7 @@
 # hvcast::proto: the generated messages (and, later, gRPC stubs) that every layer links.
 set(HVCAST_PROTOS
   hvcast/v1/series.proto
+  hvcast/v1/scene.proto
 )
 
 find_program(HVCAST_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)

@@ -12,12 +12,16 @@ add_executable(hvcast_core_tests
   core/chem/atom_centres_test.cpp
   core/series/field_series_test.cpp
   core/backend/backend_test.cpp
+  core/backend/distance_transform_test.cpp
+  core/backend/light_sweep_test.cpp
+  core/scene/scene_test.cpp
+  core/scene/evaluator_test.cpp
   core/tools/inspect_cli_test.cpp
   kernels/grid_index_test.cpp
   kernels/trilinear_test.cpp
 )
 target_link_libraries(hvcast_core_tests PRIVATE hvcast::core GTest::gtest_main ZLIB::ZLIB)
-target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_core_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HVCAST_INSPECT_EXE="$<TARGET_FILE:hvcast-inspect>")

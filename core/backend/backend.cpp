@@ -1,5 +1,7 @@
 #include "core/backend/backend.h"
 
+#include <algorithm>
+
 #include "core/util/log.h"
 
 namespace hvc {
@@ -21,6 +23,23 @@ StatusOr<BackendKind> parse_backend_kind(std::string_view text) {
   if (text == "cuda") return BackendKind::kCuda;
   if (text == "auto") return BackendKind::kAuto;
   return invalid_argument("backend must be cpu, cuda or auto, not '" + std::string(text) + "'");
+}
+
+Status check_volume(const VolumeLayout& layout, const std::vector<float>& values,
+                    const char* what) {
+  if (layout.dims.count() == 0) return invalid_argument(std::string(what) + ": empty grid");
+  if (values.size() != layout.dims.count()) {
+    return invalid_argument(std::string(what) + ": " + std::to_string(values.size()) +
+                            " values for a grid of " + std::to_string(layout.dims.count()));
+  }
+  return ok_status();
+}
+
+float grid_diagonal(const VolumeLayout& layout) {
+  const GridDims d = layout.dims;
+  const Vec3f far =
+      layout.geometry.world_from_index({float(d.nx - 1), float(d.ny - 1), float(d.nz - 1)});
+  return std::max(length(far - layout.geometry.origin), 1e-3f);
 }
 
 bool cuda_compiled() { return HVCAST_HAVE_CUDA != 0; }

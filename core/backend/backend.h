@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "core/util/status.h"
+#include "kernels/field/grid_geometry.h"
 #include "kernels/field/grid_index.h"
 #include "kernels/math/vec3.h"
+#include "kernels/sdf/surface_seeds.h"
 
 namespace hvc {
 
@@ -18,6 +20,17 @@ enum class BackendKind { kCpu, kCuda, kAuto };
 const char* backend_kind_name(BackendKind kind);
 // "cpu", "cuda", "auto"; anything else is an error naming the value.
 StatusOr<BackendKind> parse_backend_kind(std::string_view text);
+
+// A volume's layout as the kernels see it: dimensions and float geometry (bohr).
+struct VolumeLayout {
+  GridDims dims;
+  GridGeometryT<float> geometry;
+};
+
+struct DistanceTransformSettings {
+  SeedParams seeds;
+  int correction_passes = 2;  // feature-transform corrections over the 26 neighbours
+};
 
 class Backend {
  public:
@@ -29,7 +42,29 @@ class Backend {
   // Trilinear samples of a float volume at index-space points.
   virtual Status sample_points(const std::vector<float>& volume, GridDims dims,
                                const std::vector<Vec3f>& points, std::vector<float>& out) = 0;
+
+  // Signed distance (bohr, negative inside) to the isosurface of `field`: exact separable EDT
+  // (feature transform) from sub-voxel seeds, then correction passes. Where no voxel crosses the
+  // isovalue, +/- the grid's diagonal (outside / inside everywhere).
+  virtual Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
+                                 const DistanceTransformSettings& settings,
+                                 std::vector<float>& sdf) = 0;
+
+  // Transmittance in [0, 1] toward a directional light travelling along `light_direction`
+  // (world), through `extinction` (per bohr), by one sweep of slices.
+  // Device time of the kernels of the last signed_distance / light_transmittance call, ms
+  // (transfers excluded); negative where the backend does not measure it (CPU).
+  virtual double last_kernel_ms() const { return -1.0; }
+
+  virtual Status light_transmittance(const VolumeLayout& layout,
+                                     const std::vector<float>& extinction, Vec3f light_direction,
+                                     std::vector<float>& transmittance) = 0;
 };
+
+// Checks shared by every backend before it runs a distance transform or a light sweep.
+Status check_volume(const VolumeLayout& layout, const std::vector<float>& values, const char* what);
+// The grid's diagonal length, bohr: the distance reported where a field has no surface.
+float grid_diagonal(const VolumeLayout& layout);
 
 // Whether this build has the CUDA backend compiled in.
 bool cuda_compiled();

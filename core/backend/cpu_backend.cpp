@@ -1,7 +1,10 @@
-#include <thread>
+#include <cmath>
 
 #include "core/backend/backend.h"
+#include "core/backend/thread_pool.h"
 #include "kernels/field/sample_points.h"
+#include "kernels/lighting/light_sweep.h"
+#include "kernels/sdf/distance_transform_1d.h"
 
 namespace hvc {
 namespace {
@@ -10,18 +13,102 @@ class CpuBackend final : public Backend {
  public:
   BackendKind kind() const override { return BackendKind::kCpu; }
   std::string describe() const override {
-    return "cpu (" + std::to_string(std::thread::hardware_concurrency()) + " hardware threads)";
+    return "cpu (" + std::to_string(pool_.size()) + " threads)";
   }
 
   Status sample_points(const std::vector<float>& volume, GridDims dims,
                        const std::vector<Vec3f>& points, std::vector<float>& out) override {
     if (volume.size() != dims.count()) return invalid_argument("volume size does not match dims");
     out.resize(points.size());
-    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
-      sample_point(volume.data(), dims, points.data(), out.data(), i);
+    pool_.parallel_for(static_cast<long long>(points.size()), [&](long long b, long long e) {
+      for (long long i = b; i < e; ++i) {
+        sample_point(volume.data(), dims, points.data(), out.data(), static_cast<int>(i));
+      }
+    });
+    return ok_status();
+  }
+
+  Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
+                         const DistanceTransformSettings& settings,
+                         std::vector<float>& sdf) override {
+    HVC_RETURN_IF_ERROR(check_volume(layout, field, "distance transform input"));
+    const GridDims d = layout.dims;
+    const std::size_t n = d.count();
+    std::vector<float> d2a(n), d2b(n);
+    std::vector<int> fa(n), fb(n);
+    std::vector<Vec3f> seeds(n);
+    for_each_voxel(d, [&](int i, int j, int k) {
+      seed_voxel(field.data(), d, layout.geometry, settings.seeds, i, j, k, d2a.data(), fa.data(),
+                 seeds.data());
+    });
+    // Three separable passes: x (a -> b), y (b -> a), z (a -> b).
+    float* d2[2] = {d2a.data(), d2b.data()};
+    int* feat[2] = {fa.data(), fb.data()};
+    for (int axis = 0; axis < 3; ++axis) {
+      const int src = axis % 2, dst = 1 - src;
+      const float spacing = length(layout.geometry.axes.col(axis));
+      pool_.parallel_for(edt_line_count(axis, d), [&](long long b, long long e) {
+        std::vector<int> v(static_cast<std::size_t>(d[axis]));
+        std::vector<float> z(static_cast<std::size_t>(d[axis]) + 1);
+        for (long long line = b; line < e; ++line) {
+          const EdtLine l = edt_line(axis, d, line);
+          squared_distance_line(d2[src] + l.start, feat[src] + l.start, d2[dst] + l.start,
+                                feat[dst] + l.start, l.stride, l.n, spacing, v.data(), z.data());
+        }
+      });
+    }
+    int* current = fb.data();
+    int* spare = fa.data();
+    for (int pass = 0; pass < settings.correction_passes; ++pass) {
+      for_each_voxel(d, [&](int i, int j, int k) {
+        correct_feature(current, spare, seeds.data(), d, layout.geometry, i, j, k);
+      });
+      std::swap(current, spare);
+    }
+    sdf.resize(n);
+    const float empty = grid_diagonal(layout);
+    for_each_voxel(d, [&](int i, int j, int k) {
+      sdf[voxel_index(d, i, j, k)] = signed_distance_from_feature(
+          current, seeds.data(), field.data(), settings.seeds, d, layout.geometry, empty, i, j, k);
+    });
+    return ok_status();
+  }
+
+  Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
+                             Vec3f light_direction, std::vector<float>& transmittance) override {
+    HVC_RETURN_IF_ERROR(check_volume(layout, extinction, "lighting volume input"));
+    LightSweep sweep;
+    if (!plan_light_sweep(layout.geometry, layout.dims, light_direction, sweep)) {
+      return invalid_argument("light direction must be a finite, non-zero vector");
+    }
+    const GridDims d = layout.dims;
+    transmittance.assign(d.count(), 1.0f);
+    const int na = sweep.axis == 0 ? d.ny : d.nx;
+    const int nb = sweep.axis == 2 ? d.ny : d.nz;
+    for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
+      pool_.parallel_for(nb, [&](long long b0, long long b1) {
+        for (long long b = b0; b < b1; ++b)
+          for (int a = 0; a < na; ++a) {
+            light_sweep_voxel(extinction.data(), transmittance.data(), d, sweep, slice, a,
+                              static_cast<int>(b));
+          }
+      });
     }
     return ok_status();
   }
+
+ private:
+  // Runs fn(i, j, k) over the grid, z slabs spread over the pool.
+  template <typename Fn>
+  void for_each_voxel(GridDims d, Fn&& fn) {
+    pool_.parallel_for(d.nz, [&](long long k0, long long k1) {
+      for (long long k = k0; k < k1; ++k)
+        for (int j = 0; j < d.ny; ++j)
+          for (int i = 0; i < d.nx; ++i) fn(i, j, static_cast<int>(k));
+    });
+  }
+
+  ThreadPool pool_;
 };
 
 }  // namespace

@@ -1,7 +1,10 @@
+#include <algorithm>
 #include <memory>
 
 #include "core/backend/backend.h"
 #include "core/backend/cuda_check.h"
+#include "kernels/cuda/distance_transform.cuh"
+#include "kernels/cuda/light_sweep.cuh"
 #include "kernels/cuda/sample_points.cuh"
 
 namespace hvc {
@@ -18,7 +21,47 @@ struct DeviceBuffer {
     HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&ptr, count * sizeof(T)));
     return ok_status();
   }
+  Status upload(const std::vector<T>& host) {
+    HVC_RETURN_IF_ERROR(allocate(host.size()));
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMemcpy(ptr, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice));
+    return ok_status();
+  }
+  Status download(std::vector<T>& host, std::size_t count) const {
+    host.resize(count);
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMemcpy(host.data(), ptr, count * sizeof(T), cudaMemcpyDeviceToHost));
+    return ok_status();
+  }
 };
+
+// Device time between start() and stop() on the default stream.
+struct KernelTimer {
+  cudaEvent_t begin = nullptr, end = nullptr;
+  ~KernelTimer() {
+    if (begin) cudaEventDestroy(begin);
+    if (end) cudaEventDestroy(end);
+  }
+  Status start() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&begin));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&end));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(begin));
+    return ok_status();
+  }
+  Status stop(double& ms) {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(end));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventSynchronize(end));
+    float f = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventElapsedTime(&f, begin, end));
+    ms = f;
+    return ok_status();
+  }
+};
+
+dim3 voxel_blocks(GridDims d, dim3 block) {
+  return dim3((d.nx + block.x - 1) / block.x, (d.ny + block.y - 1) / block.y,
+              (d.nz + block.z - 1) / block.z);
+}
 
 class CudaBackend final : public Backend {
  public:
@@ -53,8 +96,88 @@ class CudaBackend final : public Backend {
     return ok_status();
   }
 
+  Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
+                         const DistanceTransformSettings& settings,
+                         std::vector<float>& sdf) override {
+    HVC_RETURN_IF_ERROR(check_volume(layout, field, "distance transform input"));
+    const GridDims d = layout.dims;
+    const std::size_t n = d.count();
+    DeviceBuffer<float> d_field, d2a, d2b, d_sdf;
+    DeviceBuffer<int> fa, fb;
+    DeviceBuffer<Vec3f> seeds;
+    HVC_RETURN_IF_ERROR(d_field.upload(field));
+    HVC_RETURN_IF_ERROR(d2a.allocate(n));
+    HVC_RETURN_IF_ERROR(d2b.allocate(n));
+    HVC_RETURN_IF_ERROR(fa.allocate(n));
+    HVC_RETURN_IF_ERROR(fb.allocate(n));
+    HVC_RETURN_IF_ERROR(seeds.allocate(n));
+    HVC_RETURN_IF_ERROR(d_sdf.allocate(n));
+    const int longest = std::max(d.nx, std::max(d.ny, d.nz));
+    long long most_lines = 0;
+    for (int a = 0; a < 3; ++a) most_lines = std::max(most_lines, edt_line_count(a, d));
+    DeviceBuffer<int> v_scratch;
+    DeviceBuffer<float> z_scratch;
+    HVC_RETURN_IF_ERROR(v_scratch.allocate(static_cast<std::size_t>(most_lines) * longest));
+    HVC_RETURN_IF_ERROR(z_scratch.allocate(static_cast<std::size_t>(most_lines) * (longest + 1)));
+
+    const dim3 block(8, 8, 4);
+    const dim3 grid = voxel_blocks(d, block);
+    KernelTimer timer;
+    HVC_RETURN_IF_ERROR(timer.start());
+    cuda::seed_kernel<<<grid, block>>>(d_field.ptr, d, layout.geometry, settings.seeds, d2a.ptr,
+                                       fa.ptr, seeds.ptr);
+    float* d2[2] = {d2a.ptr, d2b.ptr};
+    int* feat[2] = {fa.ptr, fb.ptr};
+    for (int axis = 0; axis < 3; ++axis) {
+      const int src = axis % 2, dst = 1 - src;
+      const long long lines = edt_line_count(axis, d);
+      const float spacing = length(layout.geometry.axes.col(axis));
+      cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128>>>(
+          axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], v_scratch.ptr, z_scratch.ptr);
+    }
+    int* current = fb.ptr;
+    int* spare = fa.ptr;
+    for (int pass = 0; pass < settings.correction_passes; ++pass) {
+      cuda::correct_kernel<<<grid, block>>>(current, spare, seeds.ptr, d, layout.geometry);
+      std::swap(current, spare);
+    }
+    cuda::finalize_kernel<<<grid, block>>>(current, seeds.ptr, d_field.ptr, settings.seeds, d,
+                                           layout.geometry, grid_diagonal(layout), d_sdf.ptr);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
+    return d_sdf.download(sdf, n);
+  }
+
+  Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
+                             Vec3f light_direction, std::vector<float>& transmittance) override {
+    HVC_RETURN_IF_ERROR(check_volume(layout, extinction, "lighting volume input"));
+    LightSweep sweep;
+    if (!plan_light_sweep(layout.geometry, layout.dims, light_direction, sweep)) {
+      return invalid_argument("light direction must be a finite, non-zero vector");
+    }
+    const GridDims d = layout.dims;
+    DeviceBuffer<float> d_sigma, d_t;
+    HVC_RETURN_IF_ERROR(d_sigma.upload(extinction));
+    HVC_RETURN_IF_ERROR(d_t.allocate(d.count()));
+    const int na = sweep.axis == 0 ? d.ny : d.nx;
+    const int nb = sweep.axis == 2 ? d.ny : d.nz;
+    const dim3 block(16, 16);
+    const dim3 grid((na + 15) / 16, (nb + 15) / 16);
+    KernelTimer timer;
+    HVC_RETURN_IF_ERROR(timer.start());
+    for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
+      cuda::light_slice_kernel<<<grid, block>>>(d_sigma.ptr, d_t.ptr, d, sweep, slice, na, nb);
+    }
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
+    return d_t.download(transmittance, d.count());
+  }
+
+  double last_kernel_ms() const override { return last_kernel_ms_; }
+
  private:
   cudaDeviceProp prop_;
+  double last_kernel_ms_ = -1.0;
 };
 
 }  // namespace

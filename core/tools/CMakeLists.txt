@@ -1,3 +1,7 @@
 add_executable(hvcast-inspect inspect_main.cpp)
 target_link_libraries(hvcast-inspect PRIVATE hvcast::core)
 hvcast_warnings(hvcast-inspect)
+
+add_executable(hvcast-bench bench_main.cpp)
+target_link_libraries(hvcast-bench PRIVATE hvcast::core)
+hvcast_warnings(hvcast-bench)

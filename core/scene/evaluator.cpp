@@ -1,0 +1,327 @@
+#include "core/scene/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "core/chem/elements.h"
+#include "core/util/log.h"
+#include "kernels/field/trilinear.h"
+#include "kernels/optics/transfer_function.h"
+#include "kernels/sdf/sdf_ops.h"
+#include "kernels/sdf/sdf_primitives.h"
+
+namespace hvc {
+
+const NodeVolume* EvaluatedScene::volume(int node) const {
+  const auto it = volumes.find(node);
+  return it == volumes.end() ? nullptr : it->second.get();
+}
+
+bool SceneEvaluator::Key::operator<(const Key& o) const {
+  if (node != o.node) return node < o.node;
+  if (time != o.time) return time < o.time;
+  return std::memcmp(light, o.light, sizeof light) < 0;
+}
+
+namespace {
+
+VolumeLayout layout_of(const Grid& g) {
+  VolumeLayout l;
+  l.dims = g.dims;
+  l.geometry.origin = vec_cast<float>(g.geometry.origin);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      l.geometry.axes.m[r][c] = static_cast<float>(g.geometry.axes.m[r][c]);
+      l.geometry.inverse_axes.m[r][c] = static_cast<float>(g.geometry.inverse_axes.m[r][c]);
+    }
+  return l;
+}
+
+TransferFunctionParams tf_params(const hvcast::v1::TransferFunction& spec) {
+  TransferFunctionParams p;
+  if (spec.surface_extinction() > 0)
+    p.surface_extinction = static_cast<float>(spec.surface_extinction());
+  if (spec.shell_thickness_bohr() > 0)
+    p.shell_thickness = static_cast<float>(spec.shell_thickness_bohr());
+  p.band_count = static_cast<float>(spec.band_count());
+  p.colour_min = static_cast<float>(spec.colour_min());
+  p.colour_max = static_cast<float>(spec.colour_max());
+  return p;
+}
+
+// Fills a volume with fn(world position) per voxel.
+template <typename Fn>
+std::shared_ptr<NodeVolume> voxelise(const VolumeLayout& layout, Fn&& fn) {
+  auto v = std::make_shared<NodeVolume>();
+  v->layout = layout;
+  v->values.resize(layout.dims.count());
+  const GridDims d = layout.dims;
+  for (int k = 0; k < d.nz; ++k)
+    for (int j = 0; j < d.ny; ++j)
+      for (int i = 0; i < d.nx; ++i) {
+        v->values[voxel_index(d, i, j, k)] =
+            fn(layout.geometry.world_from_index({float(i), float(j), float(k)}));
+      }
+  return v;
+}
+
+}  // namespace
+
+SceneEvaluator::SceneEvaluator(std::shared_ptr<const Scene> scene, Backend& backend,
+                               std::size_t max_resident_bytes)
+    : scene_(std::move(scene)), backend_(backend), max_resident_bytes_(max_resident_bytes) {
+  layout_ = layout_of(scene_->series->grid());
+  const bool series_moves = scene_->series->frame_count() > 1;
+  time_dependent_.assign(scene_->nodes.size(), false);
+  for (std::size_t i = 0; i < scene_->nodes.size(); ++i) {
+    const SceneTreeNode& n = scene_->nodes[i];
+    bool dep = (n.kind == NodeKind::kField || n.kind == NodeKind::kAtomSpheres ||
+                n.kind == NodeKind::kBondSticks) &&
+               series_moves;
+    for (int in : n.inputs) dep = dep || time_dependent_[static_cast<std::size_t>(in)];
+    time_dependent_[i] = dep;
+  }
+}
+
+std::vector<int> SceneEvaluator::plan(const EvalRequest& request) const {
+  std::set<int> needed;
+  std::function<void(int)> collect = [&](int node) {
+    if (node < 0 || !needed.insert(node).second) return;
+    for (int in : scene_->nodes[static_cast<std::size_t>(node)].inputs) collect(in);
+  };
+  if (request.image) {
+    const hvcast::v1::Effects& fx = request.effects ? *request.effects : scene_->spec.effects();
+    collect(scene_->geometry);
+    collect(scene_->transfer_function);
+    if (fx.balls_and_sticks()) collect(scene_->overlay);
+    if (fx.optical_model() == hvcast::v1::Effects::SINGLE_SCATTERING) collect(scene_->lighting);
+  }
+  // Audio probes are measured on the analytic atom spheres: no node volume is needed.
+  return {needed.begin(), needed.end()};  // node indices are in topological order
+}
+
+SceneEvaluator::Key SceneEvaluator::key_for(int node, double time, Vec3f light) const {
+  Key k{node, time_dependent(node) ? time : 0.0, {0, 0, 0}};
+  if (scene_->nodes[static_cast<std::size_t>(node)].kind == NodeKind::kLightingVolume) {
+    k.light[0] = light.x;
+    k.light[1] = light.y;
+    k.light[2] = light.z;
+  }
+  return k;
+}
+
+std::size_t SceneEvaluator::planned_bytes(const std::vector<int>& plan) const {
+  std::size_t bytes = 0;
+  for (int n : plan) {
+    const SceneTreeNode& node = scene_->nodes[static_cast<std::size_t>(n)];
+    if (node.kind == NodeKind::kTransferFunction) continue;
+    double scale = 1.0;
+    if (node.kind == NodeKind::kLightingVolume &&
+        node.spec.lighting_volume().resolution_scale() > 0) {
+      scale = node.spec.lighting_volume().resolution_scale();
+    }
+    bytes += static_cast<std::size_t>(static_cast<double>(layout_.dims.count()) * scale * scale *
+                                      scale) *
+             sizeof(float);
+  }
+  return bytes;
+}
+
+void SceneEvaluator::evict_for(std::size_t needed, const std::vector<Key>& keep) {
+  auto kept = [&](const Key& k) {
+    return std::any_of(keep.begin(), keep.end(),
+                       [&](const Key& q) { return !(q < k) && !(k < q); });
+  };
+  while (counters_.bytes_resident + needed > max_resident_bytes_) {
+    auto victim = cache_.end();
+    for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+      if (kept(it->first)) continue;
+      if (victim == cache_.end() || it->second.last_used < victim->second.last_used) victim = it;
+    }
+    if (victim == cache_.end()) return;
+    counters_.bytes_resident -= victim->second.volume->bytes();
+    cache_.erase(victim);
+    ++counters_.evictions;
+  }
+}
+
+StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
+  EvaluatedScene out;
+  HVC_ASSIGN_OR_RETURN(out.atoms, scene_->series->atoms_at(request.time));
+  const Vec3f light =
+      request.light_direction ? *request.light_direction : scene_->light_direction();
+  if (!(std::isfinite(light.x) && std::isfinite(light.y) && std::isfinite(light.z)) ||
+      !(dot(light, light) > 0.0f)) {
+    return invalid_argument("light direction must be a finite, non-zero vector");
+  }
+  out.planned = plan(request);
+  const std::size_t total = planned_bytes(out.planned);
+  if (total > max_resident_bytes_) {
+    return resource_exhausted("scene '" + scene_->name + "' needs " + std::to_string(total) +
+                              " bytes of node volumes for this request, over its bound of " +
+                              std::to_string(max_resident_bytes_) + " bytes");
+  }
+  std::vector<Key> keys;
+  std::size_t missing = 0;
+  for (int n : out.planned) {
+    if (scene_->nodes[static_cast<std::size_t>(n)].kind == NodeKind::kTransferFunction) continue;
+    keys.push_back(key_for(n, request.time, light));
+    if (!cache_.count(keys.back())) missing += planned_bytes({n});
+  }
+  evict_for(missing, keys);
+
+  std::vector<std::string> evaluated;
+  for (int n : out.planned) {
+    const SceneTreeNode& node = scene_->nodes[static_cast<std::size_t>(n)];
+    if (node.kind == NodeKind::kTransferFunction) continue;
+    const Key key = key_for(n, request.time, light);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) {
+      ++counters_.cache_hits;
+      it->second.last_used = ++clock_;
+      out.volumes[n] = it->second.volume;
+      continue;
+    }
+    HVC_ASSIGN_OR_RETURN(auto volume, compute(n, request, light, out.volumes, out.atoms));
+    ++counters_.evaluations;
+    ++counters_.evaluations_by_node[node.id];
+    counters_.bytes_resident += volume->bytes();
+    cache_[key] = {volume, ++clock_};
+    out.volumes[n] = volume;
+    evaluated.push_back(node.id);
+  }
+  if (!evaluated.empty()) {
+    std::string list;
+    for (const auto& id : evaluated) list += (list.empty() ? "" : ", ") + id;
+    log::get("scene")->debug(
+        "{} t={:.4f}: evaluated [{}]; {} evaluations, {} hits, {} bytes resident", scene_->name,
+        request.time, list, counters_.evaluations, counters_.cache_hits, counters_.bytes_resident);
+  }
+  return out;
+}
+
+StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
+    int index, const EvalRequest& request, Vec3f light,
+    const std::map<int, std::shared_ptr<const NodeVolume>>& inputs,
+    const std::vector<Atom>& atoms) {
+  const SceneTreeNode& node = scene_->nodes[static_cast<std::size_t>(index)];
+  auto input = [&](int k) -> const NodeVolume& {
+    return *inputs.at(node.inputs[static_cast<std::size_t>(k)]);
+  };
+  auto v = std::make_shared<NodeVolume>();
+  v->layout = layout_;
+  switch (node.kind) {
+    case NodeKind::kField: {
+      const bool density = node.spec.field().quantity() == hvcast::v1::FieldLeaf::DENSITY;
+      HVC_ASSIGN_OR_RETURN(const ScalarField f, density ? scene_->series->density_at(request.time)
+                                                        : scene_->series->esp_at(request.time));
+      v->values.assign(f.values.begin(), f.values.end());
+      return std::shared_ptr<const NodeVolume>(v);
+    }
+    case NodeKind::kDistanceTransform: {
+      const auto& spec = node.spec.distance_transform();
+      DistanceTransformSettings settings;
+      settings.seeds.isovalue = static_cast<float>(spec.isovalue());
+      settings.seeds.log_space = spec.isovalue() > 0.0;
+      settings.seeds.subvoxel = spec.seeding() != hvcast::v1::DistanceTransform::VOXEL;
+      HVC_RETURN_IF_ERROR(backend_.signed_distance(layout_, input(0).values, settings, v->values)
+                              .with_context("node '" + node.id + "'"));
+      return std::shared_ptr<const NodeVolume>(v);
+    }
+    case NodeKind::kAtomSpheres: {
+      const double scale = node.spec.atom_spheres().radius_scale() > 0
+                               ? node.spec.atom_spheres().radius_scale()
+                               : 0.5;
+      const float empty = grid_diagonal(layout_);
+      return std::shared_ptr<const NodeVolume>(voxelise(layout_, [&](Vec3f p) {
+        float d = empty;
+        for (const Atom& a : atoms) {
+          const float r =
+              static_cast<float>(scale * covalent_radius_angstrom(a.z) * kBohrPerAngstrom);
+          d = sdf_union(d, sdf_sphere(p, vec_cast<float>(a.pos_bohr), r));
+        }
+        return d;
+      }));
+    }
+    case NodeKind::kBondSticks: {
+      const float r = static_cast<float>(
+          node.spec.bond_sticks().radius_bohr() > 0 ? node.spec.bond_sticks().radius_bohr() : 0.2);
+      const std::vector<Bond> bonds = find_bonds(atoms);
+      const float empty = grid_diagonal(layout_);
+      return std::shared_ptr<const NodeVolume>(voxelise(layout_, [&](Vec3f p) {
+        float d = empty;
+        for (const Bond& b : bonds) {
+          d = sdf_union(d, sdf_capsule(p, vec_cast<float>(atoms[b.a].pos_bohr),
+                                       vec_cast<float>(atoms[b.b].pos_bohr), r));
+        }
+        return d;
+      }));
+    }
+    case NodeKind::kSdfOperation: {
+      const auto& spec = node.spec.sdf_operation();
+      v->values = input(0).values;
+      const float k = static_cast<float>(spec.smoothness_bohr());
+      for (std::size_t in = 1; in < node.inputs.size(); ++in) {
+        const std::vector<float>& b = input(static_cast<int>(in)).values;
+        for (std::size_t i = 0; i < v->values.size(); ++i) {
+          float& a = v->values[i];
+          switch (spec.op()) {
+            case hvcast::v1::SdfOperation::UNION:
+              a = sdf_union(a, b[i]);
+              break;
+            case hvcast::v1::SdfOperation::INTERSECTION:
+              a = sdf_intersection(a, b[i]);
+              break;
+            case hvcast::v1::SdfOperation::DIFFERENCE:
+              a = sdf_difference(a, b[i]);
+              break;
+            default:
+              a = sdf_smooth_union(a, b[i], k);
+              break;
+          }
+        }
+      }
+      return std::shared_ptr<const NodeVolume>(v);
+    }
+    case NodeKind::kLightingVolume: {
+      const SceneTreeNode& tf = scene_->nodes[static_cast<std::size_t>(node.inputs[0])];
+      const NodeVolume& shape = *inputs.at(tf.inputs[0]);
+      const TransferFunctionParams params = tf_params(tf.spec.transfer_function());
+      const double scale = node.spec.lighting_volume().resolution_scale() > 0
+                               ? node.spec.lighting_volume().resolution_scale()
+                               : 1.0;
+      VolumeLayout lit = layout_;
+      Vec3f ratio{1, 1, 1};
+      for (int a = 0; a < 3; ++a) {
+        const int n = layout_.dims[a];
+        const int m = std::max(2, static_cast<int>(std::lround(n * scale)));
+        (a == 0 ? lit.dims.nx : (a == 1 ? lit.dims.ny : lit.dims.nz)) = std::min(n, m);
+        ratio[a] = n > 1 ? float(n - 1) / float(std::min(n, m) - 1) : 1.0f;
+      }
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          lit.geometry.axes.m[r][c] = layout_.geometry.axes.m[r][c] * ratio[c];
+          lit.geometry.inverse_axes.m[c][r] = layout_.geometry.inverse_axes.m[c][r] / ratio[c];
+        }
+      std::vector<float> sigma(lit.dims.count());
+      for (int k = 0; k < lit.dims.nz; ++k)
+        for (int j = 0; j < lit.dims.ny; ++j)
+          for (int i = 0; i < lit.dims.nx; ++i) {
+            const float d = sample_trilinear(shape.values.data(), layout_.dims,
+                                             Vec3f{i * ratio.x, j * ratio.y, k * ratio.z});
+            sigma[voxel_index(lit.dims, i, j, k)] = tf_extinction(params, d);
+          }
+      v->layout = lit;
+      HVC_RETURN_IF_ERROR(backend_.light_transmittance(lit, sigma, light, v->values)
+                              .with_context("node '" + node.id + "'"));
+      return std::shared_ptr<const NodeVolume>(v);
+    }
+    case NodeKind::kTransferFunction:
+      break;
+  }
+  return internal_error("node '" + node.id + "' has no volume to evaluate");
+}
+
+}  // namespace hvc

@@ -1,0 +1,190 @@
+// hvcast-bench: benchmarks that print figures (never timed tests).
+//   hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]
+// Signed distance transform of an N^3 field with a known surface (time and error), the lighting
+// volume for axis-aligned and oblique light, and the built-in scene's re-evaluation after a time
+// change. Times: median (min..max) of R runs; GPU kernel times exclude transfers and name the card.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/backend/backend.h"
+#include "core/field/grid.h"
+#include "core/scene/evaluator.h"
+#include "core/util/numbers.h"
+#include "kernels/sdf/sdf_primitives.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]\n";
+
+struct Timing {
+  double median = 0, min = 0, max = 0;
+};
+
+Timing summarise(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v.front(), v.back()};
+}
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Runs fn R times; wall times, and kernel times where the backend reports them.
+std::pair<Timing, Timing> time_runs(int repeat, hvc::Backend& b,
+                                    const std::function<hvc::Status()>& fn) {
+  std::vector<double> wall, kernel;
+  for (int r = 0; r < repeat; ++r) {
+    const double t0 = now_ms();
+    const hvc::Status s = fn();
+    if (!s.ok()) {
+      std::fprintf(stderr, "hvcast-bench: %s\n", s.to_string().c_str());
+      std::exit(1);
+    }
+    wall.push_back(now_ms() - t0);
+    kernel.push_back(b.last_kernel_ms());
+  }
+  return {summarise(wall), summarise(kernel)};
+}
+
+void print_row(const char* what, const std::pair<Timing, Timing>& t, const std::string& extra) {
+  std::printf("%-34s wall %9.3f ms (%.3f..%.3f)", what, t.first.median, t.first.min, t.first.max);
+  if (t.second.median >= 0)
+    std::printf("  kernels %8.3f ms (%.3f..%.3f)", t.second.median, t.second.min, t.second.max);
+  std::printf("  %s\n", extra.c_str());
+}
+
+int bench_sdf(hvc::Backend& backend, int n, int repeat) {
+  const float h = 8.0f / static_cast<float>(n);
+  const hvc::Grid g = *hvc::Grid::create({n, n, n}, {-4, -4, -4}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
+  hvc::VolumeLayout l;
+  l.dims = g.dims;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      l.geometry.axes.m[r][c] = static_cast<float>(g.geometry.axes.m[r][c]);
+      l.geometry.inverse_axes.m[r][c] = static_cast<float>(g.geometry.inverse_axes.m[r][c]);
+    }
+  l.geometry.origin = {-4, -4, -4};
+  const hvc::Vec3f c{0.137f, -0.071f, 0.043f};
+  std::vector<float> field(l.dims.count()), exact(l.dims.count());
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const hvc::Vec3f p = l.geometry.world_from_index({float(i), float(j), float(k)});
+        const std::size_t idx = hvc::voxel_index(l.dims, i, j, k);
+        exact[idx] = hvc::sdf_sphere(p, c, 2.5f);
+        field[idx] = 1e-3f * std::exp(-2.0f * exact[idx]);  // exponential decay like a density
+      }
+  std::printf(
+      "== signed distance transform, %d^3 (%zu voxels), sphere r = 2.5 bohr, spacing %.4f bohr, "
+      "%s\n",
+      n, l.dims.count(), h, backend.describe().c_str());
+  for (const bool subvoxel : {true, false}) {
+    hvc::DistanceTransformSettings s;
+    s.seeds.isovalue = 1e-3f;
+    s.seeds.subvoxel = subvoxel;
+    std::vector<float> sdf;
+    const auto t =
+        time_runs(repeat, backend, [&] { return backend.signed_distance(l, field, s, sdf); });
+    double sum = 0, worst = 0, over = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < sdf.size(); ++i) {
+      if (std::fabs(exact[i]) > 2 * h) continue;
+      const double e = (sdf[i] - exact[i]) / h;
+      sum += std::fabs(e);
+      worst = std::max(worst, std::fabs(e));
+      over = std::max(over, e);
+      ++count;
+    }
+    char extra[160];
+    std::snprintf(extra, sizeof extra,
+                  "near-surface error mean %.4f max %.4f voxel (largest overestimate %.4f)",
+                  sum / count, worst, over);
+    print_row(subvoxel ? "EDT, sub-voxel seeds" : "EDT, binary mask (voxel seeds)", t, extra);
+  }
+  std::printf("== lighting volume, %d^3\n", n);
+  std::vector<float> sigma(l.dims.count());
+  for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = exact[i] < 0 ? 2.0f : 0.0f;
+  for (const auto& [name, dir] :
+       {std::pair<const char*, hvc::Vec3f>{"sweep, axis-aligned light", {0, 0, 1}},
+        {"sweep, oblique light", {0.4f, -0.5f, 0.77f}}}) {
+    std::vector<float> t;
+    print_row(
+        name,
+        time_runs(repeat, backend, [&] { return backend.light_transmittance(l, sigma, dir, t); }),
+        "");
+  }
+  // Re-evaluation of the built-in scene after a time change.
+  auto scene = hvc::load_builtin_scene("hcn-hnc");
+  if (!scene.ok()) {
+    std::fprintf(stderr, "hvcast-bench: %s\n", scene.status().to_string().c_str());
+    return 1;
+  }
+  auto shared = std::make_shared<const hvc::Scene>(std::move(scene).value());
+  hvc::SceneEvaluator ev(shared, backend);
+  const hvc::GridDims d = shared->series->grid().dims;
+  std::vector<double> times;
+  for (int r = 0; r <= repeat; ++r) {
+    hvc::EvalRequest req;
+    req.time = 0.05 + 0.9 * r / (repeat + 1.0);
+    const double t0 = now_ms();
+    if (!ev.evaluate(req).ok()) return 1;
+    if (r > 0) times.push_back(now_ms() - t0);  // the first run loads nothing new but warms up
+  }
+  const Timing t = summarise(times);
+  std::printf("== built-in scene hcn-hnc (%dx%dx%d), all effects, after a time change\n", d.nx,
+              d.ny, d.nz);
+  std::printf("%-34s wall %9.3f ms (%.3f..%.3f)  %zu node evaluations per change\n",
+              "re-evaluation", t.median, t.min, t.max, ev.counters().evaluations / (repeat + 1));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "sdf") != 0) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  hvc::BackendKind kind = hvc::BackendKind::kAuto;
+  int size = 128, repeat = 5;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    if (a == "--backend" && v) {
+      auto k = hvc::parse_backend_kind(v);
+      if (!k.ok()) {
+        std::fprintf(stderr, "hvcast-bench: --backend: %s\n", k.status().message().c_str());
+        return 2;
+      }
+      kind = *k;
+      ++i;
+    } else if ((a == "--size" || a == "--repeat") && v) {
+      const auto n = hvc::parse_integer(v);
+      if (!n || *n < (a == "--size" ? 8 : 1) || *n > 1024) {
+        std::fprintf(stderr, "hvcast-bench: %s needs an integer in [%d, 1024]\n", a.c_str(),
+                     a == "--size" ? 8 : 1);
+        return 2;
+      }
+      (a == "--size" ? size : repeat) = static_cast<int>(*n);
+      ++i;
+    } else {
+      std::fprintf(stderr, "hvcast-bench: unknown argument '%s'\n%s", a.c_str(), kUsage);
+      return 2;
+    }
+  }
+  auto backend = hvc::make_backend(kind);
+  if (!backend.ok()) {
+    std::fprintf(stderr, "hvcast-bench: %s\n", backend.status().message().c_str());
+    return 1;
+  }
+  return bench_sdf(**backend, size, repeat);
+}

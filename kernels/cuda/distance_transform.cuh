@@ -1,0 +1,50 @@
+// CUDA kernels of the signed distance transform; the math is kernels/sdf/*.h.
+#pragma once
+
+#include "kernels/sdf/distance_transform_1d.h"
+#include "kernels/sdf/surface_seeds.h"
+
+namespace hvc::cuda {
+
+__device__ inline bool voxel_of_thread(GridDims d, int& i, int& j, int& k) {
+  i = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
+  j = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
+  k = static_cast<int>(blockIdx.z * blockDim.z + threadIdx.z);
+  return voxel_in_bounds(d, i, j, k);
+}
+
+__global__ void seed_kernel(const float* field, GridDims d, GridGeometryT<float> geom, SeedParams p,
+                            float* d2, int* feature, Vec3f* seeds) {
+  int i, j, k;
+  if (voxel_of_thread(d, i, j, k)) seed_voxel(field, d, geom, p, i, j, k, d2, feature, seeds);
+}
+
+// One thread per line; scratch v and z hold `n` (+1) entries per line.
+__global__ void edt_pass_kernel(int axis, GridDims d, float spacing, const float* d2_in,
+                                const int* feat_in, float* d2_out, int* feat_out, int* v_scratch,
+                                float* z_scratch) {
+  const long long line = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (line >= edt_line_count(axis, d)) return;
+  const EdtLine l = edt_line(axis, d, line);
+  squared_distance_line(d2_in + l.start, feat_in + l.start, d2_out + l.start, feat_out + l.start,
+                        l.stride, l.n, spacing, v_scratch + line * l.n,
+                        z_scratch + line * (l.n + 1));
+}
+
+__global__ void correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds, GridDims d,
+                               GridGeometryT<float> geom) {
+  int i, j, k;
+  if (voxel_of_thread(d, i, j, k)) correct_feature(feat_in, feat_out, seeds, d, geom, i, j, k);
+}
+
+__global__ void finalize_kernel(const int* feature, const Vec3f* seeds, const float* field,
+                                SeedParams p, GridDims d, GridGeometryT<float> geom, float empty,
+                                float* sdf) {
+  int i, j, k;
+  if (voxel_of_thread(d, i, j, k)) {
+    sdf[voxel_index(d, i, j, k)] =
+        signed_distance_from_feature(feature, seeds, field, p, d, geom, empty, i, j, k);
+  }
+}
+
+}  // namespace hvc::cuda

@@ -1,0 +1,120 @@
+// Seeds of the signed distance transform: voxels next to the isosurface (on either side, so the
+// surface is bracketed) and, for each, an estimate of the nearest surface point. The estimate is
+// one Newton step on g = ln(f / iso) (on f - iso for non-positive isovalues): the density decays
+// nearly exponentially, so ln f is nearly linear in distance and one step lands within a small
+// fraction of a voxel of the interpolated isosurface.
+#pragma once
+
+#include <cmath>
+
+#include "kernels/field/grid_geometry.h"
+#include "kernels/field/grid_index.h"
+#include "kernels/hd.h"
+
+namespace hvc {
+
+struct SeedParams {
+  float isovalue = 0.0f;
+  bool log_space = true;  // g = ln(f / iso); needs iso > 0
+  bool subvoxel = true;   // false: the seed point is the voxel centre (binary-mask EDT)
+};
+
+// g > 0 inside (field above the isovalue).
+HVC_HD inline float level_value(const float* f, std::size_t idx, const SeedParams& p) {
+  const float v = f[idx];
+  if (!p.log_space) return v - p.isovalue;
+  return std::log(fmaxf(v, 1e-30f)) - std::log(p.isovalue);
+}
+
+// Writes d2 = 0 and feature = own index for a seed, d2 = -1 and feature = -1 otherwise, and the
+// seed point (world, bohr) for seeds. Returns whether the voxel is inside.
+HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<float>& geom,
+                              const SeedParams& p, int i, int j, int k, float* d2, int* feature,
+                              Vec3f* seed_point) {
+  const std::size_t idx = voxel_index(d, i, j, k);
+  const float g = level_value(f, idx, p);
+  const bool inside = g > 0.0f;
+  bool seed = false;
+  float grad[3];
+  const int di[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int a = 0; a < 3; ++a) {
+    const int ip = i + di[a][0], jp = j + di[a][1], kp = k + di[a][2];
+    const int im = i - di[a][0], jm = j - di[a][1], km = k - di[a][2];
+    const bool has_p = voxel_in_bounds(d, ip, jp, kp), has_m = voxel_in_bounds(d, im, jm, km);
+    const float gp = has_p ? level_value(f, voxel_index(d, ip, jp, kp), p) : g;
+    const float gm = has_m ? level_value(f, voxel_index(d, im, jm, km), p) : g;
+    seed = seed || (has_p && ((gp > 0.0f) != inside)) || (has_m && ((gm > 0.0f) != inside));
+    const float span = static_cast<float>((has_p ? 1 : 0) + (has_m ? 1 : 0));
+    grad[a] = span > 0.0f ? (gp - gm) / span : 0.0f;
+  }
+  d2[idx] = seed ? 0.0f : -1.0f;
+  feature[idx] = seed ? static_cast<int>(idx) : -1;
+  if (!seed) return inside;
+  const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
+  if (!p.subvoxel) {
+    seed_point[idx] = x;
+    return inside;
+  }
+  // World gradient = inverse(axes)^T * index gradient.
+  const Mat3<float>& inv = geom.inverse_axes;
+  const Vec3f gw{inv.m[0][0] * grad[0] + inv.m[1][0] * grad[1] + inv.m[2][0] * grad[2],
+                 inv.m[0][1] * grad[0] + inv.m[1][1] * grad[1] + inv.m[2][1] * grad[2],
+                 inv.m[0][2] * grad[0] + inv.m[1][2] * grad[1] + inv.m[2][2] * grad[2]};
+  const float gw2 = dot(gw, gw);
+  Vec3f s = x;
+  if (gw2 > 0.0f) {
+    s = x - gw * (g / gw2);
+    // A step longer than the voxel diagonal is a bad linearisation (a saddle, a thin feature):
+    // keep the voxel centre, the binary-mask answer.
+    const Vec3f diag = geom.world_from_index({1.0f, 1.0f, 1.0f}) - geom.origin;
+    if (dot(s - x, s - x) > dot(diag, diag)) s = x;
+  }
+  seed_point[idx] = s;
+  return inside;
+}
+
+// The exact distance from voxel (i, j, k) to the seed points of its feature and of its 26
+// neighbours' features (the correction pass of a feature transform); writes the best feature.
+HVC_HD inline void correct_feature(const int* feature_in, int* feature_out, const Vec3f* seed_point,
+                                   GridDims d, const GridGeometryT<float>& geom, int i, int j,
+                                   int k) {
+  const std::size_t idx = voxel_index(d, i, j, k);
+  const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
+  int best = feature_in[idx];
+  float best_d2 = 3.0e38f;
+  if (best >= 0) {
+    const Vec3f r = x - seed_point[best];
+    best_d2 = dot(r, r);
+  }
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int dii = -1; dii <= 1; ++dii) {
+        if (!voxel_in_bounds(d, i + dii, j + dj, k + dk)) continue;
+        const int f = feature_in[voxel_index(d, i + dii, j + dj, k + dk)];
+        if (f < 0 || f == best) continue;
+        const Vec3f r = x - seed_point[f];
+        const float r2 = dot(r, r);
+        if (r2 < best_d2) {
+          best_d2 = r2;
+          best = f;
+        }
+      }
+  feature_out[idx] = best;
+}
+
+// Signed distance of voxel (i, j, k) from its final feature; `empty_distance` where no seed
+// exists at all (an isovalue no voxel crosses): + outside everywhere, - inside everywhere.
+HVC_HD inline float signed_distance_from_feature(const int* feature, const Vec3f* seed_point,
+                                                 const float* f, const SeedParams& p, GridDims d,
+                                                 const GridGeometryT<float>& geom,
+                                                 float empty_distance, int i, int j, int k) {
+  const std::size_t idx = voxel_index(d, i, j, k);
+  const bool inside = level_value(f, idx, p) > 0.0f;
+  const int feat = feature[idx];
+  if (feat < 0) return inside ? -empty_distance : empty_distance;
+  const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
+  const float dist = length(x - seed_point[feat]);
+  return inside ? -dist : dist;
+}
+
+}  // namespace hvc

@@ -1,0 +1,22 @@
+// Every backend this build and machine can run: the CPU reference always, CUDA where a device
+// exists (tests say when it does not).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/backend/backend.h"
+
+namespace hvc::testing {
+
+inline std::vector<std::unique_ptr<Backend>> available_backends() {
+  std::vector<std::unique_ptr<Backend>> out;
+  out.push_back(make_cpu_backend());
+  if (cuda_device_count() > 0) {
+    auto cuda = make_backend(BackendKind::kCuda);
+    if (cuda.ok()) out.push_back(std::move(cuda).value());
+  }
+  return out;
+}
+
+}  // namespace hvc::testing
