@@ -16,9 +16,10 @@ for t in "$bundle"/bin/hvcast_*_tests; do
   timeout 300 "$t" --gtest_brief=1 > "$out/$name.log" 2>&1 || status=1
   echo "== $name: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$out/$name.log" | tr '\n' ' ')"
 done
-for b in "$bundle"/bin/hvcast-bench*; do
-  [ -x "$b" ] || continue
-  timeout 300 "$b" --backend cuda > "$out/$(basename "$b").log" 2>&1 || status=1
-  tail -20 "$out/$(basename "$b").log"
+# Benchmarks: the CUDA figures with the CPU baseline of the same machine, in the same run.
+for backend in cuda cpu; do
+  timeout 300 "$bundle/bin/hvcast-bench" sdf --backend $backend --size 256 --repeat 5 \
+    > "$out/bench-sdf-$backend.log" 2>&1 || status=1
+  cat "$out/bench-sdf-$backend.log"
 done
 exit $status

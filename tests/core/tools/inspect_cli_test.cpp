@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -19,9 +21,17 @@ struct ToolRun {
   std::string out, err;
 };
 
+// The binary built beside this test; in a bundle (deploy/bundle.sh) it sits next to the test.
+std::string inspect_exe() {
+  if (const char* env = std::getenv("HVCAST_INSPECT"); env != nullptr && *env != '\0') return env;
+  if (std::filesystem::exists(HVCAST_INSPECT_EXE)) return HVCAST_INSPECT_EXE;
+  return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "hvcast-inspect")
+      .string();
+}
+
 ToolRun run_inspect(const std::string& args) {
   TempDir dir;
-  const std::string cmd = std::string(HVCAST_INSPECT_EXE) + " " + args + " 2>" + dir.file("err");
+  const std::string cmd = inspect_exe() + " " + args + " 2>" + dir.file("err");
   ToolRun r{};
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];
