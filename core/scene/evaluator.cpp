@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/chem/elements.h"
+#include "core/field/volume_layout.h"
 #include "core/util/log.h"
 #include "kernels/field/trilinear.h"
 #include "kernels/optics/transfer_function.h"
@@ -26,18 +27,6 @@ bool SceneEvaluator::Key::operator<(const Key& o) const {
 }
 
 namespace {
-
-VolumeLayout layout_of(const Grid& g) {
-  VolumeLayout l;
-  l.dims = g.dims;
-  l.geometry.origin = vec_cast<float>(g.geometry.origin);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      l.geometry.axes.m[r][c] = static_cast<float>(g.geometry.axes.m[r][c]);
-      l.geometry.inverse_axes.m[r][c] = static_cast<float>(g.geometry.inverse_axes.m[r][c]);
-    }
-  return l;
-}
 
 TransferFunctionParams tf_params(const hvcast::v1::TransferFunction& spec) {
   TransferFunctionParams p;
@@ -72,7 +61,7 @@ std::shared_ptr<NodeVolume> voxelise(const VolumeLayout& layout, Fn&& fn) {
 SceneEvaluator::SceneEvaluator(std::shared_ptr<const Scene> scene, Backend& backend,
                                std::size_t max_resident_bytes)
     : scene_(std::move(scene)), backend_(backend), max_resident_bytes_(max_resident_bytes) {
-  layout_ = layout_of(scene_->series->grid());
+  layout_ = volume_layout(scene_->series->grid());
   const bool series_moves = scene_->series->frame_count() > 1;
   time_dependent_.assign(scene_->nodes.size(), false);
   for (std::size_t i = 0; i < scene_->nodes.size(); ++i) {

@@ -14,6 +14,7 @@
 
 #include "core/backend/backend.h"
 #include "core/field/grid.h"
+#include "core/field/volume_layout.h"
 #include "core/scene/evaluator.h"
 #include "core/util/numbers.h"
 #include "kernels/sdf/sdf_primitives.h"
@@ -65,14 +66,7 @@ void print_row(const char* what, const std::pair<Timing, Timing>& t, const std::
 int bench_sdf(hvc::Backend& backend, int n, int repeat) {
   const float h = 8.0f / static_cast<float>(n);
   const hvc::Grid g = *hvc::Grid::create({n, n, n}, {-4, -4, -4}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
-  hvc::VolumeLayout l;
-  l.dims = g.dims;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      l.geometry.axes.m[r][c] = static_cast<float>(g.geometry.axes.m[r][c]);
-      l.geometry.inverse_axes.m[r][c] = static_cast<float>(g.geometry.inverse_axes.m[r][c]);
-    }
-  l.geometry.origin = {-4, -4, -4};
+  const hvc::VolumeLayout l = hvc::volume_layout(g);
   const hvc::Vec3f c{0.137f, -0.071f, 0.043f};
   std::vector<float> field(l.dims.count()), exact(l.dims.count());
   for (int k = 0; k < n; ++k)

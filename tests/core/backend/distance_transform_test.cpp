@@ -8,6 +8,7 @@
 
 #include "core/backend/backend.h"
 #include "core/field/grid.h"
+#include "core/field/volume_layout.h"
 #include "core/scene/evaluator.h"
 #include "kernels/sdf/sdf_ops.h"
 #include "kernels/sdf/sdf_primitives.h"
@@ -17,17 +18,8 @@ namespace hvc {
 namespace {
 
 VolumeLayout layout(GridDims d, Vec3f origin, Vec3f ax, Vec3f ay, Vec3f az) {
-  const Grid g = *Grid::create(d, vec_cast<double>(origin), vec_cast<double>(ax),
-                               vec_cast<double>(ay), vec_cast<double>(az));
-  VolumeLayout l;
-  l.dims = d;
-  l.geometry.origin = origin;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      l.geometry.axes.m[r][c] = static_cast<float>(g.geometry.axes.m[r][c]);
-      l.geometry.inverse_axes.m[r][c] = static_cast<float>(g.geometry.inverse_axes.m[r][c]);
-    }
-  return l;
+  return volume_layout(*Grid::create(d, vec_cast<double>(origin), vec_cast<double>(ax),
+                                     vec_cast<double>(ay), vec_cast<double>(az)));
 }
 
 // A density-like field whose isosurface at `iso` is the zero set of `sdf`: it decays

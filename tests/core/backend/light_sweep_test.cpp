@@ -5,21 +5,14 @@
 #include <cmath>
 
 #include "core/field/grid.h"
+#include "core/field/volume_layout.h"
 #include "tests/core/backend/backends.h"
 
 namespace hvc {
 namespace {
 
 VolumeLayout cube_layout(GridDims d, float h) {
-  const Grid g = *Grid::create(d, {0, 0, 0}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
-  VolumeLayout l;
-  l.dims = d;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      l.geometry.axes.m[r][c] = static_cast<float>(g.geometry.axes.m[r][c]);
-      l.geometry.inverse_axes.m[r][c] = static_cast<float>(g.geometry.inverse_axes.m[r][c]);
-    }
-  return l;
+  return volume_layout(*Grid::create(d, {0, 0, 0}, {h, 0, 0}, {0, h, 0}, {0, 0, h}));
 }
 
 // Distance from p to the box [0, ext] along -dir (toward the light).
