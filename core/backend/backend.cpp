@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/util/log.h"
+#include "kernels/lighting/light_sweep.h"
 
 namespace hvc {
 
@@ -40,6 +41,17 @@ float grid_diagonal(const VolumeLayout& layout) {
   const Vec3f far =
       layout.geometry.world_from_index({float(d.nx - 1), float(d.ny - 1), float(d.nz - 1)});
   return std::max(length(far - layout.geometry.origin), 1e-3f);
+}
+
+Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
+                                Vec3f light_direction, LightSweep& sweep, int& na, int& nb) {
+  HVC_RETURN_IF_ERROR(check_volume(layout, extinction, "lighting volume input"));
+  if (!plan_light_sweep(layout.geometry, layout.dims, light_direction, sweep)) {
+    return invalid_argument("light direction must be a finite, non-zero vector");
+  }
+  na = sweep.axis == 0 ? layout.dims.ny : layout.dims.nx;
+  nb = sweep.axis == 2 ? layout.dims.ny : layout.dims.nz;
+  return ok_status();
 }
 
 bool cuda_compiled() { return HVCAST_HAVE_CUDA != 0; }

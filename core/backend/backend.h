@@ -63,6 +63,11 @@ class Backend {
 
 // Checks shared by every backend before it runs a distance transform or a light sweep.
 Status check_volume(const VolumeLayout& layout, const std::vector<float>& values, const char* what);
+struct LightSweep;
+// Checks the input and plans the slice sweep for both backends: the sweep, and the extents na, nb
+// of the two axes within a slice.
+Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
+                                Vec3f light_direction, LightSweep& sweep, int& na, int& nb);
 // The grid's diagonal length, bohr: the distance reported where a field has no surface.
 float grid_diagonal(const VolumeLayout& layout);
 

@@ -76,15 +76,12 @@ class CpuBackend final : public Backend {
 
   Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
                              Vec3f light_direction, std::vector<float>& transmittance) override {
-    HVC_RETURN_IF_ERROR(check_volume(layout, extinction, "lighting volume input"));
     LightSweep sweep;
-    if (!plan_light_sweep(layout.geometry, layout.dims, light_direction, sweep)) {
-      return invalid_argument("light direction must be a finite, non-zero vector");
-    }
+    int na = 0, nb = 0;
+    HVC_RETURN_IF_ERROR(
+        plan_light_transmittance(layout, extinction, light_direction, sweep, na, nb));
     const GridDims d = layout.dims;
     transmittance.assign(d.count(), 1.0f);
-    const int na = sweep.axis == 0 ? d.ny : d.nx;
-    const int nb = sweep.axis == 2 ? d.ny : d.nz;
     for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
       pool_.parallel_for(nb, [&](long long b0, long long b1) {
         for (long long b = b0; b < b1; ++b)

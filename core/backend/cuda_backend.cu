@@ -150,17 +150,14 @@ class CudaBackend final : public Backend {
 
   Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
                              Vec3f light_direction, std::vector<float>& transmittance) override {
-    HVC_RETURN_IF_ERROR(check_volume(layout, extinction, "lighting volume input"));
     LightSweep sweep;
-    if (!plan_light_sweep(layout.geometry, layout.dims, light_direction, sweep)) {
-      return invalid_argument("light direction must be a finite, non-zero vector");
-    }
+    int na = 0, nb = 0;
+    HVC_RETURN_IF_ERROR(
+        plan_light_transmittance(layout, extinction, light_direction, sweep, na, nb));
     const GridDims d = layout.dims;
     DeviceBuffer<float> d_sigma, d_t;
     HVC_RETURN_IF_ERROR(d_sigma.upload(extinction));
     HVC_RETURN_IF_ERROR(d_t.allocate(d.count()));
-    const int na = sweep.axis == 0 ? d.ny : d.nx;
-    const int nb = sweep.axis == 2 ? d.ny : d.nz;
     const dim3 block(16, 16);
     const dim3 grid((na + 15) / 16, (nb + 15) / 16);
     KernelTimer timer;
