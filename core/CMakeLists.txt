@@ -5,6 +5,7 @@ add_library(hvcast_core STATIC
   util/numbers.cpp
   util/log.cpp
   util/json_writer.cpp
+  util/cli_args.cpp
   field/grid.cpp
   field/scalar_field.cpp
   field/cube_io.cpp
@@ -18,12 +19,16 @@ add_library(hvcast_core STATIC
   backend/backend.cpp
   backend/cpu_backend.cpp
   backend/thread_pool.cpp
+  render/camera.cpp
+  render/quality.cpp
+  render/renderer.cpp
+  image/image_io.cpp
 )
 add_library(hvcast::core ALIAS hvcast_core)
 target_include_directories(hvcast_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(hvcast_core
   PUBLIC hvcast::kernels hvcast::proto spdlog::spdlog Threads::Threads
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG)
 target_compile_definitions(hvcast_core
   PUBLIC HVCAST_HAVE_CUDA=$<IF:$<BOOL:${HVCAST_HAVE_CUDA}>,1,0>
   PRIVATE HVCAST_SOURCE_DATA_DIR="${HVCAST_SOURCE_DATA_DIR}")

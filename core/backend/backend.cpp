@@ -1,6 +1,7 @@
 #include "core/backend/backend.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/util/log.h"
 #include "kernels/lighting/light_sweep.h"
@@ -51,6 +52,47 @@ Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<fl
   }
   na = sweep.axis == 0 ? layout.dims.ny : layout.dims.nx;
   nb = sweep.axis == 2 ? layout.dims.ny : layout.dims.nz;
+  return ok_status();
+}
+
+Status check_render_frame(const RenderFrame& frame) {
+  const RenderParams& p = frame.params;
+  if (!frame.geometry || !frame.colour) {
+    return invalid_argument("render: the geometry and colour volumes are required");
+  }
+  HVC_RETURN_IF_ERROR(check_volume(frame.geometry->layout, frame.geometry->values, "geometry"));
+  HVC_RETURN_IF_ERROR(check_volume(frame.colour->layout, frame.colour->values, "colour"));
+  auto same_grid = [&](const NodeVolume& v) {
+    return v.layout.dims.nx == frame.geometry->layout.dims.nx &&
+           v.layout.dims.ny == frame.geometry->layout.dims.ny &&
+           v.layout.dims.nz == frame.geometry->layout.dims.nz;
+  };
+  if (!same_grid(*frame.colour))
+    return invalid_argument("render: colour volume is on another grid");
+  if (frame.overlay) {
+    HVC_RETURN_IF_ERROR(check_volume(frame.overlay->layout, frame.overlay->values, "overlay"));
+    if (!same_grid(*frame.overlay)) {
+      return invalid_argument("render: overlay volume is on another grid");
+    }
+  }
+  if (frame.lighting) {
+    HVC_RETURN_IF_ERROR(check_volume(frame.lighting->layout, frame.lighting->values, "lighting"));
+  }
+  if (p.camera.width < 1 || p.camera.height < 1 || p.camera.width > kMaxImageSide ||
+      p.camera.height > kMaxImageSide) {
+    return invalid_argument("render: image size " + std::to_string(p.camera.width) + "x" +
+                            std::to_string(p.camera.height) + " is outside 1.." +
+                            std::to_string(kMaxImageSide) + " per side");
+  }
+  if (!(p.march.step > 0.0f) || !std::isfinite(p.march.step)) {
+    return invalid_argument("render: march step must be a positive length");
+  }
+  if (!(p.march.termination >= 0.0f && p.march.termination < 1.0f)) {
+    return invalid_argument("render: termination transmittance must lie in [0, 1)");
+  }
+  if (!(p.march.trace_epsilon > 0.0f) || !(p.march.skip_margin >= 0.0f)) {
+    return invalid_argument("render: trace epsilon must be > 0 and skip margin >= 0");
+  }
   return ok_status();
 }
 

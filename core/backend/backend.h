@@ -2,6 +2,7 @@
 // kernels, chosen at run time. CPU is the reference and the fallback.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -11,6 +12,7 @@
 #include "kernels/field/grid_geometry.h"
 #include "kernels/field/grid_index.h"
 #include "kernels/math/vec3.h"
+#include "kernels/render/ray_march.h"
 #include "kernels/sdf/surface_seeds.h"
 
 namespace hvc {
@@ -25,6 +27,32 @@ StatusOr<BackendKind> parse_backend_kind(std::string_view text);
 struct VolumeLayout {
   GridDims dims;
   GridGeometryT<float> geometry;
+};
+
+// A node's evaluated volume on its grid (float, x fastest). Immutable once made and shared by
+// pointer, so a backend may keep a device copy for as long as the volume lives.
+struct NodeVolume {
+  VolumeLayout layout;
+  std::vector<float> values;
+  std::size_t bytes() const { return values.size() * sizeof(float); }
+};
+
+// Everything one image needs: per-frame parameters (camera, march, effects, transfer function)
+// and the node volumes the kernels read. Plain data; no render state lives anywhere else.
+struct RenderFrame {
+  RenderParams params;
+  std::shared_ptr<const NodeVolume> geometry, colour;  // required, on one grid
+  std::shared_ptr<const NodeVolume> overlay;           // optional, same grid
+  std::shared_ptr<const NodeVolume> lighting;          // optional, its own grid
+  std::vector<AtomPaint> atoms;
+};
+
+struct RenderOutput {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb8;  // width * height * 3, top row first
+  std::vector<float> rgb;          // the same in float, when asked for (tests, accuracy)
+  std::uint64_t samples = 0;       // trilinear samples taken over the image
+  double kernel_ms = -1.0;         // device time of the ray-casting kernel; negative on CPU
 };
 
 struct DistanceTransformSettings {
@@ -59,7 +87,35 @@ class Backend {
   virtual Status light_transmittance(const VolumeLayout& layout,
                                      const std::vector<float>& extinction, Vec3f light_direction,
                                      std::vector<float>& transmittance) = 0;
+
+  // Ray casts one image (kernels/render/ray_march.h per pixel). `want_float` also fills
+  // out.rgb. Safe to call from several threads; calls may be serialised.
+  virtual Status render(const RenderFrame& frame, bool want_float, RenderOutput& out) = 0;
 };
+
+// The kernels' view of a frame's volumes; data_of(volume) gives the pointer the backend reads
+// (host memory, or the volume's device copy).
+template <typename DataOf>
+RenderVolumes make_render_volumes(const RenderFrame& f, DataOf&& data_of, const AtomPaint* atoms) {
+  auto view = [&](const std::shared_ptr<const NodeVolume>& v) -> VolumeView {
+    if (!v) return {};
+    return {data_of(*v), v->layout.dims, v->layout.geometry};
+  };
+  RenderVolumes r;
+  r.geometry = view(f.geometry);
+  r.colour = view(f.colour);
+  r.overlay = view(f.overlay);
+  r.lighting = view(f.lighting);
+  r.atoms = atoms;
+  r.atom_count = static_cast<int>(f.atoms.size());
+  return r;
+}
+
+// Largest image side a backend renders (8K).
+inline constexpr int kMaxImageSide = 8192;
+// Checks a frame before either backend renders it: required volumes present and consistent,
+// image size and march parameters in range.
+Status check_render_frame(const RenderFrame& frame);
 
 // Checks shared by every backend before it runs a distance transform or a light sweep.
 Status check_volume(const VolumeLayout& layout, const std::vector<float>& values, const char* what);

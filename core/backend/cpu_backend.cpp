@@ -1,3 +1,4 @@
+#include <atomic>
 #include <cmath>
 
 #include "core/backend/backend.h"
@@ -91,6 +92,38 @@ class CpuBackend final : public Backend {
           }
       });
     }
+    return ok_status();
+  }
+
+  Status render(const RenderFrame& frame, bool want_float, RenderOutput& out) override {
+    HVC_RETURN_IF_ERROR(check_render_frame(frame));
+    const RenderVolumes volumes = make_render_volumes(
+        frame, [](const NodeVolume& v) { return v.values.data(); }, frame.atoms.data());
+    const RenderParams& rp = frame.params;
+    const int w = rp.camera.width, h = rp.camera.height;
+    out.width = w;
+    out.height = h;
+    out.rgb8.resize(static_cast<std::size_t>(w) * h * 3);
+    if (want_float)
+      out.rgb.resize(out.rgb8.size());
+    else
+      out.rgb.clear();
+    float* rgb = want_float ? out.rgb.data() : nullptr;
+    // Rows interleaved over the threads: a molecule in the middle of the image would leave the
+    // threads holding the top and bottom rows idle with contiguous blocks.
+    const long long threads = pool_.size();
+    std::atomic<std::uint64_t> samples{0};
+    pool_.parallel_for(threads, [&](long long b, long long e) {
+      std::uint64_t local = 0;
+      for (long long p = b; p < e; ++p)
+        for (long long y = p; y < h; y += threads)
+          for (int x = 0; x < w; ++x) {
+            local += static_cast<std::uint64_t>(
+                render_pixel_into(rp, volumes, x, static_cast<int>(y), out.rgb8.data(), rgb));
+          }
+      samples += local;
+    });
+    out.samples = samples.load();
     return ok_status();
   }
 

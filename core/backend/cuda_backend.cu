@@ -1,10 +1,13 @@
 #include <algorithm>
+#include <map>
 #include <memory>
+#include <mutex>
 
 #include "core/backend/backend.h"
 #include "core/backend/cuda_check.h"
 #include "kernels/cuda/distance_transform.cuh"
 #include "kernels/cuda/light_sweep.cuh"
+#include "kernels/cuda/render.cuh"
 #include "kernels/cuda/sample_points.cuh"
 
 namespace hvc {
@@ -54,6 +57,67 @@ struct KernelTimer {
     float f = 0;
     HVC_CUDA_RETURN_IF_ERROR(cudaEventElapsedTime(&f, begin, end));
     ms = f;
+    return ok_status();
+  }
+};
+
+// Device copies of node volumes, kept while the host volume lives: node volumes are immutable
+// and shared by pointer, so a volume uploaded once serves every frame until the evaluator drops
+// it (a new time, an eviction). Expired entries are freed at the next lookup.
+class DeviceVolumeCache {
+ public:
+  ~DeviceVolumeCache() {
+    for (auto& [key, e] : entries_) cudaFree(e.data);
+  }
+  StatusOr<const float*> device_copy(const std::shared_ptr<const NodeVolume>& volume) {
+    purge_expired();
+    auto it = entries_.find(volume.get());
+    if (it != entries_.end()) return static_cast<const float*>(it->second.data);
+    Entry e{volume, nullptr};
+    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume->bytes()));
+    const cudaError_t copied =
+        cudaMemcpy(e.data, volume->values.data(), volume->bytes(), cudaMemcpyHostToDevice);
+    if (copied != cudaSuccess) {
+      cudaFree(e.data);
+      HVC_CUDA_RETURN_IF_ERROR(copied);
+    }
+    entries_[volume.get()] = e;
+    return static_cast<const float*>(e.data);
+  }
+
+ private:
+  struct Entry {
+    std::weak_ptr<const NodeVolume> owner;
+    float* data;
+  };
+  void purge_expired() {
+    for (auto it = entries_.begin(); it != entries_.end();) {
+      if (it->second.owner.expired()) {
+        cudaFree(it->second.data);
+        it = entries_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  std::map<const NodeVolume*, Entry> entries_;
+};
+
+// A device buffer that grows and is reused across calls (frame outputs).
+template <typename T>
+struct ReusableBuffer {
+  T* ptr = nullptr;
+  std::size_t capacity = 0;
+  ~ReusableBuffer() {
+    if (ptr != nullptr) cudaFree(ptr);
+  }
+  Status reserve(std::size_t count) {
+    if (count <= capacity) return ok_status();
+    if (ptr != nullptr) cudaFree(ptr);
+    ptr = nullptr;
+    capacity = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&ptr, count * sizeof(T)));
+    capacity = count;
     return ok_status();
   }
 };
@@ -170,10 +234,68 @@ class CudaBackend final : public Backend {
     return d_t.download(transmittance, d.count());
   }
 
+  Status render(const RenderFrame& frame, bool want_float, RenderOutput& out) override {
+    HVC_RETURN_IF_ERROR(check_render_frame(frame));
+    std::lock_guard<std::mutex> lock(render_mutex_);
+    std::map<const NodeVolume*, const float*> device;
+    for (const auto* v : {&frame.geometry, &frame.colour, &frame.overlay, &frame.lighting}) {
+      if (!*v) continue;
+      HVC_ASSIGN_OR_RETURN(device[v->get()], volumes_.device_copy(*v));
+    }
+    HVC_RETURN_IF_ERROR(atoms_.reserve(std::max<std::size_t>(frame.atoms.size(), 1)));
+    if (!frame.atoms.empty()) {
+      HVC_CUDA_RETURN_IF_ERROR(cudaMemcpy(atoms_.ptr, frame.atoms.data(),
+                                          frame.atoms.size() * sizeof(AtomPaint),
+                                          cudaMemcpyHostToDevice));
+    }
+    const RenderVolumes volumes = make_render_volumes(
+        frame, [&](const NodeVolume& v) { return device.at(&v); }, atoms_.ptr);
+    const RenderParams& rp = frame.params;
+    const std::size_t channels = static_cast<std::size_t>(rp.camera.width) * rp.camera.height * 3;
+    HVC_RETURN_IF_ERROR(rgb8_.reserve(channels));
+    if (want_float) {
+      HVC_RETURN_IF_ERROR(rgb_.reserve(channels));
+    }
+    HVC_RETURN_IF_ERROR(samples_.reserve(1));
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemset(samples_.ptr, 0, sizeof(unsigned long long)));
+    const dim3 block(16, 8);
+    const dim3 grid((rp.camera.width + block.x - 1) / block.x,
+                    (rp.camera.height + block.y - 1) / block.y);
+    KernelTimer timer;
+    HVC_RETURN_IF_ERROR(timer.start());
+    cuda::render_kernel<<<grid, block>>>(rp, volumes, rgb8_.ptr, want_float ? rgb_.ptr : nullptr,
+                                         samples_.ptr);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(timer.stop(out.kernel_ms));
+    out.width = rp.camera.width;
+    out.height = rp.camera.height;
+    out.rgb8.resize(channels);
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMemcpy(out.rgb8.data(), rgb8_.ptr, channels, cudaMemcpyDeviceToHost));
+    if (want_float) {
+      out.rgb.resize(channels);
+      HVC_CUDA_RETURN_IF_ERROR(
+          cudaMemcpy(out.rgb.data(), rgb_.ptr, channels * sizeof(float), cudaMemcpyDeviceToHost));
+    } else {
+      out.rgb.clear();
+    }
+    unsigned long long samples = 0;
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMemcpy(&samples, samples_.ptr, sizeof samples, cudaMemcpyDeviceToHost));
+    out.samples = samples;
+    return ok_status();
+  }
+
   double last_kernel_ms() const override { return last_kernel_ms_; }
 
  private:
   cudaDeviceProp prop_;
+  std::mutex render_mutex_;
+  DeviceVolumeCache volumes_;
+  ReusableBuffer<AtomPaint> atoms_;
+  ReusableBuffer<unsigned char> rgb8_;
+  ReusableBuffer<float> rgb_;
+  ReusableBuffer<unsigned long long> samples_;
   double last_kernel_ms_ = -1.0;
 };
 

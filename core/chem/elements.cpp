@@ -54,4 +54,29 @@ double covalent_radius_angstrom(int z) {
   return 1.5;
 }
 
+ElementColour element_colour(int z) {
+  switch (z) {
+    case 1:
+      return {1.00f, 1.00f, 1.00f};  // H
+    case 5:
+      return {1.00f, 0.71f, 0.71f};  // B
+    case 6:
+      return {0.56f, 0.56f, 0.56f};  // C
+    case 7:
+      return {0.19f, 0.31f, 0.97f};  // N
+    case 8:
+      return {1.00f, 0.05f, 0.05f};  // O
+    case 9:
+      return {0.56f, 0.88f, 0.31f};  // F
+    case 15:
+      return {1.00f, 0.50f, 0.00f};  // P
+    case 16:
+      return {1.00f, 1.00f, 0.19f};  // S
+    case 17:
+      return {0.12f, 0.94f, 0.12f};  // Cl
+    default:
+      return {1.00f, 0.08f, 0.58f};
+  }
+}
+
 }  // namespace hvc

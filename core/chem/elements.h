@@ -17,4 +17,11 @@ std::optional<int> atomic_number(std::string_view symbol);
 // table has none, 0 for Z = 0.
 double covalent_radius_angstrom(int z);
 
+// Display colour of an element (Jmol's CPK palette), linear RGB in [0, 1]; pink for elements
+// the table lacks.
+struct ElementColour {
+  float r, g, b;
+};
+ElementColour element_colour(int z);
+
 }  // namespace hvc

@@ -26,9 +26,7 @@ bool SceneEvaluator::Key::operator<(const Key& o) const {
   return std::memcmp(light, o.light, sizeof light) < 0;
 }
 
-namespace {
-
-TransferFunctionParams tf_params(const hvcast::v1::TransferFunction& spec) {
+TransferFunctionParams transfer_function_params(const hvcast::v1::TransferFunction& spec) {
   TransferFunctionParams p;
   if (spec.surface_extinction() > 0)
     p.surface_extinction = static_cast<float>(spec.surface_extinction());
@@ -39,6 +37,8 @@ TransferFunctionParams tf_params(const hvcast::v1::TransferFunction& spec) {
   p.colour_max = static_cast<float>(spec.colour_max());
   return p;
 }
+
+namespace {
 
 // Fills a volume with fn(world position) per voxel.
 template <typename Fn>
@@ -277,7 +277,7 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
     case NodeKind::kLightingVolume: {
       const SceneTreeNode& tf = scene_->nodes[static_cast<std::size_t>(node.inputs[0])];
       const NodeVolume& shape = *inputs.at(tf.inputs[0]);
-      const TransferFunctionParams params = tf_params(tf.spec.transfer_function());
+      const TransferFunctionParams params = transfer_function_params(tf.spec.transfer_function());
       const double scale = node.spec.lighting_volume().resolution_scale() > 0
                                ? node.spec.lighting_volume().resolution_scale()
                                : 1.0;

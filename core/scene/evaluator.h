@@ -16,13 +16,6 @@
 
 namespace hvc {
 
-// A node's evaluated volume on its grid (float, x fastest).
-struct NodeVolume {
-  VolumeLayout layout;
-  std::vector<float> values;
-  std::size_t bytes() const { return values.size() * sizeof(float); }
-};
-
 // What a request asks the scene for.
 struct EvalRequest {
   double time = 0.0;
@@ -48,6 +41,9 @@ struct EvaluatedScene {
   std::vector<int> planned;  // node indices that had to exist
   const NodeVolume* volume(int node) const;
 };
+
+// The kernels' transfer-function parameters from a scene's TF node (defaults for zeros).
+TransferFunctionParams transfer_function_params(const hvcast::v1::TransferFunction& spec);
 
 class SceneEvaluator {
  public:

@@ -16,28 +16,20 @@
 #include "core/field/grid.h"
 #include "core/field/volume_layout.h"
 #include "core/scene/evaluator.h"
+#include "core/tools/bench_util.h"
 #include "core/util/numbers.h"
 #include "kernels/sdf/sdf_primitives.h"
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]\n";
+    "usage: hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]\n"
+    "       hvcast-bench render [--backend cpu|cuda|auto] [--size WxH] [--repeat R]\n"
+    "                           [--quality PRESET] [--time T]\n";
 
-struct Timing {
-  double median = 0, min = 0, max = 0;
-};
-
-Timing summarise(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return {v[v.size() / 2], v.front(), v.back()};
-}
-
-double now_ms() {
-  return std::chrono::duration<double, std::milli>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+using hvc::bench::now_ms;
+using hvc::bench::summarise;
+using hvc::bench::Timing;
 
 // Runs fn R times; wall times, and kernel times where the backend reports them.
 std::pair<Timing, Timing> time_runs(int repeat, hvc::Backend& b,
@@ -143,7 +135,12 @@ int bench_sdf(hvc::Backend& backend, int n, int repeat) {
 
 }  // namespace
 
+namespace hvc::bench {
+int bench_render(int argc, char** argv);
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "render") == 0) return hvc::bench::bench_render(argc, argv);
   if (argc < 2 || std::strcmp(argv[1], "sdf") != 0) {
     std::fputs(kUsage, stderr);
     return 2;

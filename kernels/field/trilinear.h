@@ -14,25 +14,31 @@ namespace hvc {
 // A NaN coordinate is clamped to the lower border (fmax drops NaN) rather than read wild.
 template <typename Value, typename T>
 HVC_HD inline T sample_trilinear(const Value* data, GridDims d, Vec3<T> u) {
-  T c[3];
-  int i0[3], i1[3];
+  // Clamp with comparisons written so that NaN lands on 0 (and no libm call is needed).
+  std::size_t base = 0;
+  std::size_t step[3];
   T w[3];
+  std::size_t stride = 1;
   for (int a = 0; a < 3; ++a) {
-    const T hi = static_cast<T>(d[a] - 1);
-    c[a] = std::fmin(std::fmax(u[a], T(0)), hi);
-    const T f = std::floor(c[a]);
-    i0[a] = static_cast<int>(f);
-    i1[a] = i0[a] + 1 < d[a] ? i0[a] + 1 : i0[a];
-    w[a] = c[a] - f;
+    const int n = d[a];
+    const T hi = static_cast<T>(n - 1);
+    const T c = u[a] > T(0) ? (u[a] < hi ? u[a] : hi) : T(0);
+    const int i0 = static_cast<int>(c);  // c >= 0: truncation is floor
+    w[a] = c - static_cast<T>(i0);
+    base += static_cast<std::size_t>(i0) * stride;
+    step[a] = i0 + 1 < n ? stride : 0;  // the upper border reuses its own value
+    stride *= static_cast<std::size_t>(n);
   }
-  auto at = [&](int i, int j, int k) { return static_cast<T>(data[voxel_index(d, i, j, k)]); };
-  const T c00 = at(i0[0], i0[1], i0[2]) * (T(1) - w[0]) + at(i1[0], i0[1], i0[2]) * w[0];
-  const T c10 = at(i0[0], i1[1], i0[2]) * (T(1) - w[0]) + at(i1[0], i1[1], i0[2]) * w[0];
-  const T c01 = at(i0[0], i0[1], i1[2]) * (T(1) - w[0]) + at(i1[0], i0[1], i1[2]) * w[0];
-  const T c11 = at(i0[0], i1[1], i1[2]) * (T(1) - w[0]) + at(i1[0], i1[1], i1[2]) * w[0];
-  const T c0 = c00 * (T(1) - w[1]) + c10 * w[1];
-  const T c1 = c01 * (T(1) - w[1]) + c11 * w[1];
-  return c0 * (T(1) - w[2]) + c1 * w[2];
+  const Value* p = data + base;
+  const std::size_t sx = step[0], sy = step[1], sz = step[2];
+  auto at = [&](std::size_t off) { return static_cast<T>(p[off]); };
+  const T c00 = at(0) + (at(sx) - at(0)) * w[0];
+  const T c10 = at(sy) + (at(sy + sx) - at(sy)) * w[0];
+  const T c01 = at(sz) + (at(sz + sx) - at(sz)) * w[0];
+  const T c11 = at(sz + sy) + (at(sz + sy + sx) - at(sz + sy)) * w[0];
+  const T c0 = c00 + (c10 - c00) * w[1];
+  const T c1 = c01 + (c11 - c01) * w[1];
+  return c0 + (c1 - c0) * w[2];
 }
 
 }  // namespace hvc

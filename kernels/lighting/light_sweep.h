@@ -41,10 +41,10 @@ HVC_HD inline void light_sweep_voxel(const float* sigma, float* transmittance, G
   // Where the step toward the light leaves the grid through a side, the light enters there:
   // only the fraction of the step inside the grid attenuates it.
   float inside = 1.0f;
-  for (int a = 0; a < 3; ++a) {
-    const float hi = float(d[a] - 1);
-    if (u[a] < 0.0f) inside = fminf(inside, x[a] / -s.du[a]);
-    if (u[a] > hi) inside = fminf(inside, (hi - x[a]) / s.du[a]);
+  for (int axis = 0; axis < 3; ++axis) {
+    const float hi = float(d[axis] - 1);
+    if (u[axis] < 0.0f) inside = fminf(inside, x[axis] / -s.du[axis]);
+    if (u[axis] > hi) inside = fminf(inside, (hi - x[axis]) / s.du[axis]);
   }
   if (inside < 1.0f) {
     transmittance[idx] = std::exp(-sigma[idx] * inside * s.step_length);

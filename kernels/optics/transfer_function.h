@@ -1,7 +1,10 @@
 // The distance-based transfer function (optical attribute S_o), per sample, host and device.
-// The geometry SDF value d (bohr, negative inside) gives the extinction: full at and just inside
-// the surface, fading over the shell thickness into the interior and over a quarter bohr outside,
-// so the image keeps its look when the grid or the step changes (all lengths are in bohr).
+// The geometry SDF value d (bohr, negative inside) gives the extinction: full at the surface,
+// fading smoothly to zero over the shell thickness into the interior and over a quarter bohr
+// outside, so the image keeps its look when the grid or the step changes (all lengths in bohr).
+// The support is compact on both sides: the renderer sphere traces through empty space outside
+// and through the hollow interior alike, and only marches the shell.
+// The isosurface highlight puts f bright bands over the shell (see highlight_coefficient).
 #pragma once
 
 #include <cmath>
@@ -10,19 +13,53 @@
 
 namespace hvc {
 
+enum class HighlightFormula : int {
+  kBanded = 0,   // o_0^(u) * |sin(u * pi * f)|: f bands over the shell (our reading)
+  kPrinted = 1,  // o_0^(u) * |u * pi * f|: the formula as printed in the paper
+};
+
 struct TransferFunctionParams {
   float surface_extinction = 4.0f;  // per bohr
   float shell_thickness = 1.0f;     // bohr
   float outside_ramp = 0.25f;       // bohr
   float band_count = 0.0f;
   float colour_min = -0.1f, colour_max = 0.1f;  // ESP range of the colour map, hartree/e
+  // Highlight: o_0, the threshold above which a band is shaded as a surface, and the formula.
+  float highlight_base = 0.6f;
+  float highlight_threshold = 0.5f;
+  float highlight_gain = 1.0f;  // a band's extra extinction, in units of surface_extinction
+  HighlightFormula highlight_formula = HighlightFormula::kBanded;
 };
 
 HVC_HD inline float tf_extinction(const TransferFunctionParams& tf, float sdf) {
   if (!(sdf == sdf)) return 0.0f;  // NaN carries no matter
-  if (sdf <= 0.0f) return tf.surface_extinction * std::exp(sdf / tf.shell_thickness);
+  if (sdf <= 0.0f) {
+    const float w = 1.0f + sdf / tf.shell_thickness;  // 1 at the surface, 0 at the shell's floor
+    return w > 0.0f ? tf.surface_extinction * w * w : 0.0f;
+  }
   const float w = 1.0f - sdf / tf.outside_ramp;
   return w > 0.0f ? tf.surface_extinction * w : 0.0f;
+}
+
+// The SDF values beyond which the transfer function is empty (extinction exactly zero): outside
+// the surface and inside it. Empty-space skipping may skip to these.
+HVC_HD inline float tf_support_outside(const TransferFunctionParams& tf) { return tf.outside_ramp; }
+HVC_HD inline float tf_support_inside(const TransferFunctionParams& tf) {
+  return tf.shell_thickness;
+}
+
+// The highlight coefficient o_h in [0, 1] at SDF value d: u = depth into the shell over its
+// thickness, d/d_max of the paper. Zero outside the surface and beyond the shell.
+HVC_HD inline float highlight_coefficient(const TransferFunctionParams& tf, float sdf) {
+  if (!(sdf < 0.0f) || tf.band_count <= 0.0f) return 0.0f;
+  const float u = -sdf / tf.shell_thickness;
+  if (u >= 1.0f) return 0.0f;
+  const float fade = std::pow(tf.highlight_base, u);
+  const float phase = u * 3.14159265f * tf.band_count;
+  const float wave = tf.highlight_formula == HighlightFormula::kBanded ? std::fabs(std::sin(phase))
+                                                                       : std::fabs(phase);
+  const float o = fade * wave;
+  return o < 1.0f ? o : 1.0f;
 }
 
 }  // namespace hvc

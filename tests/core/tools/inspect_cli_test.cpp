@@ -10,40 +10,16 @@
 
 #include "core/data/builtin.h"
 #include "test_support.h"
+#include "tool_runner.h"
 
 namespace hvc {
 namespace {
 
 using hvc::testing::TempDir;
-
-struct ToolRun {
-  int exit_code;
-  std::string out, err;
-};
-
-// The binary built beside this test; in a bundle (deploy/bundle.sh) it sits next to the test.
-std::string inspect_exe() {
-  if (const char* env = std::getenv("HVCAST_INSPECT"); env != nullptr && *env != '\0') return env;
-  if (std::filesystem::exists(HVCAST_INSPECT_EXE)) return HVCAST_INSPECT_EXE;
-  return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "hvcast-inspect")
-      .string();
-}
+using hvc::testing::ToolRun;
 
 ToolRun run_inspect(const std::string& args) {
-  TempDir dir;
-  const std::string cmd = inspect_exe() + " " + args + " 2>" + dir.file("err");
-  ToolRun r{};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(dir.file("err"));
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  return r;
+  return hvc::testing::run_tool("hvcast-inspect", args);
 }
 
 TEST(InspectCli, PrintsOneJsonObjectPerFileWithTheDocumentedKeys) {

@@ -1,0 +1,61 @@
+// Renders a HyperVolume scene to images: evaluates what the request needs (the scene
+// evaluator caches it), builds the frame's plain parameter struct and hands it to the backend.
+// One renderer per scene and backend; requests carry everything per frame, so sessions that
+// share a renderer never see each other's state. Calls are serialised by the caller or the
+// renderer's own mutex.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "core/backend/backend.h"
+#include "core/render/camera.h"
+#include "core/render/quality.h"
+#include "core/scene/evaluator.h"
+
+namespace hvc {
+
+struct RenderRequest {
+  double time = 0.0;
+  CameraSpec camera;
+  int width = 640, height = 480;
+  QualityPreset quality = QualityPreset::kInteractive;
+  std::optional<QualitySettings> settings;  // hand-set knobs instead of the preset's
+  std::optional<hvcast::v1::Effects> effects;
+  std::optional<Vec3f> light_direction;
+  bool want_float = false;  // also return the float image
+};
+
+struct RenderedImage {
+  RenderOutput pixels;
+  double evaluate_ms = 0.0;  // scene evaluation (zero when every node was cached)
+  double render_ms = 0.0;    // ray casting, wall clock, transfers included
+  double kernel_ms = -1.0;   // device time of the ray-casting kernel (CUDA), else negative
+  float step_bohr = 0.0f;
+};
+
+class SceneRenderer {
+ public:
+  SceneRenderer(std::shared_ptr<const Scene> scene, Backend& backend,
+                std::size_t max_resident_bytes = std::size_t(2) << 30);
+
+  StatusOr<RenderedImage> render(const RenderRequest& request);
+
+  // The frame a request would render (after evaluation); exposed for tests and benchmarks.
+  StatusOr<RenderFrame> prepare(const RenderRequest& request, double* evaluate_ms = nullptr);
+
+  const Scene& scene() const { return evaluator_.scene(); }
+  EvalCounters counters() const;
+  Backend& backend() { return backend_; }
+
+ private:
+  Backend& backend_;
+  mutable std::mutex mutex_;  // the evaluator's cache is not thread-safe
+  SceneEvaluator evaluator_;
+};
+
+// The smallest voxel spacing of a grid, bohr: what "a step of one voxel" means.
+float voxel_size(const VolumeLayout& layout);
+
+}  // namespace hvc

@@ -1,0 +1,142 @@
+// hvcast-bench render: the built-in scene with all its effects (single scattering, shading,
+// highlight, overlay) at one size, SDF skipping against a plain fixed-step marcher at the same
+// step (same early termination), both measured against the reference preset on the same
+// backend in the same run. Prints time per frame (median, min..max), samples per pixel,
+// achieved trilinear samples per second and the image error of each.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/field/volume_layout.h"
+#include "core/render/renderer.h"
+#include "core/tools/bench_util.h"
+#include "core/util/cli_args.h"
+
+namespace hvc::bench {
+namespace {
+
+struct RenderBenchOptions {
+  BackendKind backend = BackendKind::kAuto;
+  ImageSize size{0, 0};
+  int repeat = 0;
+  QualityPreset quality = QualityPreset::kInteractive;
+  double time = 0.5;
+};
+
+double rmse(const std::vector<float>& a, const std::vector<float>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += double(a[i] - b[i]) * double(a[i] - b[i]);
+  return std::sqrt(s / double(a.size()));
+}
+
+struct Measured {
+  Timing wall, kernel;
+  double samples_per_pixel = 0, rmse = 0;
+};
+
+Measured measure(SceneRenderer& renderer, RenderRequest r, const std::vector<float>& reference,
+                 int repeat) {
+  Measured m;
+  r.want_float = true;
+  auto first = renderer.render(r);
+  exit_on_error(first.status(), "render");
+  m.rmse = rmse(first->pixels.rgb, reference);
+  m.samples_per_pixel = double(first->pixels.samples) / (double(r.width) * r.height);
+  r.want_float = false;
+  std::vector<double> wall, kernel;
+  for (int i = 0; i < repeat; ++i) {
+    auto img = renderer.render(r);
+    exit_on_error(img.status(), "render");
+    wall.push_back(img->render_ms);
+    if (img->kernel_ms >= 0) kernel.push_back(img->kernel_ms);
+  }
+  m.wall = summarise(wall);
+  m.kernel = summarise(kernel);
+  return m;
+}
+
+void print(const char* name, const Measured& m, double pixels) {
+  std::printf("%-28s wall %8.3f ms (%.3f..%.3f)", name, m.wall.median, m.wall.min, m.wall.max);
+  const double ms = m.kernel.median > 0 ? m.kernel.median : m.wall.median;
+  if (m.kernel.median > 0) {
+    std::printf("  kernel %7.3f ms (%.3f..%.3f)", m.kernel.median, m.kernel.min, m.kernel.max);
+  }
+  std::printf("  %6.1f samples/px  %7.2f G samples/s  RMSE %.5f  %.1f fps\n", m.samples_per_pixel,
+              m.samples_per_pixel * pixels / (ms * 1e6), m.rmse, 1000.0 / m.wall.median);
+}
+
+Status parse(int argc, char** argv, RenderBenchOptions& o) {
+  ArgCursor args(argc, argv, 2);
+  while (!args.done()) {
+    const std::string flag(args.flag());
+    HVC_ASSIGN_OR_RETURN(const std::string_view v, args.value());
+    if (flag == "--backend") {
+      HVC_ASSIGN_OR_RETURN(o.backend, parse_backend_kind(v));
+    } else if (flag == "--size") {
+      HVC_ASSIGN_OR_RETURN(o.size, parse_size_arg(flag, v));
+    } else if (flag == "--repeat") {
+      HVC_ASSIGN_OR_RETURN(const long long n, parse_integer_arg(flag, v, 1, 10000));
+      o.repeat = static_cast<int>(n);
+    } else if (flag == "--quality") {
+      HVC_ASSIGN_OR_RETURN(o.quality, parse_quality(v));
+    } else if (flag == "--time") {
+      HVC_ASSIGN_OR_RETURN(o.time, parse_number_arg(flag, v));
+    } else {
+      return invalid_argument("unknown option '" + flag + "'");
+    }
+  }
+  return ok_status();
+}
+
+}  // namespace
+
+int bench_render(int argc, char** argv) {
+  RenderBenchOptions o;
+  const Status parsed = parse(argc, argv, o);
+  if (!parsed.ok()) {
+    std::fprintf(stderr, "hvcast-bench render: %s\n", parsed.message().c_str());
+    return 2;
+  }
+  auto backend = make_backend(o.backend);
+  exit_on_error(backend.status(), "backend");
+  const bool gpu = (*backend)->kind() == BackendKind::kCuda;
+  if (o.size.width == 0) o.size = gpu ? ImageSize{1920, 1080} : ImageSize{640, 480};
+  if (o.repeat == 0) o.repeat = gpu ? 50 : 5;
+  auto scene = load_builtin_scene("hcn-hnc");
+  exit_on_error(scene.status(), "scene");
+  auto shared = std::make_shared<const Scene>(std::move(scene).value());
+  SceneRenderer renderer(shared, **backend);
+
+  RenderRequest r;
+  r.time = o.time;
+  r.width = o.size.width;
+  r.height = o.size.height;
+  r.camera = framing_camera(volume_layout(shared->series->grid()));
+  r.quality = QualityPreset::kReference;
+  r.want_float = true;
+  const double t0 = now_ms();
+  auto reference = renderer.render(r);
+  exit_on_error(reference.status(), "reference render");
+  const double reference_ms = now_ms() - t0;
+
+  const double pixels = double(r.width) * r.height;
+  std::printf("== render, built-in scene hcn-hnc t=%.2f, %dx%d, %s, all effects, %s preset\n",
+              o.time, r.width, r.height, (*backend)->describe().c_str(), quality_name(o.quality));
+  std::printf("reference (step 1/16 voxel, no skipping) took %.1f ms, %.1f samples/px\n",
+              reference_ms, double(reference->pixels.samples) / pixels);
+  QualitySettings q = quality_settings(o.quality);
+  r.settings = q;
+  const Measured skipping = measure(renderer, r, reference->pixels.rgb, o.repeat);
+  q.skip_empty = false;
+  r.settings = q;
+  const Measured plain = measure(renderer, r, reference->pixels.rgb, o.repeat);
+  print("SDF skipping", skipping, pixels);
+  print("plain fixed-step marching", plain, pixels);
+  const double a = plain.kernel.median > 0 ? plain.kernel.median : plain.wall.median;
+  const double b = skipping.kernel.median > 0 ? skipping.kernel.median : skipping.wall.median;
+  std::printf("speed-up of SDF skipping: %.2fx at RMSE %.5f vs %.5f (step %.3g voxel)\n", a / b,
+              skipping.rmse, plain.rmse, q.step_voxels);
+  return 0;
+}
+
+}  // namespace hvc::bench

@@ -1,0 +1,38 @@
+// Timing helpers shared by the hvcast-bench subcommands: medians of repeated runs with min/max.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <vector>
+
+#include "core/util/status.h"
+
+namespace hvc::bench {
+
+struct Timing {
+  double median = 0, min = 0, max = 0;
+};
+
+inline Timing summarise(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v.front(), v.back()};
+}
+
+inline double now_ms() {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Ends the benchmark with the error: a benchmark that cannot run has nothing to print.
+inline void exit_on_error(const Status& s, const char* what) {
+  if (s.ok()) return;
+  std::fprintf(stderr, "hvcast-bench: %s: %s\n", what, s.to_string().c_str());
+  std::exit(1);
+}
+
+}  // namespace hvc::bench

@@ -1,0 +1,42 @@
+// Command-line value parsing shared by the tools: every malformed value is an error naming the
+// flag and what it expected.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "core/util/status.h"
+#include "kernels/math/vec3.h"
+
+namespace hvc {
+
+// A finite number.
+StatusOr<double> parse_number_arg(std::string_view flag, std::string_view text);
+// A whole number in [lo, hi].
+StatusOr<long long> parse_integer_arg(std::string_view flag, std::string_view text, long long lo,
+                                      long long hi);
+// "x,y,z", finite.
+StatusOr<Vec3d> parse_vec3_arg(std::string_view flag, std::string_view text);
+// "WxH".
+struct ImageSize {
+  int width = 0, height = 0;
+};
+StatusOr<ImageSize> parse_size_arg(std::string_view flag, std::string_view text);
+
+// Walks argv: flags with a value ("--flag V"), and plain flags.
+class ArgCursor {
+ public:
+  ArgCursor(int argc, char** argv, int first = 1) : argc_(argc), argv_(argv), i_(first) {}
+  bool done() const { return i_ >= argc_; }
+  std::string_view flag() const { return argv_[i_]; }
+  // The value after the current flag; advances past both. Error if missing.
+  StatusOr<std::string_view> value();
+  void skip() { ++i_; }
+
+ private:
+  int argc_;
+  char** argv_;
+  int i_;
+};
+
+}  // namespace hvc

@@ -1,0 +1,206 @@
+// One pixel of the HyperVolume image, written once for the CPU and the CUDA backends.
+//
+// 1. The ray meets the grid's box (ray_box.h).
+// 2. The balls-and-sticks overlay is sphere traced; its hit, if any, ends the volume integral
+//    there, and its shaded surface is composited behind what the volume in front left visible
+//    (depth-correct, not painted on top).
+// 3. The volume integral is marched with a step given in bohr (the caller converts from voxels),
+//    opacity corrected for the step. Empty-space skipping: the transfer function is non-zero
+//    only in the band -shell < d < ramp around the surface; where the geometry SDF says the band
+//    is farther away (outside, or deep in the hollow interior), the march jumps there in one
+//    step. The band is widened by a margin covering the SDF's bounded overestimate.
+// 4. Early termination once transmittance falls to the stated threshold.
+#pragma once
+
+#include "kernels/hd.h"
+#include "kernels/math/vec3.h"
+#include "kernels/optics/colour_map.h"
+#include "kernels/optics/compositing.h"
+#include "kernels/optics/shading.h"
+#include "kernels/optics/transfer_function.h"
+#include "kernels/render/camera.h"
+#include "kernels/render/ray_box.h"
+#include "kernels/render/sphere_trace.h"
+#include "kernels/render/volume_view.h"
+
+namespace hvc {
+
+struct MarchParams {
+  float step = 0.25f;           // bohr, > 0
+  float termination = 0.01f;    // stop once transmittance <= this
+  bool skip_empty = true;       // sphere trace the geometry SDF through empty space
+  float skip_margin = 0.125f;   // bohr added to the TF support (covers the SDF overestimate)
+  float trace_epsilon = 0.01f;  // bohr: overlay hits within this of the surface
+};
+
+struct RenderEffects {
+  bool single_scattering = false;
+  bool shading = true;
+  bool highlight = true;
+  bool overlay = true;
+};
+
+struct AtomPaint {
+  Vec3f centre;
+  Vec3f colour;
+};
+
+struct RenderParams {
+  CameraModel camera;
+  MarchParams march;
+  RenderEffects effects;
+  TransferFunctionParams tf;
+  ShadingParams shading;
+  GradientMethod gradient = GradientMethod::kCentralDifference;
+  Vec3f to_light{0, 0, 1};  // unit vector toward the light
+  float light_intensity = 1.0f;
+  Vec3f background{0.06f, 0.06f, 0.08f};
+};
+
+struct RenderVolumes {
+  VolumeView geometry;  // SDF of the molecule's surface (required)
+  VolumeView colour;    // colour field, ESP (required)
+  VolumeView overlay;   // balls-and-sticks SDF (optional)
+  VolumeView lighting;  // transmittance toward the light (optional)
+  const AtomPaint* atoms = nullptr;
+  int atom_count = 0;
+};
+
+struct PixelResult {
+  Vec3f colour{0, 0, 0};
+  float alpha = 0.0f;  // 1 - transmittance left for the background
+  int samples = 0;     // trilinear samples taken
+};
+
+HVC_HD inline Vec3f nearest_atom_colour(const RenderVolumes& v, Vec3f p) {
+  Vec3f c{0.7f, 0.7f, 0.7f};
+  float best = INFINITY;
+  for (int i = 0; i < v.atom_count; ++i) {
+    const Vec3f d = p - v.atoms[i].centre;
+    const float d2 = dot(d, d);
+    if (d2 < best) {
+      best = d2;
+      c = v.atoms[i].colour;
+    }
+  }
+  return c;
+}
+
+// The light reaching p: the lighting volume's transmittance under single scattering, else all.
+HVC_HD inline float light_at(const RenderParams& rp, const RenderVolumes& v, Vec3f p,
+                             int& samples) {
+  if (!rp.effects.single_scattering || !v.lighting.present()) return rp.light_intensity;
+  ++samples;
+  return v.lighting.sample(p) * rp.light_intensity;
+}
+
+// Colour emitted by the volume sample at p with SDF value d.
+HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVolumes& v,
+                                         const Ray& ray, float t, Vec3f p, float d, float highlight,
+                                         int& samples) {
+  ++samples;
+  const Vec3f base = diverging_colour(v.colour.sample(p), rp.tf.colour_min, rp.tf.colour_max);
+  const float light = light_at(rp, v, p, samples);
+  if (!rp.effects.shading) {
+    const float k = rp.shading.ambient;
+    return base * (k + (1.0f - k) * light);
+  }
+  samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
+  const Vec3f n = safe_normal(v.geometry.gradient(p, rp.gradient), -ray.direction);
+  const SurfaceCoefficients k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
+                                                     highlight, rp.tf.highlight_threshold);
+  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light,
+                     depth_cue(rp.shading, t));
+}
+
+HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const RenderVolumes& v,
+                                           const Ray& ray, float t, int& samples) {
+  const Vec3f p = ray.origin + ray.direction * t;
+  const Vec3f base = nearest_atom_colour(v, p);
+  samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
+  const Vec3f n = safe_normal(v.overlay.gradient(p, rp.gradient), -ray.direction);
+  const SurfaceCoefficients k{rp.shading.ambient, rp.shading.diffuse, rp.shading.specular};
+  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction,
+                     light_at(rp, v, p, samples), depth_cue(rp.shading, t));
+}
+
+HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes& v,
+                                     const Ray& ray) {
+  PixelResult out;
+  const RaySpan span = ray_grid_span(v.geometry.geometry, v.geometry.dims, ray, 0.0f);
+  if (!span.hit()) {
+    out.colour = rp.background;
+    return out;
+  }
+  float t_end = span.t_exit;
+  SurfaceHit surface;
+  if (rp.effects.overlay && v.overlay.present()) {
+    surface = sphere_trace(v.overlay, ray, span.t_enter, span.t_exit, rp.march.trace_epsilon);
+    out.samples += surface.samples;
+    if (surface.hit) t_end = surface.t;
+  }
+  const float band_out = tf_support_outside(rp.tf) + rp.march.skip_margin;
+  const float band_in = tf_support_inside(rp.tf) + rp.march.skip_margin;
+  const float step = rp.march.step;
+  Accumulator acc;
+  float t = span.t_enter;
+  while (t < t_end) {
+    const Vec3f p = ray.origin + ray.direction * t;
+    const float d = v.geometry.sample(p);
+    ++out.samples;
+    if (rp.march.skip_empty) {
+      const float clear = d > band_out ? d - band_out : (-d > band_in ? -d - band_in : 0.0f);
+      if (clear > 0.0f) {
+        t += clear > step ? clear : step;
+        continue;
+      }
+    }
+    const float segment = t_end - t < step ? t_end - t : step;
+    float sigma = tf_extinction(rp.tf, d);
+    const float h = rp.effects.highlight ? highlight_coefficient(rp.tf, d) : 0.0f;
+    if (h > rp.tf.highlight_threshold) sigma += rp.tf.surface_extinction * rp.tf.highlight_gain * h;
+    const float alpha = step_opacity(sigma, segment);
+    if (alpha > 0.0f) {
+      acc.add(volume_sample_colour(rp, v, ray, t, p, d, h, out.samples), alpha);
+      if (acc.opaque(rp.march.termination)) break;
+    }
+    t += step;
+  }
+  if (surface.hit && !acc.opaque(rp.march.termination)) {
+    acc.add(overlay_surface_colour(rp, v, ray, surface.t, out.samples), 1.0f);
+  }
+  out.colour = acc.colour + rp.background * acc.transmittance;
+  out.alpha = 1.0f - acc.transmittance;
+  return out;
+}
+
+HVC_HD inline PixelResult render_pixel(const RenderParams& rp, const RenderVolumes& v, int x,
+                                       int y) {
+  return render_ray(rp, v, camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f));
+}
+
+// Display value of a linear colour channel in [0, 1]: clamped, rounded to 8 bits. NaN -> 0.
+HVC_HD inline unsigned char to_unorm8(float c) {
+  if (!(c > 0.0f)) return 0;
+  if (c >= 1.0f) return 255;
+  return static_cast<unsigned char>(c * 255.0f + 0.5f);
+}
+
+// Renders pixel (x, y) into the output images (rgb8 always, rgb float where not null); returns
+// the trilinear samples it took. Both backends call exactly this per pixel.
+HVC_HD inline int render_pixel_into(const RenderParams& rp, const RenderVolumes& v, int x, int y,
+                                    unsigned char* rgb8, float* rgb) {
+  const PixelResult r = render_pixel(rp, v, x, y);
+  const long long i = (static_cast<long long>(y) * rp.camera.width + x) * 3;
+  rgb8[i + 0] = to_unorm8(r.colour.x);
+  rgb8[i + 1] = to_unorm8(r.colour.y);
+  rgb8[i + 2] = to_unorm8(r.colour.z);
+  if (rgb != nullptr) {
+    rgb[i + 0] = r.colour.x;
+    rgb[i + 1] = r.colour.y;
+    rgb[i + 2] = r.colour.z;
+  }
+  return r.samples;
+}
+
+}  // namespace hvc

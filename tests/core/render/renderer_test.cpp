@@ -1,0 +1,199 @@
+// The visual renderer on the built-in scene: golden images, convergence as the step shrinks,
+// CPU/CUDA agreement, and what moving the camera costs (nothing but the ray cast).
+#include "core/render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/backend/backends.h"
+#include "core/image/image_io.h"
+#include "core/render/render_support.h"
+#include "test_support.h"
+
+namespace hvc {
+namespace {
+
+using testing::builtin_scene;
+using testing::compare_float;
+using testing::framed_request;
+
+struct GoldenCase {
+  const char* name;
+  double time;
+  double azimuth, elevation;
+  bool single_scattering;
+};
+
+// Small images of the built-in scene; the references are the CPU backend at the reference
+// preset (step 1/16 voxel, no skipping). HVCAST_UPDATE_GOLDEN=1 rewrites them.
+constexpr GoldenCase kGolden[] = {
+    {"hcn-t0-ss", 0.0, 20, 25, true},
+    {"mid-t05-orbit-ss", 0.5, 75, -10, true},
+    {"hnc-t1-ea", 1.0, -30, 40, false},
+};
+
+RenderRequest golden_request(const GoldenCase& g) {
+  RenderRequest r = framed_request(*builtin_scene(), 96, 72, g.azimuth, g.elevation);
+  r.time = g.time;
+  hvcast::v1::Effects fx = builtin_scene()->spec.effects();
+  fx.set_optical_model(g.single_scattering ? hvcast::v1::Effects::SINGLE_SCATTERING
+                                           : hvcast::v1::Effects::EMISSION_ABSORPTION);
+  r.effects = fx;
+  return r;
+}
+
+std::string golden_path(const GoldenCase& g) {
+  return std::string(HVCAST_TEST_DATA_DIR) + "/golden/" + g.name + ".png";
+}
+
+TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
+  if (std::getenv("HVCAST_UPDATE_GOLDEN") != nullptr) {
+    auto cpu = make_cpu_backend();
+    SceneRenderer reference(builtin_scene(), *cpu);
+    std::filesystem::create_directories(std::string(HVCAST_TEST_DATA_DIR) + "/golden");
+    for (const GoldenCase& g : kGolden) {
+      RenderRequest r = golden_request(g);
+      r.quality = QualityPreset::kReference;
+      auto img = reference.render(r);
+      ASSERT_TRUE(img.ok()) << img.status().to_string();
+      ASSERT_TRUE(
+          write_png_file(golden_path(g), {img->pixels.width, img->pixels.height, img->pixels.rgb8})
+              .ok());
+    }
+  }
+  for (auto& backend : testing::available_backends()) {
+    SceneRenderer renderer(builtin_scene(), *backend);
+    for (const GoldenCase& g : kGolden) {
+      auto golden = read_png_file(golden_path(g));
+      ASSERT_TRUE(golden.ok()) << golden.status().to_string();
+      for (QualityPreset q : {QualityPreset::kInteractive, QualityPreset::kFinal}) {
+        RenderRequest r = golden_request(g);
+        r.quality = q;
+        auto img = renderer.render(r);
+        ASSERT_TRUE(img.ok()) << img.status().to_string();
+        ASSERT_EQ(img->pixels.width, golden->width);
+        // Per pixel: no channel off by more than 8/255 on 99% of the pixels; RMSE under 1.5%.
+        const auto d = compare_float(testing::to_float(img->pixels.rgb8),
+                                     testing::to_float(golden->pixels), 8.0 / 255.0);
+        EXPECT_LT(d.share_over, 0.01) << g.name << " " << quality_name(q) << " on "
+                                      << backend->describe() << ": max " << d.max;
+        EXPECT_LT(d.rmse, 0.015) << g.name << " " << quality_name(q) << " on "
+                                 << backend->describe();
+      }
+    }
+  }
+}
+
+TEST(Renderer, ImageConvergesAsTheStepShrinks) {
+  auto cpu = make_cpu_backend();
+  SceneRenderer renderer(builtin_scene(), *cpu);
+  RenderRequest r = framed_request(*builtin_scene(), 64, 48);
+  r.time = 0.5;
+  QualitySettings q = quality_settings(QualityPreset::kReference);
+  q.step_voxels = 1.0f / 32.0f;
+  r.settings = q;
+  auto reference = renderer.render(r);
+  ASSERT_TRUE(reference.ok());
+  double previous = 1e9;
+  for (float step : {2.0f, 1.0f, 0.5f, 0.25f, 0.125f}) {
+    q.step_voxels = step;
+    r.settings = q;
+    auto img = renderer.render(r);
+    ASSERT_TRUE(img.ok());
+    const double e = compare_float(img->pixels.rgb, reference->pixels.rgb, 1.0).rmse;
+    EXPECT_LT(e, previous) << "step " << step << " voxel";
+    previous = e;
+  }
+  EXPECT_LT(previous, 0.004);  // at 1/8 voxel, well under one 8-bit level on average
+}
+
+TEST(Renderer, SkippingEmptySpaceKeepsTheErrorOfPlainMarchingWithFewerSamples) {
+  auto cpu = make_cpu_backend();
+  SceneRenderer renderer(builtin_scene(), *cpu);
+  RenderRequest r = framed_request(*builtin_scene(), 64, 48);
+  r.quality = QualityPreset::kReference;
+  auto reference = renderer.render(r);
+  ASSERT_TRUE(reference.ok());
+  for (QualityPreset preset : {QualityPreset::kInteractive, QualityPreset::kFinal}) {
+    QualitySettings q = quality_settings(preset);
+    q.skip_empty = false;
+    r.settings = q;
+    auto plain = renderer.render(r);
+    q.skip_empty = true;
+    r.settings = q;
+    auto skipping = renderer.render(r);
+    ASSERT_TRUE(plain.ok() && skipping.ok());
+    const double e_plain = compare_float(plain->pixels.rgb, reference->pixels.rgb, 1.0).rmse;
+    const double e_skip = compare_float(skipping->pixels.rgb, reference->pixels.rgb, 1.0).rmse;
+    // Equal error: skipping moves the sample lattice, which is all that may differ.
+    EXPECT_LT(e_skip, 1.15 * e_plain + 1e-4) << quality_name(preset);
+    EXPECT_LT(skipping->pixels.samples, plain->pixels.samples * 0.8) << quality_name(preset);
+  }
+}
+
+TEST(Renderer, MovingTheCameraReevaluatesNothing) {
+  auto cpu = make_cpu_backend();
+  SceneRenderer renderer(builtin_scene(), *cpu);
+  RenderRequest r = framed_request(*builtin_scene(), 16, 12);
+  ASSERT_TRUE(renderer.render(r).ok());
+  const auto before = renderer.counters().evaluations;
+  for (double az : {10.0, 50.0, 120.0}) {
+    r.camera = orbit(r.camera, az, 5);
+    ASSERT_TRUE(renderer.render(r).ok());
+  }
+  EXPECT_EQ(renderer.counters().evaluations, before);
+}
+
+TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
+  auto backends = testing::available_backends();
+  if (backends.size() < 2) GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
+  SceneRenderer cpu(builtin_scene(), *backends[0]);
+  SceneRenderer cuda(builtin_scene(), *backends[1]);
+  int cases = 0;
+  for (double time : {0.0, 0.35, 1.0})
+    for (double az : {0.0, 90.0, 200.0})
+      for (int fx_case = 0; fx_case < 4; ++fx_case) {
+        RenderRequest r = framed_request(*builtin_scene(), 80, 60, az, 20);
+        r.time = time;
+        hvcast::v1::Effects fx = builtin_scene()->spec.effects();
+        if (fx_case == 1) fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+        if (fx_case == 2) fx.set_shading(false);
+        if (fx_case == 3) {
+          fx.set_balls_and_sticks(false);
+          fx.set_isosurface_highlight(false);
+        }
+        r.effects = fx;
+        auto a = cpu.render(r);
+        auto b = cuda.render(r);
+        ASSERT_TRUE(a.ok() && b.ok());
+        // Same math, different FMA contraction and libm: within 2/255 on 99.5% of the pixels.
+        const auto d = compare_float(a->pixels.rgb, b->pixels.rgb, 2.0 / 255.0);
+        EXPECT_LT(d.share_over, 0.005)
+            << "t=" << time << " az=" << az << " effects " << fx_case << " max " << d.max;
+        ++cases;
+      }
+  EXPECT_EQ(cases, 36);
+}
+
+TEST(Renderer, RefusesBadRequestsNamingTheField) {
+  auto cpu = make_cpu_backend();
+  SceneRenderer renderer(builtin_scene(), *cpu);
+  RenderRequest r = framed_request(*builtin_scene(), 16, 12);
+  r.time = 1.5;
+  EXPECT_NE(renderer.render(r).status().message().find("1.5"), std::string::npos);
+  r = framed_request(*builtin_scene(), 0, 12);
+  EXPECT_NE(renderer.render(r).status().message().find("image size"), std::string::npos);
+  r = framed_request(*builtin_scene(), 16, 12);
+  r.camera.eye.x = std::nan("");
+  EXPECT_NE(renderer.render(r).status().message().find("eye"), std::string::npos);
+  r = framed_request(*builtin_scene(), 16, 12);
+  QualitySettings q;
+  q.step_voxels = 20;
+  r.settings = q;
+  EXPECT_NE(renderer.render(r).status().message().find("step"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hvc

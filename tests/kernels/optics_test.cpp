@@ -1,0 +1,114 @@
+// The transfer function's pieces: the diverging colour map, the isosurface highlight bands,
+// safe normals and Blinn-Phong shading never produce NaN or out-of-range values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "kernels/optics/colour_map.h"
+#include "kernels/optics/shading.h"
+#include "kernels/optics/transfer_function.h"
+
+namespace hvc {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+TEST(DivergingColour, NegativeIsRedPositiveIsBlueAndExtremesClamp) {
+  const Vec3f neg = diverging_colour(-0.05f, -0.05f, 0.05f);
+  const Vec3f pos = diverging_colour(0.05f, -0.05f, 0.05f);
+  EXPECT_GT(neg.x, neg.z);
+  EXPECT_GT(pos.z, pos.x);
+  // The ESP at a nucleus is huge (Coulomb singularity): clamps to the end colour.
+  const Vec3f nucleus = diverging_colour(1e30f, -0.05f, 0.05f);
+  EXPECT_FLOAT_EQ(nucleus.z, pos.z);
+  const Vec3f inf = diverging_colour(std::numeric_limits<float>::infinity(), -0.05f, 0.05f);
+  EXPECT_FLOAT_EQ(inf.z, pos.z);
+}
+
+TEST(DivergingColour, NanMapsToTheMidpointColour) {
+  const Vec3f c = diverging_colour(kNaN, -0.05f, 0.05f);
+  const Vec3f mid = diverging_colour(0.0f, -0.05f, 0.05f);
+  EXPECT_EQ(c.x, mid.x);
+  EXPECT_EQ(c.z, mid.z);
+}
+
+TEST(Highlight, BandedFormulaGivesBandCountPeaksOverTheShell) {
+  TransferFunctionParams tf;
+  tf.band_count = 4;
+  int peaks = 0;
+  float prev2 = 0, prev1 = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const float h = highlight_coefficient(tf, -float(i) / 1000.0f * tf.shell_thickness);
+    EXPECT_GE(h, 0.0f);
+    EXPECT_LE(h, 1.0f);
+    if (i >= 2 && prev1 > prev2 && prev1 >= h) ++peaks;
+    prev2 = prev1;
+    prev1 = h;
+  }
+  EXPECT_EQ(peaks, 4);
+}
+
+TEST(Highlight, ZeroOutsideTheSurfaceBeyondTheShellAndWithoutBands) {
+  TransferFunctionParams tf;
+  tf.band_count = 3;
+  EXPECT_EQ(highlight_coefficient(tf, 0.2f), 0.0f);
+  EXPECT_EQ(highlight_coefficient(tf, -2.0f * tf.shell_thickness), 0.0f);
+  EXPECT_EQ(highlight_coefficient(tf, kNaN), 0.0f);
+  tf.band_count = 0;
+  EXPECT_EQ(highlight_coefficient(tf, -0.3f), 0.0f);
+}
+
+TEST(Highlight, PrintedFormulaIsSelectableAndBounded) {
+  TransferFunctionParams tf;
+  tf.band_count = 4;
+  tf.highlight_formula = HighlightFormula::kPrinted;
+  EXPECT_NEAR(highlight_coefficient(tf, -0.01f), std::pow(0.6f, 0.01f) * 0.01f * 3.14159265f * 4,
+              1e-5f);
+  EXPECT_EQ(highlight_coefficient(tf, -0.9f), 1.0f);  // clamped
+}
+
+TEST(TransferFunction, ExtinctionIsZeroBeyondItsOutsideSupport) {
+  TransferFunctionParams tf;
+  EXPECT_EQ(tf_extinction(tf, tf_support_outside(tf)), 0.0f);
+  EXPECT_GT(tf_extinction(tf, 0.5f * tf_support_outside(tf)), 0.0f);
+  EXPECT_FLOAT_EQ(tf_extinction(tf, 0.0f), tf.surface_extinction);
+  // Inside, the shell's floor: zero from there on, so the hollow interior can be skipped.
+  EXPECT_EQ(tf_extinction(tf, -tf_support_inside(tf)), 0.0f);
+  EXPECT_EQ(tf_extinction(tf, -5.0f * tf_support_inside(tf)), 0.0f);
+  EXPECT_GT(tf_extinction(tf, -0.5f * tf_support_inside(tf)), 0.0f);
+}
+
+TEST(SafeNormal, ZeroOrNonFiniteGradientGivesTheFallbackNotNan) {
+  const Vec3f fallback{0, 0, 1};
+  for (Vec3f g : {Vec3f{0, 0, 0}, Vec3f{kNaN, 0, 0}, Vec3f{1e-30f, 0, 0},
+                  Vec3f{std::numeric_limits<float>::infinity(), 0, 0}}) {
+    const Vec3f n = safe_normal(g, fallback);
+    EXPECT_EQ(n.z, 1.0f);
+  }
+  const Vec3f n = safe_normal({3, 0, 4}, fallback);
+  EXPECT_FLOAT_EQ(length(n), 1.0f);
+}
+
+TEST(BlinnPhong, LightFromBehindLeavesOnlyAmbientAndNothingIsNan) {
+  ShadingParams s;
+  const SurfaceCoefficients k{s.ambient, s.diffuse, s.specular};
+  const Vec3f c{0.5f, 0.5f, 0.5f};
+  const Vec3f lit = blinn_phong(s, k, c, {0, 0, 1}, {0, 0, -1}, {0, 0, 1}, 1.0f, 1.0f);
+  EXPECT_FLOAT_EQ(lit.x, c.x * s.ambient);
+  // Light exactly opposite the eye: the half vector vanishes.
+  const Vec3f odd = blinn_phong(s, k, c, {0, 1, 0}, {1, 0, 0}, {-1, 0, 0}, 1.0f, 1.0f);
+  EXPECT_TRUE(std::isfinite(odd.x) && std::isfinite(odd.y) && std::isfinite(odd.z));
+}
+
+TEST(SurfaceCoefficients, HighlightAboveThresholdShadesAsASurface) {
+  ShadingParams s;
+  const SurfaceCoefficients deep = surface_coefficients(s, -0.9f, 1.0f, 0.0f, 0.5f);
+  EXPECT_LT(deep.diffuse, 0.1f);
+  const SurfaceCoefficients band = surface_coefficients(s, -0.9f, 1.0f, 0.8f, 0.5f);
+  EXPECT_FLOAT_EQ(band.diffuse, 0.8f);
+  EXPECT_FLOAT_EQ(band.specular, 0.8f);
+}
+
+}  // namespace
+}  // namespace hvc
