@@ -1,6 +1,10 @@
 # hvcast::core: fields and their file formats, the molecule, series, backends, tools.
+# Status/StatusOr, shared by core and the small libraries thin clients link.
+add_library(hvcast_status STATIC util/status.cpp)
+target_include_directories(hvcast_status PUBLIC "${PROJECT_SOURCE_DIR}")
+hvcast_warnings(hvcast_status)
+
 add_library(hvcast_core STATIC
-  util/status.cpp
   util/text_source.cpp
   util/numbers.cpp
   util/log.cpp
@@ -23,12 +27,23 @@ add_library(hvcast_core STATIC
   render/quality.cpp
   render/renderer.cpp
   image/image_io.cpp
+  audio/probe.cpp
+  audio/string_voice.cpp
+  audio/probe_sonifier.cpp
+  audio/opus_codec.cpp
 )
 add_library(hvcast::core ALIAS hvcast_core)
+
+# Ogg Opus files on libogg alone: thin clients save audio streams without the renderer.
+add_library(hvcast_oggopus STATIC audio/ogg_opus.cpp)
+add_library(hvcast::oggopus ALIAS hvcast_oggopus)
+target_include_directories(hvcast_oggopus PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(hvcast_oggopus PUBLIC hvcast_status PkgConfig::OGG)
+hvcast_warnings(hvcast_oggopus)
 target_include_directories(hvcast_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(hvcast_core
-  PUBLIC hvcast::kernels hvcast::proto spdlog::spdlog Threads::Threads
-  PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG)
+  PUBLIC hvcast::kernels hvcast::proto hvcast_status spdlog::spdlog Threads::Threads
+  PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG PkgConfig::OPUS hvcast::oggopus)
 target_compile_definitions(hvcast_core
   PUBLIC HVCAST_HAVE_CUDA=$<IF:$<BOOL:${HVCAST_HAVE_CUDA}>,1,0>
   PRIVATE HVCAST_SOURCE_DATA_DIR="${HVCAST_SOURCE_DATA_DIR}")

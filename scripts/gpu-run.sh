@@ -22,4 +22,14 @@ for backend in cuda cpu; do
     > "$out/bench-sdf-$backend.log" 2>&1 || status=1
   cat "$out/bench-sdf-$backend.log"
 done
+# The renderer: 1080p and 4K on the GPU (SDF skipping vs plain marching, same run), and the CPU
+# backend of the same machine at 640x480 for scale.
+for size in 1920x1080 3840x2160; do
+  timeout 300 "$bundle/bin/hvcast-bench" render --backend cuda --size $size --repeat 50 \
+    > "$out/bench-render-cuda-$size.log" 2>&1 || status=1
+  cat "$out/bench-render-cuda-$size.log"
+done
+timeout 300 "$bundle/bin/hvcast-bench" render --backend cpu --size 640x480 --repeat 5 \
+  > "$out/bench-render-cpu.log" 2>&1 || status=1
+cat "$out/bench-render-cpu.log"
 exit $status

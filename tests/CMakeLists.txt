@@ -22,6 +22,10 @@ add_executable(hvcast_core_tests
   core/render/renderer_test.cpp
   core/render/hard_cases_test.cpp
   core/image/image_io_test.cpp
+  core/audio/probe_test.cpp
+  core/audio/string_voice_test.cpp
+  core/tools/sonify_cli_test.cpp
+  kernels/plucked_string_test.cpp
   kernels/grid_index_test.cpp
   kernels/trilinear_test.cpp
   kernels/ray_box_test.cpp
@@ -29,11 +33,11 @@ add_executable(hvcast_core_tests
   kernels/optics_test.cpp
   kernels/sphere_trace_test.cpp
 )
-target_link_libraries(hvcast_core_tests PRIVATE hvcast::core GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(hvcast_core_tests PRIVATE hvcast::core hvcast::oggopus GTest::gtest_main ZLIB::ZLIB)
 target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_core_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HVCAST_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-inspect>")
-add_dependencies(hvcast_core_tests hvcast-inspect hvcast-render)
+add_dependencies(hvcast_core_tests hvcast-inspect hvcast-render hvcast-sonify)
 hvcast_warnings(hvcast_core_tests)
 gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)

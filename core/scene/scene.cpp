@@ -46,6 +46,12 @@ int Scene::find(const std::string& id) const {
   return -1;
 }
 
+const ProbeTarget* Scene::find_probe(const std::string& id) const {
+  for (const ProbeTarget& p : probes)
+    if (p.id == id) return &p;
+  return nullptr;
+}
+
 Vec3f Scene::light_direction() const {
   const auto& d = spec.light().direction();
   return {static_cast<float>(d.Get(0)), static_cast<float>(d.Get(1)), static_cast<float>(d.Get(2))};
@@ -86,7 +92,7 @@ Status check_vector3(const google::protobuf::RepeatedField<double>& v, const std
 }
 
 struct RawNode {
-  NodeKind kind;
+  NodeKind kind = NodeKind::kField;
   std::vector<std::pair<std::string, std::string>> refs;  // (field name, referenced id)
 };
 
@@ -308,19 +314,32 @@ StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSerie
   } else if (scattering) {
     return invalid_argument(where + ": light is needed for SINGLE_SCATTERING");
   }
+  if (!scene.series) return invalid_argument(where + ": has no field series");
   for (int i = 0; i < spec.probes_size(); ++i) {
     const auto& p = spec.probes(i);
     const std::string pw = where + ": probes[" + std::to_string(i) + "] ('" + p.id() + "')";
     if (!valid_id(p.id()))
       return invalid_argument(pw + ": id must be 1-64 letters, digits, '-' or '_'");
+    if (scene.find_probe(p.id()) != nullptr) return invalid_argument(pw + ": id is used twice");
     if (p.has_ray()) {
       HVC_RETURN_IF_ERROR(check_vector3(p.ray().origin(), pw + ": ray.origin", false));
       HVC_RETURN_IF_ERROR(check_vector3(p.ray().direction(), pw + ": ray.direction", true));
     } else if (p.bond().empty()) {
       return invalid_argument(pw + ": needs a bond or a ray");
     }
+    // Elements and atom count do not change along a series: the first frame's molecule decides.
+    auto target = resolve_probe(p, scene.series->frame(0).atoms);
+    if (!target.ok()) return target.status().with_context(where);
+    scene.probes.push_back(std::move(target).value());
   }
-  if (!scene.series) return invalid_argument(where + ": has no field series");
+  auto sound = sound_params(spec.sound());
+  if (!sound.ok()) return sound.status().with_context(where);
+  scene.sound = *sound;
+  for (const SceneTreeNode& n : scene.nodes) {
+    if (n.kind == NodeKind::kAtomSpheres && n.spec.atom_spheres().radius_scale() > 0) {
+      scene.atom_radius_scale = n.spec.atom_spheres().radius_scale();
+    }
+  }
   return scene;
 }
 

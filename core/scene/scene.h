@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/audio/probe.h"
+#include "core/audio/string_voice.h"
 #include "core/series/field_series.h"
 #include "core/util/status.h"
 #include "hvcast/v1/scene.pb.h"
@@ -39,8 +41,13 @@ struct Scene {
   std::shared_ptr<const FieldSeries> series;
   std::vector<SceneTreeNode> nodes;  // topological order: inputs before the nodes that read them
   int geometry = -1, transfer_function = -1, overlay = -1, lighting = -1;  // outputs
+  std::vector<ProbeTarget> probes;  // resolved against the series' molecule
+  SoundParams sound;
+  double atom_radius_scale = 0.5;  // of the atom-spheres node (probes are cast against them)
 
   int find(const std::string& id) const;
+  // The probe with this id, or nullptr.
+  const ProbeTarget* find_probe(const std::string& id) const;
   Vec3f light_direction() const;
 };
 

@@ -25,7 +25,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]\n"
     "       hvcast-bench render [--backend cpu|cuda|auto] [--size WxH] [--repeat R]\n"
-    "                           [--quality PRESET] [--time T]\n";
+    "                           [--quality PRESET] [--time T]\n"
+    "       hvcast-bench audio\n";
 
 using hvc::bench::now_ms;
 using hvc::bench::summarise;
@@ -137,10 +138,12 @@ int bench_sdf(hvc::Backend& backend, int n, int repeat) {
 
 namespace hvc::bench {
 int bench_render(int argc, char** argv);
-}
+int bench_audio(int argc, char** argv);
+}  // namespace hvc::bench
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "render") == 0) return hvc::bench::bench_render(argc, argv);
+  if (argc >= 2 && std::strcmp(argv[1], "audio") == 0) return hvc::bench::bench_audio(argc, argv);
   if (argc < 2 || std::strcmp(argv[1], "sdf") != 0) {
     std::fputs(kUsage, stderr);
     return 2;
