@@ -33,6 +33,8 @@ set(HVCAST_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_subdirectory(proto)
 add_subdirectory(kernels)
 add_subdirectory(core)
+add_subdirectory(server)
+add_subdirectory(client)
 
 if(HVCAST_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,8 @@
-# hvcast::proto: the generated messages (and, later, gRPC stubs) that every layer links.
+# hvcast::proto: the generated messages and gRPC stubs that every layer links.
 set(HVCAST_PROTOS
   hvcast/v1/series.proto
   hvcast/v1/scene.proto
+  hvcast/v1/service.proto
 )
 
 find_program(HVCAST_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)

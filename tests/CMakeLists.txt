@@ -41,3 +41,16 @@ target_compile_definitions(hvcast_core_tests PRIVATE
 add_dependencies(hvcast_core_tests hvcast-inspect hvcast-render hvcast-sonify)
 hvcast_warnings(hvcast_core_tests)
 gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end tests of the streaming service over real gRPC (loopback ports the OS picks).
+add_executable(hvcast_server_tests
+  server/service_test.cpp
+  server/bad_input_test.cpp
+)
+target_link_libraries(hvcast_server_tests PRIVATE hvcast::server hvcast::oggopus GTest::gtest_main)
+target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(hvcast_server_tests PRIVATE
+  HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HVCAST_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+hvcast_warnings(hvcast_server_tests)
+gtest_discover_tests(hvcast_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

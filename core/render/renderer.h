@@ -41,6 +41,8 @@ class SceneRenderer {
                 std::size_t max_resident_bytes = std::size_t(2) << 30);
 
   StatusOr<RenderedImage> render(const RenderRequest& request);
+  // The same into `out`, reusing its buffers (servers pool them: no large allocation per frame).
+  Status render_into(const RenderRequest& request, RenderedImage& out);
 
   // The frame a request would render (after evaluation); exposed for tests and benchmarks.
   StatusOr<RenderFrame> prepare(const RenderRequest& request, double* evaluate_ms = nullptr);

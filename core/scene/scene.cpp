@@ -376,17 +376,25 @@ StatusOr<std::shared_ptr<const FieldSeries>> load_series(const std::string& ref,
 
 }  // namespace
 
-StatusOr<Scene> load_scene_file(const std::string& path) {
-  HVC_ASSIGN_OR_RETURN(const std::string text, read_text(path));
+StatusOr<Scene> load_scene_spec(const hvcast::v1::Scene& spec, const std::string& origin_path) {
+  HVC_ASSIGN_OR_RETURN(auto series, load_series(spec.series(), origin_path));
+  auto scene = compile_scene(spec, std::move(series));
+  if (!scene.ok()) return scene.status().with_context(origin_path);
+  return scene;
+}
+
+StatusOr<Scene> parse_scene_json(const std::string& text, const std::string& origin_path) {
   Spec spec;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   const auto parsed = google::protobuf::util::JsonStringToMessage(text, &spec, options);
-  if (!parsed.ok()) return invalid_argument(path + ": " + std::string(parsed.message()));
-  HVC_ASSIGN_OR_RETURN(auto series, load_series(spec.series(), path));
-  auto scene = compile_scene(spec, std::move(series));
-  if (!scene.ok()) return scene.status().with_context(path);
-  return scene;
+  if (!parsed.ok()) return invalid_argument(origin_path + ": " + std::string(parsed.message()));
+  return load_scene_spec(spec, origin_path);
+}
+
+StatusOr<Scene> load_scene_file(const std::string& path) {
+  HVC_ASSIGN_OR_RETURN(const std::string text, read_text(path));
+  return parse_scene_json(text, path);
 }
 
 StatusOr<Scene> load_builtin_scene(const std::string& name) {

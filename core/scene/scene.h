@@ -60,6 +60,10 @@ StatusOr<Scene> compile_scene(const hvcast::v1::Scene& spec,
 // Reads a scene file (JSON through protobuf's JSON mapping; unknown fields are errors) and the
 // series it names ("builtin:hcn-hnc", or a manifest path relative to the scene file).
 StatusOr<Scene> load_scene_file(const std::string& path);
+// A scene from JSON text or a message; `origin_path` names it in errors and its folder resolves a
+// relative series manifest.
+StatusOr<Scene> parse_scene_json(const std::string& text, const std::string& origin_path);
+StatusOr<Scene> load_scene_spec(const hvcast::v1::Scene& spec, const std::string& origin_path);
 // "hcn-hnc": the built-in scene (data/scenes/hcn-hnc.json).
 StatusOr<Scene> load_builtin_scene(const std::string& name);
 // NAME of a built-in scene, or a path to a scene file.

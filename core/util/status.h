@@ -20,6 +20,7 @@ enum class StatusCode {
   kDataLoss,
   kUnavailable,
   kInternal,
+  kPermissionDenied,
 };
 
 const char* status_code_name(StatusCode code);
@@ -58,6 +59,9 @@ inline Status resource_exhausted(std::string m) {
 inline Status data_loss(std::string m) { return {StatusCode::kDataLoss, std::move(m)}; }
 inline Status unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
 inline Status internal_error(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
+inline Status permission_denied(std::string m) {
+  return {StatusCode::kPermissionDenied, std::move(m)};
+}
 
 template <typename T>
 class [[nodiscard]] StatusOr {

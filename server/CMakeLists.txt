@@ -1,0 +1,21 @@
+# hvcast::server: the gRPC services, sessions, the frame pipeline; and hvcast-server.
+add_library(hvcast_server STATIC
+  scene_registry.cpp
+  request_mapping.cpp
+  frame_pipeline.cpp
+  session.cpp
+  service.cpp
+  server.cpp
+)
+add_library(hvcast::server ALIAS hvcast_server)
+target_include_directories(hvcast_server PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(hvcast_server PUBLIC hvcast::core hvcast::proto grpc++_reflection)
+hvcast_warnings(hvcast_server)
+
+add_executable(hvcast-server main.cpp)
+target_link_libraries(hvcast-server PRIVATE hvcast::server)
+hvcast_warnings(hvcast-server)
+
+add_executable(hvcast-bench-stream tools/bench_stream.cpp)
+target_link_libraries(hvcast-bench-stream PRIVATE hvcast::server)
+hvcast_warnings(hvcast-bench-stream)

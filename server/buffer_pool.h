@@ -1,0 +1,48 @@
+// A pool of byte buffers for frames (RGB and JPEG). glibc hands large freed blocks back to the
+// kernel and faults them in again on the next frame: measured on a loopback gRPC stream that cut
+// throughput from about 3.8 GB/s to 0.3-1.5 GB/s. Reusing buffers keeps their pages mapped.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "server/metrics.h"
+
+namespace hvc::server {
+
+class BufferPool {
+ public:
+  explicit BufferPool(Metrics& metrics, std::size_t keep = 64) : metrics_(metrics), keep_(keep) {}
+
+  // A buffer with its old capacity (empty size); give it back with release().
+  std::vector<std::uint8_t> acquire() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) {
+      ++metrics_.pool_misses;
+      return {};
+    }
+    ++metrics_.pool_hits;
+    std::vector<std::uint8_t> b = std::move(free_.back());
+    free_.pop_back();
+    b.clear();
+    return b;
+  }
+  void release(std::vector<std::uint8_t>&& b) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.size() < keep_ && b.capacity() > 0) free_.push_back(std::move(b));
+  }
+
+ private:
+  Metrics& metrics_;
+  std::size_t keep_;
+  std::mutex mutex_;
+  std::vector<std::vector<std::uint8_t>> free_;
+};
+
+// Raises glibc's trim and mmap thresholds so freed frame buffers stay in the heap (the other
+// half of the fix above, for buffers the pool does not own: gRPC's, protobuf's).
+void keep_large_buffers_mapped();
+
+}  // namespace hvc::server

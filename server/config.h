@@ -1,0 +1,35 @@
+// The server's configuration: where it listens, what it renders with, and its limits. Every
+// field has a command-line flag (server/main.cpp) and a default that suits one workstation.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "core/backend/backend.h"
+
+namespace hvc::server {
+
+struct ServerConfig {
+  std::string listen = "127.0.0.1:50051";
+  BackendKind backend = BackendKind::kAuto;
+  std::string scenes_dir;  // empty: built-in scenes only; scene files load from here alone
+  int max_side = 3840;     // pixels per image side
+  long long max_pixels = 3840LL * 2160;   // pixels per image
+  int max_sessions = 256;                 // live sessions, private and shared
+  int max_viewers = 512;                  // streams joined to one shared session
+  int max_message_bytes = 64 << 20;       // gRPC send/receive limit (frames need > 4 MiB)
+  double max_updates_per_second = 2000;   // per stream; more is RESOURCE_EXHAUSTED
+  std::size_t max_scene_bytes = 1 << 20;  // scene JSON sent by clients
+  int max_sequence_frames = 10000;
+  int keepalive_ms = 20000;  // pings idle clients; dead ones go within a minute
+  int keepalive_timeout_ms = 10000;
+  int refine_after_ms = 120;  // camera still this long: a FINAL frame follows
+  int encode_threads = 0;     // 0: half the cores, at least 2
+  int render_workers = 0;     // 0: 2 on CUDA, 1 on the CPU backend
+  std::string api_token;      // non-empty: every call needs "authorization:
+                              // Bearer TOKEN" metadata
+  std::size_t max_resident_bytes_per_scene = std::size_t(2) << 30;
+  bool pool_buffers = true;  // reuse frame buffers (off only to measure what the pool saves)
+};
+
+}  // namespace hvc::server

@@ -1,0 +1,124 @@
+#include "server/frame_pipeline.h"
+
+#include <malloc.h>
+
+#include <chrono>
+
+namespace hvc::server {
+
+std::int64_t steady_now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+void keep_large_buffers_mapped() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
+
+FramePipeline::FramePipeline(int render_workers, int encode_threads, Metrics& metrics,
+                             BufferPool& pool)
+    : metrics_(metrics), pool_(pool) {
+  for (int i = 0; i < render_workers; ++i) threads_.emplace_back([this] { render_loop(); });
+  for (int i = 0; i < encode_threads; ++i) threads_.emplace_back([this] { encode_loop(); });
+}
+
+FramePipeline::~FramePipeline() { stop(); }
+
+void FramePipeline::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+  }
+  render_wake_.notify_all();
+  encode_wake_.notify_all();
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+  // Whatever is still queued ends with a status, so no caller waits forever.
+  for (auto& j : render_queue_) j.done(unavailable("server shutting down"));
+  for (auto& e : encode_queue_) e.job.done(unavailable("server shutting down"));
+  render_queue_.clear();
+  encode_queue_.clear();
+}
+
+void FramePipeline::submit(Job job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!stopping_) {
+      render_queue_.push_back(std::move(job));
+      render_wake_.notify_one();
+      return;
+    }
+  }
+  job.done(unavailable("server shutting down"));
+}
+
+void FramePipeline::render_loop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      render_wake_.wait(lock, [&] { return stopping_ || !render_queue_.empty(); });
+      if (stopping_) return;
+      job = std::move(render_queue_.front());
+      render_queue_.pop_front();
+    }
+    EncodeJob e{std::move(job), {}, steady_now_us()};
+    e.image.pixels.rgb8 = pool_.acquire();
+    const Status s = e.job.scene->renderer->render_into(e.job.request, e.image);
+    if (!s.ok()) {
+      pool_.release(std::move(e.image.pixels.rgb8));
+      e.job.done(s);
+      continue;
+    }
+    ++metrics_.frames_rendered;
+    metrics_.render_us_total += static_cast<std::uint64_t>(e.image.render_ms * 1000.0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    encode_queue_.push_back(std::move(e));
+    encode_wake_.notify_one();
+  }
+}
+
+void FramePipeline::encode_loop() {
+  JpegEncoder encoder;  // one libjpeg-turbo handle per encoder thread
+  for (;;) {
+    EncodeJob e;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      encode_wake_.wait(lock, [&] { return stopping_ || !encode_queue_.empty(); });
+      if (stopping_) return;
+      e = std::move(encode_queue_.front());
+      encode_queue_.pop_front();
+    }
+    auto frame = std::make_shared<EncodedFrame>();
+    frame->pool = &pool_;
+    frame->jpeg = pool_.acquire();
+    const auto t0 = std::chrono::steady_clock::now();
+    const RenderOutput& px = e.image.pixels;
+    const Status s = encoder.encode(px.rgb8.data(), px.width, px.height, e.job.jpeg, frame->jpeg);
+    frame->encode_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    pool_.release(std::move(e.image.pixels.rgb8));
+    if (!s.ok()) {
+      e.job.done(s);
+      continue;
+    }
+    metrics_.encode_us_total += static_cast<std::uint64_t>(frame->encode_ms * 1000.0);
+    frame->width = px.width;
+    frame->height = px.height;
+    frame->scene_time = e.job.request.time;
+    frame->quality = e.job.request.quality;
+    frame->evaluate_ms = e.image.evaluate_ms;
+    frame->render_ms = e.image.render_ms;
+    frame->kernel_ms = e.image.kernel_ms;
+    frame->samples_per_pixel = double(px.samples) / (double(px.width) * px.height);
+    frame->render_start_us = e.render_start_us;
+    frame->update_sequence = e.job.update_sequence;
+    frame->update_client_time_us = e.job.update_client_time_us;
+    e.job.done(std::shared_ptr<EncodedFrame>(std::move(frame)));
+  }
+}
+
+}  // namespace hvc::server

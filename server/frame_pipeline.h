@@ -1,0 +1,76 @@
+// Rendering and encoding off the gRPC threads: a few render workers (the backend parallelises
+// within a frame) feed a pool of JPEG encoders, so encoding runs in parallel across sessions and
+// never holds the renderer. Jobs carry everything per frame; completions run on an encoder
+// thread.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/image/image_io.h"
+#include "server/buffer_pool.h"
+#include "server/metrics.h"
+#include "server/scene_registry.h"
+
+namespace hvc::server {
+
+struct EncodedFrame {
+  ~EncodedFrame() {
+    if (pool != nullptr) pool->release(std::move(jpeg));
+  }
+  BufferPool* pool = nullptr;  // where the JPEG buffer goes back
+  std::vector<std::uint8_t> jpeg;
+  int width = 0, height = 0;
+  double scene_time = 0.0;
+  QualityPreset quality = QualityPreset::kInteractive;
+  double evaluate_ms = 0, render_ms = 0, kernel_ms = -1, encode_ms = 0, samples_per_pixel = 0;
+  std::int64_t render_start_us = 0;
+  std::uint64_t update_sequence = 0;
+  std::int64_t update_client_time_us = 0;
+};
+
+std::int64_t steady_now_us();
+
+class FramePipeline {
+ public:
+  using Done = std::function<void(StatusOr<std::shared_ptr<EncodedFrame>>)>;
+
+  FramePipeline(int render_workers, int encode_threads, Metrics& metrics, BufferPool& pool);
+  ~FramePipeline();
+
+  struct Job {
+    std::shared_ptr<ServedScene> scene;
+    RenderRequest request;
+    JpegOptions jpeg;
+    std::uint64_t update_sequence = 0;
+    std::int64_t update_client_time_us = 0;
+    Done done;
+  };
+  void submit(Job job);
+  void stop();
+
+ private:
+  struct EncodeJob {
+    Job job;
+    RenderedImage image;
+    std::int64_t render_start_us;
+  };
+  void render_loop();
+  void encode_loop();
+
+  Metrics& metrics_;
+  BufferPool& pool_;
+  std::mutex mutex_;
+  std::condition_variable render_wake_, encode_wake_;
+  std::deque<Job> render_queue_;
+  std::deque<EncodeJob> encode_queue_;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace hvc::server

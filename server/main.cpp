@@ -1,0 +1,100 @@
+// hvcast-server: serves HyperVolume scenes as JPEG frames and Opus audio over gRPC.
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "core/util/cli_args.h"
+#include "core/util/log.h"
+#include "server/server.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: hvcast-server [--listen ADDR] [--backend cpu|cuda|auto] [--scenes DIR]\n"
+    "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
+    "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
+    "                     [--api-token TOKEN] [--log-level debug|info|warn]\n"
+    "  Serves the built-in scenes (and the *.json scene files of DIR) on ADDR\n"
+    "  (default 127.0.0.1:50051). CUDA where a GPU exists, else the CPU backend (auto).\n"
+    "  With --api-token, every call needs 'authorization: Bearer TOKEN' metadata.\n"
+    "  SIGINT/SIGTERM end every stream with UNAVAILABLE and stop.\n";
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hvc::server::ServerConfig config;
+  std::string level = "info";
+  hvc::ArgCursor args(argc, argv);
+  auto parse = [&]() -> hvc::Status {
+    while (!args.done()) {
+      const std::string flag(args.flag());
+      if (flag == "--help" || flag == "-h") {
+        std::fputs(kUsage, stdout);
+        std::exit(0);
+      }
+      HVC_ASSIGN_OR_RETURN(const std::string_view v, args.value());
+      if (flag == "--listen") {
+        config.listen = v;
+      } else if (flag == "--backend") {
+        HVC_ASSIGN_OR_RETURN(config.backend, hvc::parse_backend_kind(v));
+      } else if (flag == "--scenes") {
+        config.scenes_dir = v;
+      } else if (flag == "--max-side") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 16, 8192));
+        config.max_side = static_cast<int>(n);
+      } else if (flag == "--max-pixels") {
+        HVC_ASSIGN_OR_RETURN(config.max_pixels,
+                             hvc::parse_integer_arg(flag, v, 256, 8192LL * 8192));
+      } else if (flag == "--max-sessions") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 100000));
+        config.max_sessions = static_cast<int>(n);
+      } else if (flag == "--max-viewers") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 100000));
+        config.max_viewers = static_cast<int>(n);
+      } else if (flag == "--max-message-mb") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 4, 1024));
+        config.max_message_bytes = static_cast<int>(n << 20);
+      } else if (flag == "--max-update-rate") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 1000000));
+        config.max_updates_per_second = double(n);
+      } else if (flag == "--encode-threads") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 256));
+        config.encode_threads = static_cast<int>(n);
+      } else if (flag == "--api-token") {
+        config.api_token = v;
+      } else if (flag == "--log-level") {
+        level = v;
+      } else {
+        return hvc::invalid_argument("unknown option '" + flag + "'");
+      }
+    }
+    return hvc::ok_status();
+  };
+  if (const hvc::Status s = parse(); !s.ok()) {
+    std::fprintf(stderr, "hvcast-server: %s\n%s", s.message().c_str(), kUsage);
+    return 2;
+  }
+  hvc::log::init(level);
+  hvc::server::keep_large_buffers_mapped();
+  auto backend = hvc::make_backend(config.backend);
+  if (!backend.ok()) {
+    std::fprintf(stderr, "hvcast-server: %s\n", backend.status().to_string().c_str());
+    return 1;
+  }
+  hvc::log::get("server")->info("rendering on {}", (*backend)->describe());
+  auto server = hvc::server::RunningServer::start(config, **backend);
+  if (!server.ok()) {
+    std::fprintf(stderr, "hvcast-server: %s\n", server.status().to_string().c_str());
+    return 1;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  hvc::log::get("server")->info("shutting down");
+  (*server)->shutdown();
+  return 0;
+}

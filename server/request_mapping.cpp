@@ -1,0 +1,148 @@
+#include "server/request_mapping.h"
+
+#include <cmath>
+
+#include "core/field/volume_layout.h"
+
+namespace hvc::server {
+namespace {
+
+Vec3d vec(const hvcast::v1::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+StatusOr<CameraSpec> camera_from_proto(const hvcast::v1::Camera& c, const Scene& scene,
+                                       const char* field) {
+  const std::string f(field);
+  const double fov = c.fov_deg() == 0.0 ? 35.0 : c.fov_deg();
+  if (auto s = check_field_of_view(fov); !s.ok()) return s.with_context(f + ".fov_deg");
+  CameraSpec spec;
+  if (c.frame_scene()) {
+    if (!std::isfinite(c.azimuth_deg()) || !std::isfinite(c.elevation_deg())) {
+      return invalid_argument(f + ".azimuth_deg/elevation_deg must be finite");
+    }
+    spec = framing_camera(volume_layout(scene.series->grid()), c.azimuth_deg(), c.elevation_deg(),
+                          fov);
+  } else {
+    if (!c.has_eye() || !c.has_target()) {
+      return invalid_argument(f + ": give eye and target (bohr), or set frame_scene");
+    }
+    spec.eye = vec(c.eye());
+    spec.target = vec(c.target());
+    spec.up = c.has_up() ? vec(c.up()) : Vec3d{0, 1, 0};
+    spec.fov_deg = fov;
+  }
+  spec.orthographic = c.orthographic();
+  spec.ortho_height = c.ortho_height_bohr();
+  // The camera's own checks, reported under the field's name.
+  if (auto m = make_camera_model(spec, 1, 1); !m.ok()) return m.status().with_context(f);
+  return spec;
+}
+
+StatusOr<ImageSettings> image_from_proto(const hvcast::v1::ImageOptions& image,
+                                         const ServerConfig& config, const char* field) {
+  const std::string f(field);
+  ImageSettings s;
+  if (image.width() != 0 || image.height() != 0) {
+    s.width = image.width();
+    s.height = image.height();
+  }
+  if (s.width < 1 || s.width > config.max_side) {
+    return invalid_argument(f + ".width must be in 1.." + std::to_string(config.max_side) +
+                            ", not " + std::to_string(s.width));
+  }
+  if (s.height < 1 || s.height > config.max_side) {
+    return invalid_argument(f + ".height must be in 1.." + std::to_string(config.max_side) +
+                            ", not " + std::to_string(s.height));
+  }
+  if (static_cast<long long>(s.width) * s.height > config.max_pixels) {
+    return invalid_argument(f + ": " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                            " is more than the server's " + std::to_string(config.max_pixels) +
+                            " pixels");
+  }
+  switch (image.quality()) {
+    case hvcast::v1::QUALITY_UNSPECIFIED:
+      break;
+    case hvcast::v1::DRAFT:
+      s.quality = QualityPreset::kDraft;
+      break;
+    case hvcast::v1::INTERACTIVE:
+      s.quality = QualityPreset::kInteractive;
+      break;
+    case hvcast::v1::FINAL:
+      s.quality = QualityPreset::kFinal;
+      break;
+    case hvcast::v1::REFERENCE:
+      s.quality = QualityPreset::kReference;
+      break;
+    default:
+      return invalid_argument(f + ".quality: unknown value " + std::to_string(image.quality()));
+  }
+  s.quality_given = image.quality() != hvcast::v1::QUALITY_UNSPECIFIED;
+  if (image.jpeg_quality() != 0) {
+    if (image.jpeg_quality() < 1 || image.jpeg_quality() > 100) {
+      return invalid_argument(f + ".jpeg_quality must be in 1..100");
+    }
+    s.jpeg.quality = image.jpeg_quality();
+  }
+  switch (image.chroma()) {
+    case hvcast::v1::CHROMA_SUBSAMPLING_UNSPECIFIED:
+    case hvcast::v1::CHROMA_420:
+      s.jpeg.subsampling = ChromaSubsampling::k420;
+      break;
+    case hvcast::v1::CHROMA_422:
+      s.jpeg.subsampling = ChromaSubsampling::k422;
+      break;
+    case hvcast::v1::CHROMA_444:
+      s.jpeg.subsampling = ChromaSubsampling::k444;
+      break;
+    default:
+      return invalid_argument(f + ".chroma: unknown value " + std::to_string(image.chroma()));
+  }
+  return s;
+}
+
+Status check_time(const Scene& scene, double time, const char* field) {
+  if (!std::isfinite(time) || time < 0.0 || time > 1.0) {
+    return invalid_argument(std::string(field) + " must be a scene time in [0, 1], not " +
+                            std::to_string(time));
+  }
+  (void)scene;
+  return ok_status();
+}
+
+std::optional<hvcast::v1::Effects> effects_from_proto(const hvcast::v1::EffectsOverride& e) {
+  if (!e.set()) return std::nullopt;
+  return e.effects();
+}
+
+hvcast::v1::Quality quality_to_proto(QualityPreset q) {
+  switch (q) {
+    case QualityPreset::kDraft:
+      return hvcast::v1::DRAFT;
+    case QualityPreset::kInteractive:
+      return hvcast::v1::INTERACTIVE;
+    case QualityPreset::kFinal:
+      return hvcast::v1::FINAL;
+    case QualityPreset::kReference:
+      return hvcast::v1::REFERENCE;
+  }
+  return hvcast::v1::QUALITY_UNSPECIFIED;
+}
+
+StatusOr<RenderRequest> render_request_from_proto(const hvcast::v1::FrameRequest& request,
+                                                  const Scene& scene, const ServerConfig& config,
+                                                  ImageSettings& image) {
+  RenderRequest r;
+  HVC_RETURN_IF_ERROR(check_time(scene, request.time()));
+  r.time = request.time();
+  HVC_ASSIGN_OR_RETURN(r.camera, camera_from_proto(request.camera(), scene));
+  HVC_ASSIGN_OR_RETURN(image, image_from_proto(request.image(), config));
+  r.width = image.width;
+  r.height = image.height;
+  r.quality = image.quality_given ? image.quality : QualityPreset::kFinal;
+  r.effects = effects_from_proto(request.effects());
+  return r;
+}
+
+}  // namespace hvc::server

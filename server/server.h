@@ -1,0 +1,33 @@
+// A running hvcast server: the service on a gRPC server with health checking, reflection,
+// keepalive and explicit message-size limits. Used by hvcast-server and by the end-to-end tests
+// (which listen on a port the OS picks).
+#pragma once
+
+#include <grpcpp/server.h>
+
+#include <memory>
+
+#include "server/service.h"
+
+namespace hvc::server {
+
+class RunningServer {
+ public:
+  // Starts listening; config.listen "HOST:0" picks a free port (see port()).
+  static StatusOr<std::unique_ptr<RunningServer>> start(const ServerConfig& config,
+                                                        Backend& backend);
+  ~RunningServer();
+  int port() const { return port_; }
+  HvcastServiceImpl& service() { return *service_; }
+  // Ends streams with UNAVAILABLE, then stops the gRPC server (waiting up to `grace_ms`).
+  void shutdown(int grace_ms = 2000);
+  void wait();
+
+ private:
+  std::unique_ptr<HvcastServiceImpl> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace hvc::server

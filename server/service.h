@@ -1,0 +1,73 @@
+// The gRPC service (callback API): scenes, single frames, sequences, interactive and shared
+// sessions, counters. Reactors never block: rendering and encoding run in the frame pipeline,
+// and each stream keeps one write in flight with the newest frame waiting behind it.
+#pragma once
+
+#include <memory>
+
+#include "hvcast/v1/service.grpc.pb.h"
+#include "server/config.h"
+#include "server/frame_pipeline.h"
+#include "server/scene_registry.h"
+#include "server/session.h"
+
+namespace hvc::server {
+
+class HvcastServiceImpl final : public hvcast::v1::HvcastService::CallbackService {
+ public:
+  HvcastServiceImpl(const ServerConfig& config, Backend& backend);
+  ~HvcastServiceImpl() override;
+
+  Status start();  // loads the startup scenes
+  // Ends every stream with UNAVAILABLE and stops the workers; the gRPC server shuts down after.
+  void begin_shutdown();
+
+  grpc::ServerUnaryReactor* ListScenes(grpc::CallbackServerContext* ctx,
+                                       const hvcast::v1::ListScenesRequest* request,
+                                       hvcast::v1::ListScenesResponse* response) override;
+  grpc::ServerUnaryReactor* DescribeScene(grpc::CallbackServerContext* ctx,
+                                          const hvcast::v1::DescribeSceneRequest* request,
+                                          hvcast::v1::SceneDescription* response) override;
+  grpc::ServerUnaryReactor* LoadScene(grpc::CallbackServerContext* ctx,
+                                      const hvcast::v1::LoadSceneRequest* request,
+                                      hvcast::v1::SceneDescription* response) override;
+  grpc::ServerUnaryReactor* RenderFrame(grpc::CallbackServerContext* ctx,
+                                        const hvcast::v1::FrameRequest* request,
+                                        hvcast::v1::Frame* response) override;
+  grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* RenderSequence(
+      grpc::CallbackServerContext* ctx, const hvcast::v1::SequenceRequest* request) override;
+  grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* ctx,
+                                          const hvcast::v1::CreateSessionRequest* request,
+                                          hvcast::v1::SessionTokens* response) override;
+  grpc::ServerBidiReactor<hvcast::v1::ClientUpdate, hvcast::v1::ServerEvent>* Interact(
+      grpc::CallbackServerContext* ctx) override;
+  grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* ctx,
+                                     const hvcast::v1::StatsRequest* request,
+                                     hvcast::v1::ServerStats* response) override;
+
+  // Pieces the reactors share.
+  const ServerConfig& config() const { return config_; }
+  Metrics& metrics() { return metrics_; }
+  SceneRegistry& scenes() { return scenes_; }
+  SessionManager& sessions() { return *sessions_; }
+  FramePipeline& pipeline() { return *pipeline_; }
+  grpc::Status authorize(grpc::CallbackServerContext* ctx) const;
+  bool shutting_down() const { return shutting_down_.load(); }
+
+ private:
+  ServerConfig config_;
+  Backend& backend_;
+  Metrics metrics_;
+  BufferPool pool_;
+  SceneRegistry scenes_;
+  std::unique_ptr<FramePipeline> pipeline_;
+  std::unique_ptr<SessionManager> sessions_;
+  std::atomic<bool> shutting_down_{false};
+};
+
+// Fills a frame message from an encoded frame (the stream's own sequence and skip count).
+void fill_frame(const EncodedFrame& f, std::uint64_t sequence, std::uint64_t skipped,
+                hvcast::v1::Frame* out);
+void fill_audio(const StampedAudio& a, hvcast::v1::AudioPacket* out);
+
+}  // namespace hvc::server

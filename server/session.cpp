@@ -1,0 +1,363 @@
+#include "server/session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/util/log.h"
+
+namespace hvc::server {
+
+namespace {
+constexpr auto kAudioPacket = std::chrono::milliseconds(20);
+constexpr int kAudioLead = 3;  // packets sent ahead of the wall clock (client jitter buffer)
+constexpr auto kSharedIdleLimit = std::chrono::seconds(60);
+}  // namespace
+
+std::string random_token() {
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  char buf[33];
+  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(rng()),
+                static_cast<unsigned long long>(rng()));
+  return buf;
+}
+
+Session::Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene, SessionView view,
+                 FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config)
+    : id_(std::move(id)),
+      shared_(shared),
+      scene_(std::move(scene)),
+      pipeline_(pipeline),
+      metrics_(metrics),
+      config_(config),
+      view_(std::move(view)) {
+  last_change_ = last_tick_ = idle_since_ = Clock::now();
+}
+
+SessionView Session::view() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return view_;
+}
+
+Status Session::apply(const hvcast::v1::ClientUpdate& u) {
+  const Scene& scene = *scene_->scene;
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    switch (u.update_case()) {
+      case hvcast::v1::ClientUpdate::kCamera: {
+        HVC_ASSIGN_OR_RETURN(view_.camera, camera_from_proto(u.camera(), scene));
+        break;
+      }
+      case hvcast::v1::ClientUpdate::kTime:
+        HVC_RETURN_IF_ERROR(check_time(scene, u.time()));
+        view_.time = u.time();
+        break;
+      case hvcast::v1::ClientUpdate::kPlay:
+        if (!(std::fabs(u.play().rate()) <= 10.0)) {
+          return invalid_argument("play.rate must be in [-10, 10] scene time per second");
+        }
+        view_.play_rate = u.play().rate();
+        view_.loop = u.play().loop();
+        break;
+      case hvcast::v1::ClientUpdate::kImage: {
+        HVC_ASSIGN_OR_RETURN(ImageSettings image, image_from_proto(u.image(), config_));
+        if (image.quality == QualityPreset::kReference) {
+          return invalid_argument("image.quality REFERENCE is for single frames, not sessions");
+        }
+        view_.image = image;
+        break;
+      }
+      case hvcast::v1::ClientUpdate::kEffects:
+        view_.effects = effects_from_proto(u.effects());
+        break;
+      case hvcast::v1::ClientUpdate::kProbe:
+        break;  // below, outside the lock's first part
+      default:
+        return invalid_argument("update: expected camera, time, play, image, effects or probe");
+    }
+    update_sequence_ = u.client_sequence();
+    update_client_time_us_ = u.client_time_us();
+    dirty_ = true;
+    refined_ = false;
+    last_change_ = Clock::now();
+  }
+  if (u.update_case() == hvcast::v1::ClientUpdate::kProbe) {
+    HVC_RETURN_IF_ERROR(set_audio_probe(u.probe()));
+  }
+  maybe_render();
+  return ok_status();
+}
+
+Status Session::set_audio_probe(const std::string& probe) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  if (probe.empty()) {
+    audio_.reset();
+    audio_probe_.clear();
+    return ok_status();
+  }
+  HVC_ASSIGN_OR_RETURN(const ProbeTarget target, find_or_parse_probe(*scene_->scene, probe));
+  HVC_ASSIGN_OR_RETURN(audio_, AudioStream::create(scene_->scene, target));
+  // Measure once now: a probe that cannot be measured is refused here, not heard as silence.
+  HVC_RETURN_IF_ERROR(audio_->next(view_.time).status());
+  audio_probe_ = target.id;
+  audio_start_ = Clock::now();
+  audio_sent_ = 0;
+  return ok_status();
+}
+
+void Session::add_sink(FrameSink* sink) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  sinks_.push_back(sink);
+  dirty_ = true;  // a newcomer gets a frame at once
+}
+
+void Session::remove_sink(FrameSink* sink) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  sinks_.erase(std::remove(sinks_.begin(), sinks_.end(), sink), sinks_.end());
+  if (sinks_.empty()) idle_since_ = Clock::now();
+}
+
+int Session::sink_count() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return static_cast<int>(sinks_.size());
+}
+
+Session::Clock::time_point Session::idle_since() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return sinks_.empty() ? idle_since_ : Clock::time_point::max();
+}
+
+void Session::end_all(const grpc::Status& status) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  for (FrameSink* s : sinks_) s->end(status);
+}
+
+void Session::maybe_render() {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  // Two frames in the pipeline at most: one rendering while the previous one encodes.
+  if (in_flight_ >= 2 || sinks_.empty()) return;
+  if (!std::any_of(sinks_.begin(), sinks_.end(), [](FrameSink* s) { return s->wants_frame(); })) {
+    return;
+  }
+  const ImageSettings& image = view_.image;
+  const QualityPreset moving = image.quality_given ? image.quality : QualityPreset::kInteractive;
+  QualityPreset quality;
+  if (dirty_) {
+    quality = moving;
+    refined_ = moving == QualityPreset::kFinal;
+  } else if (!refined_ && in_flight_ == 0 &&
+             Clock::now() - last_change_ >= std::chrono::milliseconds(config_.refine_after_ms)) {
+    quality = QualityPreset::kFinal;
+    refined_ = true;
+  } else {
+    return;
+  }
+  dirty_ = false;
+  FramePipeline::Job job;
+  job.scene = scene_;
+  job.request.time = view_.time;
+  job.request.camera = view_.camera;
+  job.request.width = image.width;
+  job.request.height = image.height;
+  job.request.quality = quality;
+  job.request.effects = view_.effects;
+  job.jpeg = image.jpeg;
+  job.update_sequence = update_sequence_;
+  job.update_client_time_us = update_client_time_us_;
+  const std::uint64_t sequence = ++submitted_;
+  ++in_flight_;
+  job.done = [self = shared_from_this(), sequence](StatusOr<std::shared_ptr<EncodedFrame>> f) {
+    self->deliver(sequence, std::move(f));
+  };
+  pipeline_.submit(std::move(job));
+}
+
+void Session::deliver(std::uint64_t sequence, StatusOr<std::shared_ptr<EncodedFrame>> frame) {
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    --in_flight_;
+    if (!frame.ok() && frame.status().code() == StatusCode::kUnavailable) {
+      // Shutting down: the streams end with the same status.
+    } else if (!frame.ok()) {
+      log::get("session")->warn("session {}: frame failed: {}", id_, frame.status().to_string());
+      hvcast::v1::SessionNotice n;
+      n.set_session_id(id_);
+      n.set_message("frame failed: " + frame.status().message());
+      for (FrameSink* s : sinks_) s->offer_notice(n);
+    } else if (sequence < delivered_) {
+      ++metrics_.frames_skipped;  // a newer frame overtook it in the encoders
+    } else {
+      delivered_ = sequence;
+      const std::shared_ptr<const EncodedFrame> shared = *frame;
+      for (FrameSink* s : sinks_) s->offer_frame(shared);
+    }
+  }
+  maybe_render();
+}
+
+void Session::tick(Clock::time_point now) {
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    const double dt = std::chrono::duration<double>(now - last_tick_).count();
+    last_tick_ = now;
+    if (view_.play_rate != 0.0 && dt > 0.0) {
+      double t = view_.time + view_.play_rate * dt;
+      if (t > 1.0 || t < 0.0) {
+        if (view_.loop) {
+          t = t - std::floor(t);
+        } else {
+          t = std::clamp(t, 0.0, 1.0);
+          view_.play_rate = 0.0;
+        }
+      }
+      view_.time = t;
+      dirty_ = true;
+      last_change_ = now;
+    }
+    if (audio_ && !sinks_.empty()) {
+      const auto elapsed = now - audio_start_;
+      std::uint64_t due = static_cast<std::uint64_t>(elapsed / kAudioPacket) + kAudioLead;
+      if (due > audio_sent_ + 25) {  // stalled for half a second: resume on the wall clock
+        audio_sent_ = due - kAudioLead;
+      }
+      while (audio_sent_ < due) {
+        auto packet = audio_->next(view_.time);
+        ++audio_sent_;
+        if (!packet.ok()) {
+          hvcast::v1::SessionNotice n;
+          n.set_session_id(id_);
+          n.set_message("audio stopped: " + packet.status().message());
+          for (FrameSink* s : sinks_) s->offer_notice(n);
+          audio_.reset();
+          break;
+        }
+        auto stamped = std::make_shared<StampedAudio>();
+        stamped->packet = std::move(packet).value();
+        stamped->probe = audio_probe_;
+        stamped->pre_skip = audio_->pre_skip();
+        for (FrameSink* s : sinks_) s->offer_audio(stamped);
+      }
+    }
+  }
+  maybe_render();
+}
+
+SessionManager::SessionManager(FramePipeline& pipeline, Metrics& metrics,
+                               const ServerConfig& config)
+    : pipeline_(pipeline), metrics_(metrics), config_(config) {
+  scheduler_ = std::thread([this] { schedule_loop(); });
+}
+
+SessionManager::~SessionManager() {
+  stop(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down"));
+}
+
+Status SessionManager::check_capacity() const {
+  if (static_cast<int>(private_.size() + shared_.size()) >= config_.max_sessions) {
+    return resource_exhausted("the server has its maximum of " +
+                              std::to_string(config_.max_sessions) + " sessions");
+  }
+  return ok_status();
+}
+
+StatusOr<std::shared_ptr<Session>> SessionManager::create_private(
+    std::shared_ptr<ServedScene> scene, SessionView view) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (stopping_) return unavailable("server shutting down");
+  HVC_RETURN_IF_ERROR(check_capacity());
+  auto s = std::make_shared<Session>(random_token(), false, std::move(scene), std::move(view),
+                                     pipeline_, metrics_, config_);
+  private_[s->id()] = s;
+  return s;
+}
+
+StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
+    std::shared_ptr<ServedScene> scene, SessionView view) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (stopping_) return unavailable("server shutting down");
+  HVC_RETURN_IF_ERROR(check_capacity());
+  Shared entry;
+  entry.session = std::make_shared<Session>(random_token(), true, std::move(scene), std::move(view),
+                                            pipeline_, metrics_, config_);
+  entry.presenter_token = random_token();
+  entry.viewer_token = random_token();
+  hvcast::v1::SessionTokens t;
+  t.set_session_id(entry.session->id());
+  t.set_presenter_token(entry.presenter_token);
+  t.set_viewer_token(entry.viewer_token);
+  log::get("session")->info("shared session {} on scene '{}'", entry.session->id(),
+                            entry.session->scene()->scene->name);
+  shared_[entry.session->id()] = std::move(entry);
+  return t;
+}
+
+StatusOr<SessionRole> SessionManager::join(const std::string& id, const std::string& token) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = shared_.find(id);
+  if (it == shared_.end()) return not_found("attach.session_id: no shared session '" + id + "'");
+  const Shared& s = it->second;
+  if (token != s.presenter_token && token != s.viewer_token) {
+    return permission_denied("attach.token: not a token of session '" + id + "'");
+  }
+  if (s.session->sink_count() >= config_.max_viewers) {
+    return resource_exhausted("session '" + id + "' has its maximum of " +
+                              std::to_string(config_.max_viewers) + " viewers");
+  }
+  return SessionRole{s.session, token == s.presenter_token};
+}
+
+void SessionManager::release(const std::shared_ptr<Session>& session) {
+  if (!session || session->shared()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  private_.erase(session->id());
+}
+
+int SessionManager::session_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(private_.size() + shared_.size());
+}
+
+int SessionManager::shared_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(shared_.size());
+}
+
+void SessionManager::stop(const grpc::Status& status) {
+  std::vector<std::shared_ptr<Session>> all;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_ && !scheduler_.joinable()) return;
+    stopping_ = true;
+    for (auto& [id, s] : private_) all.push_back(s);
+    for (auto& [id, s] : shared_) all.push_back(s.session);
+  }
+  wake_.notify_all();
+  if (scheduler_.joinable()) scheduler_.join();
+  for (auto& s : all) s->end_all(status);
+}
+
+void SessionManager::schedule_loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, std::chrono::milliseconds(4));
+    if (stopping_) break;
+    std::vector<std::shared_ptr<Session>> all;
+    for (auto& [id, s] : private_) all.push_back(s);
+    const auto now = Session::Clock::now();
+    for (auto it = shared_.begin(); it != shared_.end();) {
+      const auto idle = it->second.session->idle_since();
+      if (idle != Session::Clock::time_point::max() && now - idle > kSharedIdleLimit) {
+        log::get("session")->info("shared session {} ended: idle for a minute", it->first);
+        it = shared_.erase(it);
+        continue;
+      }
+      all.push_back(it->second.session);
+      ++it;
+    }
+    lock.unlock();
+    for (auto& s : all) s->tick(now);
+    lock.lock();
+  }
+}
+
+}  // namespace hvc::server

@@ -1,0 +1,164 @@
+// Sessions: what one interactive view is (scene, time, camera, image, effects, play rate, audio
+// probe) and the frames and audio it produces for the streams attached to it (its sinks).
+//
+// A private session has one sink, its driver. A shared session (a classroom) has a presenter,
+// who drives, and viewers, who receive the same frames, rendered and encoded once. Scheduling:
+// - a frame is rendered only when the state changed (or a refinement is due) and some sink
+//   wants one; at most `pipeline_depth` frames of a session are in the pipeline at once;
+// - sinks keep only the newest frame behind their one write in flight (latest frame wins; the
+//   frames they never sent are counted as skipped), so a slow viewer slows no one;
+// - while the camera moves, frames use the interactive preset; once it has been still for
+//   refine_after_ms, one FINAL frame follows;
+// - audio packets (20 ms) are produced on the wall clock for sessions with a probe.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <grpcpp/support/status.h>
+
+#include <condition_variable>
+#include <thread>
+
+#include "core/audio/probe_sonifier.h"
+#include "hvcast/v1/service.pb.h"
+#include "server/frame_pipeline.h"
+#include "server/request_mapping.h"
+
+namespace hvc::server {
+
+struct StampedAudio {
+  hvc::AudioPacket packet;
+  std::string probe;
+  int pre_skip = 0;
+};
+
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void offer_frame(const std::shared_ptr<const EncodedFrame>& frame) = 0;
+  virtual void offer_audio(const std::shared_ptr<const StampedAudio>& audio) = 0;
+  virtual void offer_notice(const hvcast::v1::SessionNotice& notice) = 0;
+  // True when a frame offered now would be sent without replacing one still waiting.
+  virtual bool wants_frame() = 0;
+  // The server ends the stream (shutdown).
+  virtual void end(const grpc::Status& status) = 0;
+};
+
+struct SessionView {
+  double time = 0.0;
+  CameraSpec camera;
+  ImageSettings image;
+  std::optional<hvcast::v1::Effects> effects;
+  double play_rate = 0.0;
+  bool loop = false;
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene, SessionView view,
+          FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config);
+
+  const std::string& id() const { return id_; }
+  bool shared() const { return shared_; }
+  const std::shared_ptr<ServedScene>& scene() const { return scene_; }
+  SessionView view() const;
+
+  // A driver's update (validated; an error names the field and changes nothing).
+  Status apply(const hvcast::v1::ClientUpdate& update);
+  // Streams the probe (a scene probe id or bond:/ray: text); empty turns audio off.
+  Status set_audio_probe(const std::string& probe);
+
+  void add_sink(FrameSink* sink);
+  void remove_sink(FrameSink* sink);
+  int sink_count() const;
+  // A sink finished a write: it may want the next frame.
+  void sink_ready() { maybe_render(); }
+  // Wall-clock work: playback, refinement, audio. Called every few milliseconds.
+  void tick(Clock::time_point now);
+  void end_all(const grpc::Status& status);
+  Clock::time_point idle_since() const;
+
+ private:
+  void maybe_render();
+  void deliver(std::uint64_t render_sequence, StatusOr<std::shared_ptr<EncodedFrame>> frame);
+
+  const std::string id_;
+  const bool shared_;
+  std::shared_ptr<ServedScene> scene_;
+  FramePipeline& pipeline_;
+  Metrics& metrics_;
+  const ServerConfig& config_;
+
+  // Recursive: a sink's write completion may re-enter the session (sink_ready) on the thread that
+  // offered it the frame.
+  mutable std::recursive_mutex mutex_;
+  SessionView view_;
+  std::vector<FrameSink*> sinks_;
+  bool dirty_ = true;     // state changed since the last frame submitted
+  bool refined_ = false;  // a FINAL frame of the current state was submitted
+  int in_flight_ = 0;
+  std::uint64_t submitted_ = 0, delivered_ = 0;  // render sequence numbers
+  std::uint64_t update_sequence_ = 0;
+  std::int64_t update_client_time_us_ = 0;
+  Clock::time_point last_change_, last_tick_, idle_since_;
+  std::unique_ptr<AudioStream> audio_;
+  std::string audio_probe_;
+  Clock::time_point audio_start_;
+  std::uint64_t audio_sent_ = 0;
+};
+
+struct SessionRole {
+  std::shared_ptr<Session> session;
+  bool presenter = false;
+};
+
+class SessionManager {
+ public:
+  SessionManager(FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config);
+  ~SessionManager();
+
+  StatusOr<std::shared_ptr<Session>> create_private(std::shared_ptr<ServedScene> scene,
+                                                    SessionView view);
+  StatusOr<hvcast::v1::SessionTokens> create_shared(std::shared_ptr<ServedScene> scene,
+                                                    SessionView view);
+  // Joins a shared session: the presenter token drives, the viewer token watches.
+  StatusOr<SessionRole> join(const std::string& id, const std::string& token);
+  // Drops a private session when its stream ends (shared ones end when idle for a minute).
+  void release(const std::shared_ptr<Session>& session);
+
+  int session_count() const;
+  int shared_count() const;
+  void stop(const grpc::Status& status);  // ends every stream; the scheduler stops
+
+ private:
+  struct Shared {
+    std::shared_ptr<Session> session;
+    std::string presenter_token, viewer_token;
+  };
+  void schedule_loop();
+  Status check_capacity() const;
+
+  FramePipeline& pipeline_;
+  Metrics& metrics_;
+  const ServerConfig& config_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Session>> private_;
+  std::map<std::string, Shared> shared_;
+  bool stopping_ = false;
+  std::condition_variable wake_;
+  std::thread scheduler_;
+};
+
+std::string random_token();
+
+}  // namespace hvc::server

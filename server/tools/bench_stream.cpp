@@ -1,0 +1,333 @@
+// hvcast-bench-stream: the streaming service under load, over real gRPC on loopback, with the
+// server in this process and clients on threads (they receive JPEGs; decoding is the client's
+// business and is not counted). Prints the card or CPU it renders on.
+//   single   one interactive client sending camera updates at --update-rate: fps received and
+//            latency from update to the frame that reflects it (p50, p99)
+//   many     N independent sessions (--clients 10,25,50,...) each updating at --fps: the
+//            largest N whose sessions all receive at least 90% of --fps with p99 under
+//            --p99-ms
+//   viewers  one shared session driven at --fps, N viewers (--viewers 10,50,...): the frames
+//            each viewer receives per second
+//   pool     frames per second and pool hits with the buffer pool and glibc's thresholds on
+//            (as the server runs) against off (malloc's defaults: frames fault in again)
+#include <grpcpp/grpcpp.h>
+#include <malloc.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/util/cli_args.h"
+#include "core/util/log.h"
+#include "server/server.h"
+
+namespace {
+
+namespace v1 = hvcast::v1;
+using Clock = std::chrono::steady_clock;
+
+std::int64_t now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
+}
+
+v1::Camera orbit_camera(double azimuth) {
+  v1::Camera c;
+  c.set_frame_scene(true);
+  c.set_azimuth_deg(azimuth);
+  c.set_elevation_deg(25);
+  return c;
+}
+
+struct ClientResult {
+  int frames = 0;
+  double seconds = 0;
+  std::vector<double> latency_ms;
+  std::uint64_t skipped = 0;
+  bool ok = true;
+  std::string error;
+  double fps() const { return seconds > 0 ? frames / seconds : 0; }
+};
+
+// One Interact stream: attaches, sends camera updates at `rate` Hz (0: none) for `seconds`, and
+// counts what arrives.
+ClientResult run_client(std::shared_ptr<grpc::Channel> channel, const v1::Attach& attach,
+                        double rate, double seconds) {
+  ClientResult r;
+  auto stub = v1::HvcastService::NewStub(channel);
+  grpc::ClientContext ctx;
+  auto stream = stub->Interact(&ctx);
+  v1::ClientUpdate first;
+  first.set_client_sequence(1);
+  *first.mutable_attach() = attach;
+  if (!stream->Write(first)) {
+    r.ok = false;
+    r.error = stream->Finish().error_message();
+    return r;
+  }
+  const auto start = Clock::now();
+  const auto end = start + std::chrono::duration<double>(seconds);
+  std::thread writer([&] {
+    std::uint64_t seq = 1;
+    auto next = Clock::now();
+    const auto period = std::chrono::nanoseconds(rate > 0 ? static_cast<long long>(1e9 / rate) : 0);
+    while (Clock::now() < end) {
+      if (rate > 0) {
+        v1::ClientUpdate u;
+        u.set_client_sequence(++seq);
+        u.set_client_time_us(now_us());
+        *u.mutable_camera() =
+            orbit_camera(20.0 + 30.0 * std::chrono::duration<double>(Clock::now() - start).count());
+        if (!stream->Write(u)) break;
+        next += period;
+        std::this_thread::sleep_until(next);
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    stream->WritesDone();
+  });
+  v1::ServerEvent e;
+  std::uint64_t last = 0;
+  const auto measure_from = start + std::chrono::milliseconds(300);  // warm-up excluded
+  int frames_after = 0;
+  while (stream->Read(&e)) {
+    if (!e.has_frame()) continue;
+    const auto now = Clock::now();
+    if (now >= measure_from && now <= end) ++frames_after;
+    const auto& f = e.frame();
+    r.skipped = f.frames_skipped();
+    if (f.update_sequence() > last && f.update_client_time_us() > 0) {
+      last = f.update_sequence();
+      if (now >= measure_from)
+        r.latency_ms.push_back(double(now_us() - f.update_client_time_us()) / 1e3);
+    }
+  }
+  writer.join();
+  const grpc::Status s = stream->Finish();
+  if (!s.ok()) {
+    r.ok = false;
+    r.error = s.error_message();
+  }
+  r.frames = frames_after;
+  r.seconds = std::chrono::duration<double>(end - measure_from).count();
+  return r;
+}
+
+std::vector<int> parse_list(const std::string& text) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(std::stoi(item));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hvc::log::init("warn");
+  std::string mode = argc > 1 ? argv[1] : "";
+  hvc::BackendKind kind = hvc::BackendKind::kAuto;
+  hvc::ImageSize size{0, 0};
+  double seconds = 4, rate = 0, p99_limit = 50, fps_target = 30;
+  std::string clients = "10,25,50,100", viewers = "10,50,100,200";
+  int encode_threads = 0;
+  hvc::ArgCursor args(argc, argv, 2);
+  while (!args.done()) {
+    const std::string flag(args.flag());
+    auto v = args.value();
+    if (!v.ok()) {
+      std::fprintf(stderr, "hvcast-bench-stream: %s\n", v.status().message().c_str());
+      return 2;
+    }
+    hvc::Status s = hvc::ok_status();
+    if (flag == "--backend") {
+      auto k = hvc::parse_backend_kind(*v);
+      s = k.status();
+      if (k.ok()) kind = *k;
+    } else if (flag == "--size") {
+      auto z = hvc::parse_size_arg(flag, *v);
+      s = z.status();
+      if (z.ok()) size = *z;
+    } else if (flag == "--seconds") {
+      seconds = std::stod(std::string(*v));
+    } else if (flag == "--update-rate") {
+      rate = std::stod(std::string(*v));
+    } else if (flag == "--fps") {
+      fps_target = std::stod(std::string(*v));
+    } else if (flag == "--p99-ms") {
+      p99_limit = std::stod(std::string(*v));
+    } else if (flag == "--clients") {
+      clients = *v;
+    } else if (flag == "--viewers") {
+      viewers = *v;
+    } else if (flag == "--encode-threads") {
+      encode_threads = std::stoi(std::string(*v));
+    } else {
+      s = hvc::invalid_argument("unknown option '" + flag + "'");
+    }
+    if (!s.ok()) {
+      std::fprintf(stderr, "hvcast-bench-stream: %s\n", s.message().c_str());
+      return 2;
+    }
+  }
+  if (mode != "single" && mode != "many" && mode != "viewers" && mode != "pool") {
+    std::fprintf(stderr,
+                 "usage: hvcast-bench-stream single|many|viewers|pool [--backend B] [--size WxH]\n"
+                 "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
+                 "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n");
+    return 2;
+  }
+  const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;
+  if (!pool_off) hvc::server::keep_large_buffers_mapped();
+  auto backend = hvc::make_backend(kind);
+  if (!backend.ok()) {
+    std::fprintf(stderr, "hvcast-bench-stream: %s\n", backend.status().to_string().c_str());
+    return 1;
+  }
+  const bool gpu = (*backend)->kind() == hvc::BackendKind::kCuda;
+  hvc::server::ServerConfig config;
+  config.listen = "127.0.0.1:0";
+  config.max_sessions = 4096;
+  config.max_viewers = 4096;
+  config.encode_threads = encode_threads;
+  config.max_updates_per_second = 1e6;
+  config.pool_buffers = !pool_off;
+  auto server = hvc::server::RunningServer::start(config, **backend);
+  if (!server.ok()) {
+    std::fprintf(stderr, "hvcast-bench-stream: %s\n", server.status().to_string().c_str());
+    return 1;
+  }
+  const std::string address = "127.0.0.1:" + std::to_string((*server)->port());
+  auto channel = [&] {
+    grpc::ChannelArguments a;
+    a.SetMaxReceiveMessageSize(64 << 20);
+    // A channel per client, as separate machines would have.
+    a.SetInt("hvcast.bench.unique", static_cast<int>(now_us() & 0x7fffffff));
+    return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), a);
+  };
+  auto attach_private = [&](int w, int h) {
+    v1::Attach a;
+    a.set_scene("hcn-hnc");
+    a.set_time(0.5);
+    *a.mutable_camera() = orbit_camera(20);
+    a.mutable_image()->set_width(w);
+    a.mutable_image()->set_height(h);
+    return a;
+  };
+  std::printf("== streaming, built-in scene, %s, %s mode, loopback gRPC\n",
+              (*backend)->describe().c_str(), mode.c_str());
+
+  if (mode == "single" || mode == "pool") {
+    if (size.width == 0) size = gpu ? hvc::ImageSize{1920, 1080} : hvc::ImageSize{640, 480};
+    if (rate == 0) rate = 1000;
+    const ClientResult r =
+        run_client(channel(), attach_private(size.width, size.height), rate, seconds);
+    if (!r.ok) std::printf("client error: %s\n", r.error.c_str());
+    std::printf(
+        "one client %dx%d, updates at %.0f Hz: %.1f fps, latency p50 %.2f ms p99 %.2f ms "
+        "(%zu updates answered), %llu frames skipped\n",
+        size.width, size.height, rate, r.fps(), percentile(r.latency_ms, 0.5),
+        percentile(r.latency_ms, 0.99), r.latency_ms.size(),
+        static_cast<unsigned long long>(r.skipped));
+    if (mode == "pool") {
+      hvcast::v1::ServerStats st;
+      grpc::ClientContext ctx;
+      v1::HvcastService::NewStub(channel())->GetStats(&ctx, {}, &st);
+      std::printf("buffer pool %s: %llu hits, %llu misses\n", pool_off ? "off" : "on",
+                  static_cast<unsigned long long>(st.buffer_pool_hits()),
+                  static_cast<unsigned long long>(st.buffer_pool_misses()));
+    }
+  } else if (mode == "many") {
+    if (size.width == 0) size = gpu ? hvc::ImageSize{1280, 720} : hvc::ImageSize{320, 240};
+    int sustained = 0;
+    for (int n : parse_list(clients)) {
+      std::vector<ClientResult> results(static_cast<std::size_t>(n));
+      std::vector<std::thread> threads;
+      for (int i = 0; i < n; ++i) {
+        threads.emplace_back([&, i] {
+          results[static_cast<std::size_t>(i)] =
+              run_client(channel(), attach_private(size.width, size.height), fps_target, seconds);
+        });
+      }
+      for (auto& t : threads) t.join();
+      double min_fps = 1e9, mean_fps = 0;
+      std::vector<double> all;
+      int errors = 0;
+      for (const auto& r : results) {
+        min_fps = std::min(min_fps, r.fps());
+        mean_fps += r.fps() / n;
+        all.insert(all.end(), r.latency_ms.begin(), r.latency_ms.end());
+        errors += r.ok ? 0 : 1;
+      }
+      const double p99 = percentile(all, 0.99);
+      const bool pass = errors == 0 && min_fps >= 0.9 * fps_target && p99 < p99_limit;
+      if (pass) sustained = n;
+      std::printf(
+          "%4d sessions %dx%d at %.0f fps asked: fps min %.1f mean %.1f, latency p50 %.2f "
+          "p99 %.2f ms, %d errors: %s\n",
+          n, size.width, size.height, fps_target, min_fps, mean_fps, percentile(all, 0.5), p99,
+          errors, pass ? "sustained" : "not sustained");
+      if (!pass) break;
+    }
+    std::printf("sessions sustained at %.0f fps with p99 < %.0f ms: %d (of those tried)\n",
+                fps_target, p99_limit, sustained);
+  } else {
+    if (size.width == 0) size = gpu ? hvc::ImageSize{1920, 1080} : hvc::ImageSize{320, 240};
+    int fed = 0;
+    for (int n : parse_list(viewers)) {
+      v1::CreateSessionRequest create;
+      create.set_scene("hcn-hnc");
+      create.mutable_image()->set_width(size.width);
+      create.mutable_image()->set_height(size.height);
+      v1::SessionTokens tokens;
+      grpc::ClientContext ctx;
+      if (!v1::HvcastService::NewStub(channel())->CreateSession(&ctx, create, &tokens).ok())
+        return 1;
+      v1::Attach presenter, viewer;
+      presenter.set_session_id(tokens.session_id());
+      presenter.set_token(tokens.presenter_token());
+      viewer.set_session_id(tokens.session_id());
+      viewer.set_token(tokens.viewer_token());
+      std::vector<ClientResult> results(static_cast<std::size_t>(n));
+      std::vector<std::thread> threads;
+      ClientResult driver;
+      threads.emplace_back([&] { driver = run_client(channel(), presenter, fps_target, seconds); });
+      for (int i = 0; i < n; ++i) {
+        threads.emplace_back([&, i] {
+          results[static_cast<std::size_t>(i)] = run_client(channel(), viewer, 0, seconds);
+        });
+      }
+      for (auto& t : threads) t.join();
+      double min_fps = 1e9, mean_fps = 0;
+      for (const auto& r : results) {
+        min_fps = std::min(min_fps, r.fps());
+        mean_fps += r.fps() / n;
+      }
+      const bool pass = min_fps >= 0.9 * fps_target;
+      if (pass) fed = n;
+      std::printf(
+          "%4d viewers of one %dx%d session driven at %.0f fps: presenter %.1f fps, viewers "
+          "min %.1f mean %.1f fps: %s\n",
+          n, size.width, size.height, fps_target, driver.fps(), min_fps, mean_fps,
+          pass ? "fed" : "not fed");
+      if (!pass) break;
+    }
+    std::printf("viewers fed at %.0f fps: %d (of those tried)\n", fps_target, fed);
+  }
+  (*server)->shutdown(1000);
+  return 0;
+}

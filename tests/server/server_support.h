@@ -1,0 +1,101 @@
+// End-to-end test support: a real hvcast server on a loopback port the OS picks, on the CPU
+// backend (the CUDA runs of the renderer are covered by the core suite), and clients over real
+// gRPC channels.
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "core/backend/backend.h"
+#include "core/image/image_io.h"
+#include "hvcast/v1/service.grpc.pb.h"
+#include "server/server.h"
+
+namespace hvc::testing {
+
+class TestServer {
+ public:
+  explicit TestServer(server::ServerConfig config = {}) {
+    config.listen = "127.0.0.1:0";
+    config.refine_after_ms = 80;
+    backend_ = make_cpu_backend();
+    auto s = server::RunningServer::start(config, *backend_);
+    EXPECT_TRUE(s.ok()) << s.status().to_string();
+    server_ = std::move(s).value();
+    address_ = "127.0.0.1:" + std::to_string(server_->port());
+  }
+  ~TestServer() {
+    if (server_) server_->shutdown(1000);
+  }
+  const std::string& address() const { return address_; }
+  server::RunningServer& server() { return *server_; }
+
+  std::shared_ptr<grpc::Channel> channel(const grpc::ChannelArguments& extra = {}) const {
+    grpc::ChannelArguments args = extra;
+    args.SetMaxReceiveMessageSize(64 << 20);
+    return grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), args);
+  }
+  std::unique_ptr<hvcast::v1::HvcastService::Stub> stub(
+      const grpc::ChannelArguments& extra = {}) const {
+    return hvcast::v1::HvcastService::NewStub(channel(extra));
+  }
+
+ private:
+  std::unique_ptr<Backend> backend_;
+  std::unique_ptr<server::RunningServer> server_;
+  std::string address_;
+};
+
+inline void set_deadline(grpc::ClientContext& ctx, int seconds) {
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+}
+
+inline hvcast::v1::Camera framing(double azimuth = 20, double elevation = 25) {
+  hvcast::v1::Camera c;
+  c.set_frame_scene(true);
+  c.set_azimuth_deg(azimuth);
+  c.set_elevation_deg(elevation);
+  return c;
+}
+
+inline hvcast::v1::ImageOptions small_image(int w = 64, int h = 48,
+                                            hvcast::v1::Quality q = hvcast::v1::DRAFT) {
+  hvcast::v1::ImageOptions o;
+  o.set_width(w);
+  o.set_height(h);
+  o.set_quality(q);
+  return o;
+}
+
+// Share of pixels that differ from the background colour by more than a few levels: the
+// molecule's footprint in the image.
+inline double molecule_share(const Rgb8Image& img) {
+  const int bg[3] = {15, 15, 20};  // RenderParams' background (0.06, 0.06, 0.08) in 8 bits
+  std::size_t hits = 0;
+  for (std::size_t p = 0; p + 2 < img.pixels.size(); p += 3) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(img.pixels[p + c]) - bg[c]));
+    hits += d > 12 ? 1 : 0;
+  }
+  return double(hits) / double(img.pixels.size() / 3);
+}
+
+inline hvcast::v1::ClientUpdate attach_private(const std::string& scene = "hcn-hnc",
+                                               bool audio = false) {
+  hvcast::v1::ClientUpdate u;
+  u.set_client_sequence(1);
+  auto* a = u.mutable_attach();
+  a->set_scene(scene);
+  a->set_time(0.5);
+  *a->mutable_camera() = framing();
+  *a->mutable_image() = small_image();
+  a->set_audio(audio);
+  return u;
+}
+
+}  // namespace hvc::testing

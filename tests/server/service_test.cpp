@@ -1,0 +1,366 @@
+// The streaming service end to end over real gRPC: scenes, frames that decode and show the
+// molecule, sequences in order with audio that decodes, sessions (private, shared, refined,
+// detached), clean-up of clients that vanish, and graceful shutdown.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+#include <set>
+#include <thread>
+
+#include <grpcpp/generic/generic_stub.h>
+
+#include "core/audio/ogg_opus.h"
+#include "core/audio/opus_codec.h"
+#include "server/server_support.h"
+
+namespace hvc {
+namespace {
+
+using testing::framing;
+using testing::set_deadline;
+using testing::small_image;
+using testing::TestServer;
+namespace v1 = hvcast::v1;
+
+TEST(Service, ListsAndDescribesTheBuiltInScene) {
+  TestServer server;
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  v1::ListScenesResponse list;
+  ASSERT_TRUE(stub->ListScenes(&ctx, {}, &list).ok());
+  ASSERT_EQ(list.scenes_size(), 1);
+  EXPECT_EQ(list.scenes(0).name(), "hcn-hnc");
+  EXPECT_TRUE(list.scenes(0).builtin());
+  grpc::ClientContext ctx2;
+  v1::DescribeSceneRequest req;
+  req.set_scene("hcn-hnc");
+  v1::SceneDescription d;
+  ASSERT_TRUE(stub->DescribeScene(&ctx2, req, &d).ok());
+  EXPECT_EQ(d.atoms_size(), 3);
+  EXPECT_EQ(d.frame_count(), 11);
+  ASSERT_EQ(d.probes_size(), 1);
+  EXPECT_NEAR(d.probes(0).length_bohr_at_start(), 2.1867, 1e-3);
+  EXPECT_EQ(d.fields_size(), 2);
+}
+
+TEST(Service, RenderFrameReturnsAJpegThatShowsTheMolecule) {
+  TestServer server;
+  auto stub = server.stub();
+  v1::FrameRequest req;
+  req.set_scene("hcn-hnc");
+  req.set_time(0.6);
+  *req.mutable_camera() = framing();
+  *req.mutable_image() = small_image(96, 72, v1::INTERACTIVE);
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 30);
+  v1::Frame f;
+  const grpc::Status s = stub->RenderFrame(&ctx, req, &f);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  auto img = decode_jpeg(reinterpret_cast<const std::uint8_t*>(f.jpeg().data()), f.jpeg().size());
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img->width, 96);
+  EXPECT_EQ(img->height, 72);
+  EXPECT_GT(testing::molecule_share(*img), 0.15);
+  EXPECT_LT(testing::molecule_share(*img), 0.9);
+  EXPECT_GT(f.timings().render_ms(), 0.0);
+  EXPECT_EQ(f.quality(), v1::INTERACTIVE);
+}
+
+TEST(Service, SequenceReturnsFramesInOrderWithAudioThatDecodes) {
+  TestServer server;
+  auto stub = server.stub();
+  v1::SequenceRequest req;
+  req.set_scene("hcn-hnc");
+  req.set_time_from(0.0);
+  req.set_time_to(1.0);
+  req.set_frame_count(5);
+  req.set_orbit_deg(90);
+  *req.mutable_image() = small_image();
+  req.set_audio_probe("nc-bond");
+  req.set_audio_seconds(1.0);
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 60);
+  auto reader = stub->RenderSequence(&ctx, req);
+  v1::SequenceItem item;
+  std::vector<double> times;
+  std::uint64_t expected = 1;
+  OggOpusWriter ogg(1, 312, 48000);
+  int pre_skip = -1;
+  std::vector<std::vector<std::uint8_t>> packets;
+  std::vector<double> pitches;
+  while (reader->Read(&item)) {
+    if (item.has_frame()) {
+      EXPECT_EQ(item.frame().sequence(), expected++);
+      times.push_back(item.frame().scene_time());
+      auto img = decode_jpeg(reinterpret_cast<const std::uint8_t*>(item.frame().jpeg().data()),
+                             item.frame().jpeg().size());
+      ASSERT_TRUE(img.ok());
+    } else {
+      pre_skip = item.audio().pre_skip();
+      packets.emplace_back(item.audio().opus().begin(), item.audio().opus().end());
+      pitches.push_back(item.audio().pitch_hz());
+    }
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_EQ(times.size(), 5u);
+  for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GT(times[i], times[i - 1]);
+  EXPECT_DOUBLE_EQ(times.back(), 1.0);
+  ASSERT_GT(pre_skip, 0);
+  OggOpusWriter file(1, pre_skip, 48000);
+  for (const auto& p : packets) ASSERT_TRUE(file.add_packet(p.data(), p.size(), 960).ok());
+  ASSERT_TRUE(file.finish(48000).ok());
+  auto pcm = decode_ogg_opus(file.bytes());
+  ASSERT_TRUE(pcm.ok()) << pcm.status().to_string();
+  EXPECT_EQ(pcm->size(), 48000u);
+  EXPECT_GT(pitches.front(), pitches.back());  // N-C lengthens from HCN to HNC
+}
+
+// Reads an Interact stream on a thread, collecting frames until told to stop.
+struct StreamReader {
+  std::unique_ptr<grpc::ClientContext> ctx = std::make_unique<grpc::ClientContext>();
+  std::unique_ptr<grpc::ClientReaderWriter<v1::ClientUpdate, v1::ServerEvent>> stream;
+  std::thread thread;
+  std::atomic<int> frames{0}, audio{0}, finals{0};
+  std::atomic<bool> paused{false};
+  std::mutex mutex;
+  std::set<std::string> jpegs;
+  std::vector<std::string> roles;
+  std::uint64_t last_skipped = 0;
+  grpc::Status status;
+
+  void open(v1::HvcastService::Stub& stub, const v1::ClientUpdate& attach) {
+    stream = stub.Interact(ctx.get());
+    ASSERT_TRUE(stream->Write(attach));
+    thread = std::thread([this] {
+      v1::ServerEvent e;
+      for (;;) {
+        while (paused) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        if (!stream->Read(&e)) break;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (e.has_frame()) {
+          ++frames;
+          if (e.frame().quality() == v1::FINAL) ++finals;
+          jpegs.insert(e.frame().jpeg());
+          last_skipped = e.frame().frames_skipped();
+        } else if (e.has_audio()) {
+          ++audio;
+        } else if (e.has_notice()) {
+          roles.push_back(e.notice().role());
+        }
+      }
+    });
+  }
+  void close() {
+    stream->WritesDone();
+    thread.join();
+    status = stream->Finish();
+  }
+  bool wait_for(const std::function<bool()>& done, int ms = 10000) {
+    for (int i = 0; i < ms / 10; ++i) {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return done();
+  }
+};
+
+v1::ClientUpdate camera_update(std::uint64_t seq, double azimuth) {
+  v1::ClientUpdate u;
+  u.set_client_sequence(seq);
+  *u.mutable_camera() = framing(azimuth, 20);
+  return u;
+}
+
+TEST(Service, PrivateSessionStreamsFramesAndAudioAndRefinesWhenTheCameraStops) {
+  TestServer server;
+  auto stub = server.stub();
+  StreamReader r;
+  r.open(*stub, testing::attach_private("hcn-hnc", true));
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(r.stream->Write(camera_update(2 + i, 20 + 10 * i)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(r.wait_for([&] { return r.finals > 0 && r.audio > 5; }));
+  r.close();
+  EXPECT_TRUE(r.status.ok()) << r.status.error_message();
+  EXPECT_GE(r.frames, 2);
+  ASSERT_FALSE(r.roles.empty());
+  EXPECT_EQ(r.roles.front(), "private");
+}
+
+TEST(Service, SharedSessionDeliversTheSameFramesToSeveralViewersAndOnlyThePresenterDrives) {
+  TestServer server;
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  v1::CreateSessionRequest create;
+  create.set_scene("hcn-hnc");
+  *create.mutable_image() = small_image();
+  v1::SessionTokens tokens;
+  ASSERT_TRUE(stub->CreateSession(&ctx, create, &tokens).ok());
+  auto join = [&](const std::string& token) {
+    v1::ClientUpdate u;
+    u.mutable_attach()->set_session_id(tokens.session_id());
+    u.mutable_attach()->set_token(token);
+    return u;
+  };
+  StreamReader presenter, a, b;
+  presenter.open(*stub, join(tokens.presenter_token()));
+  a.open(*stub, join(tokens.viewer_token()));
+  b.open(*stub, join(tokens.viewer_token()));
+  ASSERT_TRUE(a.wait_for([&] { return a.frames > 0 && b.frames > 0; }));
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(presenter.stream->Write(camera_update(2 + i, 60 + 30 * i)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  }
+  // A viewer's update is ignored with a notice, not obeyed.
+  ASSERT_TRUE(a.stream->Write(camera_update(2, 300)));
+  ASSERT_TRUE(a.wait_for([&] { return a.finals > 0 && b.finals > 0; }));
+  presenter.close();
+  a.close();
+  b.close();
+  std::size_t common = 0;
+  for (const auto& j : a.jpegs) common += b.jpegs.count(j) && presenter.jpegs.count(j) ? 1 : 0;
+  EXPECT_GE(common, 2u);  // the same encoded frames, byte for byte, for all three
+  EXPECT_EQ(presenter.roles.front(), "presenter");
+  EXPECT_EQ(a.roles.front(), "viewer");
+  EXPECT_GE(std::count(a.roles.begin(), a.roles.end(), "viewer"), 2);  // joined + ignored
+}
+
+TEST(Service, AStalledViewerDoesNotSlowAnotherAndHasItsFramesSkipped) {
+  TestServer server;
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  v1::CreateSessionRequest create;
+  create.set_scene("hcn-hnc");
+  *create.mutable_image() = small_image(160, 120);
+  create.mutable_image()->set_jpeg_quality(100);
+  create.mutable_image()->set_chroma(v1::CHROMA_444);
+  v1::SessionTokens tokens;
+  ASSERT_TRUE(stub->CreateSession(&ctx, create, &tokens).ok());
+  auto join = [&](const std::string& token) {
+    v1::ClientUpdate u;
+    u.mutable_attach()->set_session_id(tokens.session_id());
+    u.mutable_attach()->set_token(token);
+    return u;
+  };
+  // The stalled viewer's channel has a small flow-control window, so the server's writes to it
+  // block as soon as it stops reading, as on a slow network.
+  grpc::ChannelArguments small_window;
+  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 16 * 1024);
+  auto slow_stub = server.stub(small_window);
+  StreamReader presenter, slow, fast;
+  presenter.open(*stub, join(tokens.presenter_token()));
+  fast.open(*stub, join(tokens.viewer_token()));
+  slow.open(*slow_stub, join(tokens.viewer_token()));
+  ASSERT_TRUE(fast.wait_for([&] { return fast.frames > 0 && slow.frames > 0; }));
+  slow.paused = true;
+  v1::ClientUpdate play;
+  play.set_client_sequence(2);
+  play.mutable_play()->set_rate(0.25);
+  play.mutable_play()->set_loop(true);
+  ASSERT_TRUE(presenter.stream->Write(play));
+  const int fast_before = fast.frames;
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const int fast_during = fast.frames - fast_before;
+  EXPECT_GE(fast_during, 8) << "the fast viewer was held up by the stalled one";
+  slow.paused = false;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  presenter.close();
+  fast.close();
+  slow.close();
+  EXPECT_LT(slow.frames, fast.frames);
+  EXPECT_GT(slow.last_skipped, 0u);
+}
+
+TEST(Service, AViewerMayDetachToItsOwnCamera) {
+  TestServer server;
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  v1::CreateSessionRequest create;
+  create.set_scene("hcn-hnc");
+  *create.mutable_image() = small_image();
+  v1::SessionTokens tokens;
+  ASSERT_TRUE(stub->CreateSession(&ctx, create, &tokens).ok());
+  v1::ClientUpdate u;
+  u.mutable_attach()->set_session_id(tokens.session_id());
+  u.mutable_attach()->set_token(tokens.viewer_token());
+  StreamReader viewer;
+  viewer.open(*stub, u);
+  ASSERT_TRUE(viewer.wait_for([&] { return viewer.frames > 0; }));
+  v1::ClientUpdate detach;
+  detach.set_client_sequence(2);
+  detach.set_detach(true);
+  ASSERT_TRUE(viewer.stream->Write(detach));
+  ASSERT_TRUE(viewer.stream->Write(camera_update(3, 140)));
+  const int before = viewer.frames;
+  ASSERT_TRUE(viewer.wait_for([&] { return viewer.frames > before; }));
+  viewer.close();
+  EXPECT_TRUE(viewer.status.ok()) << viewer.status.error_message();
+  EXPECT_NE(std::find(viewer.roles.begin(), viewer.roles.end(), "detached"), viewer.roles.end());
+}
+
+v1::ServerStats stats(v1::HvcastService::Stub& stub) {
+  grpc::ClientContext ctx;
+  v1::ServerStats s;
+  EXPECT_TRUE(stub.GetStats(&ctx, {}, &s).ok());
+  return s;
+}
+
+TEST(Service, AClientThatVanishesIsCleanedUp) {
+  TestServer server;
+  auto stub = server.stub();
+  {
+    StreamReader r;
+    r.open(*stub, testing::attach_private());
+    ASSERT_TRUE(r.wait_for([&] { return r.frames > 0; }));
+    EXPECT_EQ(stats(*stub).sessions(), 1);
+    r.ctx->TryCancel();  // the client disappears without closing its stream
+    r.thread.join();
+    r.status = r.stream->Finish();
+  }
+  bool clean = false;
+  for (int i = 0; i < 200 && !clean; ++i) {
+    const auto s = stats(*stub);
+    clean = s.sessions() == 0 && s.clients() == 0;
+    if (!clean) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(clean);
+}
+
+TEST(Service, ShutdownEndsOpenStreamsWithUnavailable) {
+  auto server = std::make_unique<TestServer>();
+  auto stub = server->stub();
+  StreamReader r;
+  r.open(*stub, testing::attach_private());
+  ASSERT_TRUE(r.wait_for([&] { return r.frames > 0; }));
+  server->server().shutdown(1000);
+  r.thread.join();
+  r.status = r.stream->Finish();
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::UNAVAILABLE) << r.status.error_message();
+}
+
+TEST(Service, HealthCheckingAnswersServing) {
+  TestServer server;
+  grpc::GenericStub generic(server.channel());
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  const std::string empty_request;  // grpc.health.v1.HealthCheckRequest{service: ""}
+  grpc::Slice slice(empty_request);
+  grpc::ByteBuffer request(&slice, 1), response;
+  std::promise<grpc::Status> done;
+  generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
+                    [&](grpc::Status s) { done.set_value(s); });
+  const grpc::Status s = done.get_future().get();
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  std::vector<grpc::Slice> slices;
+  ASSERT_TRUE(response.Dump(&slices).ok());
+  std::string bytes;
+  for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  EXPECT_EQ(bytes, std::string("\x08\x01", 2));  // status: SERVING
+}
+
+}  // namespace
+}  // namespace hvc
