@@ -1,35 +1,61 @@
 #!/usr/bin/env bash
 # Runs on the GPU machine over a carried bundle (deploy/bundle.sh): names the card, runs every
-# test binary (CUDA suites included) and the benchmarks, and writes logs under $OUT.
-#   bash scripts/gpu-run.sh [BUNDLE_DIR]
+# test binary (CUDA suites included) and the benchmarks, and writes a few files under $OUT
+# (the device tool brings back at most eight):
+#   tests.log      each test binary's output
+#   bench.log      the card, then every benchmark (SDF, render, streaming)
+#   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
+#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,bench,accuracy]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bundle=${1:-bundle}
+parts=${2:-tests,bench,accuracy}
 out=${OUT:-out/gpu}
 mkdir -p "$out"
 export LD_LIBRARY_PATH="$PWD/$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export HVCAST_DATA_DIR="$PWD/data"
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee "$out/card.txt"
+bin="$bundle/bin"
 status=0
-for t in "$bundle"/bin/hvcast_*_tests; do
-  name=$(basename "$t")
-  timeout 300 "$t" --gtest_brief=1 > "$out/$name.log" 2>&1 || status=1
-  echo "== $name: $(grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$out/$name.log" | tr '\n' ' ')"
-done
-# Benchmarks: the CUDA figures with the CPU baseline of the same machine, in the same run.
-for backend in cuda cpu; do
-  timeout 300 "$bundle/bin/hvcast-bench" sdf --backend $backend --size 256 --repeat 5 \
-    > "$out/bench-sdf-$backend.log" 2>&1 || status=1
-  cat "$out/bench-sdf-$backend.log"
-done
-# The renderer: 1080p and 4K on the GPU (SDF skipping vs plain marching, same run), and the CPU
-# backend of the same machine at 640x480 for scale.
-for size in 1920x1080 3840x2160; do
-  timeout 300 "$bundle/bin/hvcast-bench" render --backend cuda --size $size --repeat 50 \
-    > "$out/bench-render-cuda-$size.log" 2>&1 || status=1
-  cat "$out/bench-render-cuda-$size.log"
-done
-timeout 300 "$bundle/bin/hvcast-bench" render --backend cpu --size 640x480 --repeat 5 \
-  > "$out/bench-render-cpu.log" 2>&1 || status=1
-cat "$out/bench-render-cpu.log"
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee "$out/bench.log"
+lscpu | grep -E '^Model name|^CPU\(s\)' >> "$out/bench.log"
+
+if [[ $parts == *tests* ]]; then
+  : > "$out/tests.log"
+  for t in "$bin"/hvcast_*_tests; do
+    echo "===== $(basename "$t")" >> "$out/tests.log"
+    timeout 400 "$t" --gtest_brief=1 >> "$out/tests.log" 2>&1 || status=1
+  done
+  grep -E '^=====|^\[  (PASSED|FAILED|SKIPPED) |^\[  FAILED  \]' "$out/tests.log"
+fi
+
+run() {  # one benchmark, appended to bench.log and echoed
+  echo "===== $*" >> "$out/bench.log"
+  timeout 300 "$@" >> "$out/bench.log" 2>&1 || { status=1; echo "(failed: $*)" >> "$out/bench.log"; }
+}
+if [[ $parts == *bench* ]]; then
+  # The CUDA figures with the CPU baseline of the same machine, in the same run.
+  run "$bin/hvcast-bench" sdf --backend cuda --size 256 --repeat 5
+  run "$bin/hvcast-bench" sdf --backend cpu --size 256 --repeat 3
+  run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 50
+  run "$bin/hvcast-bench" render --backend cuda --size 3840x2160 --repeat 20
+  run "$bin/hvcast-bench" render --backend cpu --size 640x480 --repeat 5
+  run "$bin/hvcast-bench" audio
+  # Streaming over loopback gRPC (server in process, clients on threads).
+  s="$bin/hvcast-bench-stream"
+  run "$s" single --backend cuda --size 1920x1080 --seconds 6 --encode-threads 12
+  HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+  run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 --clients 10,25,50,75,100 \
+    --encode-threads 14
+  run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 5 --viewers 10,25,50,100,200 \
+    --encode-threads 14
+  grep -vE '^(EDT|sweep|re-eval)' "$out/bench.log" | tail -n 60
+fi
+
+if [[ $parts == *accuracy* ]]; then
+  timeout 400 "$bin/hvcast-bench" accuracy --backend cuda --out "$out" > "$out/accuracy.log" 2>&1 || status=1
+  cat "$out/accuracy.log" >> "$out/bench.log"
+  rm -f "$out/accuracy.log"
+  tail -n 8 "$out/accuracy.md"
+fi
 exit $status

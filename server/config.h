@@ -23,7 +23,8 @@ struct ServerConfig {
   int max_sequence_frames = 10000;
   int keepalive_ms = 20000;  // pings idle clients; dead ones go within a minute
   int keepalive_timeout_ms = 10000;
-  int refine_after_ms = 120;  // camera still this long: a FINAL frame follows
+  int refine_after_ms = 120;
+  int pipeline_depth = 3;  // frames of one session rendering or encoding at once  // camera still this long: a FINAL frame follows
   int encode_threads = 0;     // 0: half the cores, at least 2
   int render_workers = 0;     // 0: 2 on CUDA, 1 on the CPU backend
   std::string api_token;      // non-empty: every call needs "authorization:

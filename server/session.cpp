@@ -134,8 +134,9 @@ void Session::end_all(const grpc::Status& status) {
 
 void Session::maybe_render() {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  // Two frames in the pipeline at most: one rendering while the previous one encodes.
-  if (in_flight_ >= 2 || sinks_.empty()) return;
+  // A few frames in the pipeline at most: one rendering while the previous ones encode (JPEG
+  // encoding of a 1080p frame takes longer than its ray cast on a GPU).
+  if (in_flight_ >= config_.pipeline_depth || sinks_.empty()) return;
   if (!std::any_of(sinks_.begin(), sinks_.end(), [](FrameSink* s) { return s->wants_frame(); })) {
     return;
   }

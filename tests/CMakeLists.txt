@@ -26,6 +26,8 @@ add_executable(hvcast_core_tests
   core/audio/string_voice_test.cpp
   core/tools/sonify_cli_test.cpp
   kernels/plucked_string_test.cpp
+  kernels/fast_math_test.cpp
+  core/hard_cases/hard_cases_test.cpp
   kernels/grid_index_test.cpp
   kernels/trilinear_test.cpp
   kernels/ray_box_test.cpp
@@ -33,6 +35,7 @@ add_executable(hvcast_core_tests
   kernels/optics_test.cpp
   kernels/sphere_trace_test.cpp
 )
+set_source_files_properties(kernels/fast_math_test.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(hvcast_core_tests PRIVATE hvcast::core hvcast::oggopus GTest::gtest_main ZLIB::ZLIB)
 target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_core_tests PRIVATE
@@ -46,11 +49,14 @@ gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)
 add_executable(hvcast_server_tests
   server/service_test.cpp
   server/bad_input_test.cpp
+  client/client_cli_test.cpp
 )
+add_dependencies(hvcast_server_tests hvcast-client)
 target_link_libraries(hvcast_server_tests PRIVATE hvcast::server hvcast::oggopus GTest::gtest_main)
 target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_server_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  HVCAST_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  HVCAST_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  HVCAST_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-client>")
 hvcast_warnings(hvcast_server_tests)
 gtest_discover_tests(hvcast_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

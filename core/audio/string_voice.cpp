@@ -115,7 +115,11 @@ StringVoice::StringVoice(const SoundParams& params) : params_(params) {
   string_.method = params.method;
   const double tau = params.glide_ms * 1e-3 * params.sample_rate;
   smoothing_ = tau > 0 ? static_cast<float>(1.0 - std::exp(-1.0 / tau)) : 1.0f;
-  set_pitch(params.reference_pitch_hz);
+  // At rest on the reference pitch until the first set_pitch, which jumps there (no glide).
+  target_hz_ = params.reference_pitch_hz;
+  target_delay_ = rail_delay_for(static_cast<float>(target_hz_), float(params.sample_rate));
+  string_.rail_delay = target_delay_;
+  update_gain();
 }
 
 void StringVoice::set_pitch(double hz) {

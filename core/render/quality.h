@@ -19,6 +19,7 @@ struct QualitySettings {
   float skip_margin_voxels = 0.5f;     // covers the sub-voxel SDF's overestimate (max 0.43 voxel)
   float trace_epsilon_voxels = 0.05f;  // overlay sphere-tracing hit tolerance
   GradientMethod gradient = GradientMethod::kCentralDifference;
+  bool opacity_correction = true;
 };
 
 const char* quality_name(QualityPreset preset);

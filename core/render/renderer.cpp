@@ -82,6 +82,7 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   p.march.skip_margin = q.skip_margin_voxels * voxel;
   p.march.trace_epsilon = q.trace_epsilon_voxels * voxel;
   p.gradient = q.gradient;
+  p.march.opacity_correction = q.opacity_correction;
   p.shading.depth_scale = grid_diagonal(layout);
   const Vec3f light = request.light_direction ? *request.light_direction : scene.light_direction();
   p.to_light = light * (-1.0f / length(light));

@@ -26,7 +26,9 @@ constexpr const char* kUsage =
     "usage: hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]\n"
     "       hvcast-bench render [--backend cpu|cuda|auto] [--size WxH] [--repeat R]\n"
     "                           [--quality PRESET] [--time T]\n"
-    "       hvcast-bench audio\n";
+    "       hvcast-bench audio\n"
+    "       hvcast-bench accuracy [--backend cpu|cuda|auto] [--quick] [--size WxH] [--repeat R]"
+    " --out DIR\n";
 
 using hvc::bench::now_ms;
 using hvc::bench::summarise;
@@ -139,11 +141,15 @@ int bench_sdf(hvc::Backend& backend, int n, int repeat) {
 namespace hvc::bench {
 int bench_render(int argc, char** argv);
 int bench_audio(int argc, char** argv);
+int bench_accuracy(int argc, char** argv);
 }  // namespace hvc::bench
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "render") == 0) return hvc::bench::bench_render(argc, argv);
   if (argc >= 2 && std::strcmp(argv[1], "audio") == 0) return hvc::bench::bench_audio(argc, argv);
+  if (argc >= 2 && std::strcmp(argv[1], "accuracy") == 0) {
+    return hvc::bench::bench_accuracy(argc, argv);
+  }
   if (argc < 2 || std::strcmp(argv[1], "sdf") != 0) {
     std::fputs(kUsage, stderr);
     return 2;

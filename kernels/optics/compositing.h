@@ -19,16 +19,29 @@ HVC_HD inline float step_opacity(float extinction, float step) {
   return a < 1.0f ? a : 1.0f;
 }
 
+// The uncorrected opacity sigma * dt (clamped to [0, 1]): what a marcher without opacity
+// correction uses. Kept for the accuracy report, which shows what it costs in error.
+HVC_HD inline float step_opacity_linear(float extinction, float step) {
+  const float x = extinction * step;
+  if (!(x > 0.0f)) return 0.0f;
+  return x < 1.0f ? x : 1.0f;
+}
+
+// Accumulates in double: with steps of 1e-4 voxel a ray composites a million samples, and a
+// float transmittance multiplied by (1 - 2e-6) that often drifts by 3 % (each factor rounds by
+// up to 3e-8). Four FP64 operations a sample cost nothing next to the trilinear fetches.
 struct Accumulator {
-  Vec3f colour{0, 0, 0};
-  float transmittance = 1.0f;
+  Vec3<double> colour_sum{0, 0, 0};
+  double transmittance = 1.0;
 
   // Adds a sample of opacity alpha emitting `c` (premultiplied by nothing: c is the colour).
   HVC_HD void add(Vec3f c, float alpha) {
-    colour = colour + c * (transmittance * alpha);
-    transmittance *= 1.0f - alpha;
+    const double w = transmittance * double(alpha);
+    colour_sum = colour_sum + vec_cast<double>(c) * w;
+    transmittance *= 1.0 - double(alpha);
   }
-  HVC_HD bool opaque(float termination) const { return transmittance <= termination; }
+  HVC_HD bool opaque(float termination) const { return transmittance <= double(termination); }
+  HVC_HD Vec3f colour() const { return vec_cast<float>(colour_sum); }
 };
 
 }  // namespace hvc

@@ -26,11 +26,12 @@
 namespace hvc {
 
 struct MarchParams {
-  float step = 0.25f;           // bohr, > 0
-  float termination = 0.01f;    // stop once transmittance <= this
-  bool skip_empty = true;       // sphere trace the geometry SDF through empty space
-  float skip_margin = 0.125f;   // bohr added to the TF support (covers the SDF overestimate)
-  float trace_epsilon = 0.01f;  // bohr: overlay hits within this of the surface
+  float step = 0.25f;              // bohr, > 0
+  float termination = 0.01f;       // stop once transmittance <= this
+  bool skip_empty = true;          // sphere trace the geometry SDF through empty space
+  float skip_margin = 0.125f;      // bohr added to the TF support (covers the SDF overestimate)
+  float trace_epsilon = 0.01f;     // bohr: overlay hits within this of the surface
+  bool opacity_correction = true;  // alpha = 1 - exp(-sigma dt); false: sigma dt (for comparison)
 };
 
 struct RenderEffects {
@@ -159,7 +160,8 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
     float sigma = tf_extinction(rp.tf, d);
     const float h = rp.effects.highlight ? highlight_coefficient(rp.tf, d) : 0.0f;
     if (h > rp.tf.highlight_threshold) sigma += rp.tf.surface_extinction * rp.tf.highlight_gain * h;
-    const float alpha = step_opacity(sigma, segment);
+    const float alpha = rp.march.opacity_correction ? step_opacity(sigma, segment)
+                                                    : step_opacity_linear(sigma, segment);
     if (alpha > 0.0f) {
       acc.add(volume_sample_colour(rp, v, ray, t, p, d, h, out.samples), alpha);
       if (acc.opaque(rp.march.termination)) break;
@@ -169,8 +171,9 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
   if (surface.hit && !acc.opaque(rp.march.termination)) {
     acc.add(overlay_surface_colour(rp, v, ray, surface.t, out.samples), 1.0f);
   }
-  out.colour = acc.colour + rp.background * acc.transmittance;
-  out.alpha = 1.0f - acc.transmittance;
+  const float transmittance = static_cast<float>(acc.transmittance);
+  out.colour = acc.colour() + rp.background * transmittance;
+  out.alpha = 1.0f - transmittance;
   return out;
 }
 

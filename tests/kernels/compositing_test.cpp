@@ -43,7 +43,7 @@ TEST(Accumulator, TransmittanceUnderflowsToZeroNotNegative) {
   Accumulator acc;
   for (int i = 0; i < 100000; ++i) acc.add({1, 1, 1}, 0.5f);
   EXPECT_GE(acc.transmittance, 0.0f);
-  EXPECT_NEAR(acc.colour.x, 1.0f, 1e-5f);
+  EXPECT_NEAR(acc.colour().x, 1.0f, 1e-5f);
 }
 
 TEST(Accumulator, TerminatesExactlyAtTheThreshold) {
@@ -57,9 +57,9 @@ TEST(Accumulator, FullyOpaqueSampleHidesEverythingBehind) {
   Accumulator acc;
   acc.add({0, 0, 1}, 1.0f);
   acc.add({1, 0, 0}, 0.7f);
-  EXPECT_EQ(acc.transmittance, 0.0f);
-  EXPECT_EQ(acc.colour.x, 0.0f);
-  EXPECT_EQ(acc.colour.z, 1.0f);
+  EXPECT_EQ(acc.transmittance, 0.0);
+  EXPECT_EQ(acc.colour().x, 0.0f);
+  EXPECT_EQ(acc.colour().z, 1.0f);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ TEST(PluckedString, PitchIsWithinOneCentFrom80HzTo2kHzIncludingFractionalLengths
       set_loop_gain(t.s, 0.9995f);
       pluck(t.s, 0.5f, 0.2f);
       const std::vector<float> y = t.run(48000);
-      const double e = testing::cents(testing::estimate_f0(y, 48000.0, f, 4800), f);
+      const double e = cents(estimate_f0(y, 48000.0, f, 4800), f);
       EXPECT_LT(std::fabs(e), 1.0) << f << " Hz, method " << int(method) << ": " << e << " cents";
     }
   }
@@ -128,7 +128,7 @@ TEST(PluckedString, FractionalLengthsNearZeroAndOneGiveTheRightPitch) {
     pluck(t.s, 0.5f, 0.2f);
     const double f = fundamental_for(t.s.rail_delay, 48000.0f);
     const std::vector<float> y = t.run(48000);
-    EXPECT_LT(std::fabs(testing::cents(testing::estimate_f0(y, 48000.0, f, 4800), f)), 1.0) << frac;
+    EXPECT_LT(std::fabs(cents(estimate_f0(y, 48000.0, f, 4800), f)), 1.0) << frac;
   }
 }
 

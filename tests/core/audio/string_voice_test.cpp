@@ -106,7 +106,7 @@ TEST(StringVoice, PitchIsRightAt44100And48000And96000Hz) {
     v.set_pitch(329.63);
     v.pluck();
     const auto y = render(v, rate);
-    EXPECT_LT(std::fabs(testing::cents(testing::estimate_f0(y, rate, 329.63, rate / 10), 329.63)),
+    EXPECT_LT(std::fabs(cents(estimate_f0(y, rate, 329.63, rate / 10), 329.63)),
               1.0)
         << rate;
   }
@@ -121,12 +121,12 @@ TEST(StringVoice, SilenceInGivesSilenceOutAndAVeryLongSustainDoesNotDrift) {
   v.set_pitch(440);
   v.pluck();
   const auto y = render(v, 48000 * 30);
-  const double early = testing::estimate_f0(y, 48000, 440, 4800);
-  const double late = testing::estimate_f0(y, 48000, 440, y.size() - 48000);
+  const double early = estimate_f0(y, 48000, 440, 4800);
+  const double late = estimate_f0(y, 48000, 440, y.size() - 48000);
   // Within a cent of the target after 30 s as at the start (the estimate moves by a fraction of a
   // cent as the upper partials die away and the waveform turns sinusoidal).
-  EXPECT_LT(std::fabs(testing::cents(early, 440)), 1.0);
-  EXPECT_LT(std::fabs(testing::cents(late, 440)), 1.0);
+  EXPECT_LT(std::fabs(cents(early, 440)), 1.0);
+  EXPECT_LT(std::fabs(cents(late, 440)), 1.0);
 }
 
 TEST(OpusRoundTrip, DecodedOggOpusKeepsLengthPreSkipAndPitch) {
@@ -158,7 +158,7 @@ TEST(OpusRoundTrip, DecodedOggOpusKeepsLengthPreSkipAndPitch) {
   auto decoded = decode_ogg_opus(ogg.bytes());
   ASSERT_TRUE(decoded.ok());
   EXPECT_EQ(static_cast<std::int64_t>(decoded->size()), wanted);
-  EXPECT_LT(std::fabs(testing::cents(testing::estimate_f0(*decoded, 48000, 523.25, 4800), 523.25)),
+  EXPECT_LT(std::fabs(cents(estimate_f0(*decoded, 48000, 523.25, 4800), 523.25)),
             1.0);
 }
 

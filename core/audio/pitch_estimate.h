@@ -1,12 +1,12 @@
-// Fundamental-frequency estimation for the audio tests: the autocorrelation peak near K whole
-// periods (K periods spanning about 100 ms), refined by parabolic interpolation and divided by
-// K, which makes the lag error negligible against 1 cent (0.058 %).
+// Fundamental-frequency estimation (audio tests, the accuracy report): the autocorrelation peak
+// near K whole periods (K periods spanning about 100 ms), refined by parabolic interpolation and
+// divided by K, which makes the lag error negligible against 1 cent (0.058 %).
 #pragma once
 
 #include <cmath>
 #include <vector>
 
-namespace hvc::testing {
+namespace hvc {
 
 inline double autocorrelation(const std::vector<float>& x, std::size_t begin, std::size_t n,
                               int lag) {
@@ -48,4 +48,4 @@ inline double estimate_f0(const std::vector<float>& x, double rate, double guess
 
 inline double cents(double f, double reference) { return 1200.0 * std::log2(f / reference); }
 
-}  // namespace hvc::testing
+}  // namespace hvc

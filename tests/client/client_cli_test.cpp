@@ -1,0 +1,99 @@
+// Runs the real hvcast-client binary against a real server on a loopback port: every subcommand
+// a user has, and what it leaves on disk.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "core/audio/opus_codec.h"
+#include "core/image/image_io.h"
+#include "server/server_support.h"
+#include "tool_runner.h"
+
+namespace hvc {
+namespace {
+
+using testing::run_tool;
+
+TEST(ClientCli, ListsDescribesAndFetchesAFrame) {
+  testing::TestServer server;
+  testing::TempDir dir;
+  const std::string at = "--server " + server.address() + " ";
+  auto list = run_tool("hvcast-client", at + "list");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("hcn-hnc"), std::string::npos);
+  auto describe = run_tool("hvcast-client", at + "describe hcn-hnc");
+  ASSERT_EQ(describe.exit_code, 0) << describe.err;
+  EXPECT_NE(describe.out.find("probe nc-bond"), std::string::npos);
+  auto frame = run_tool("hvcast-client",
+                        at + "frame --size 48x36 --quality draft --out " + dir.file("f.jpg"));
+  ASSERT_EQ(frame.exit_code, 0) << frame.err;
+  auto bytes = read_binary_file(dir.file("f.jpg"));
+  ASSERT_TRUE(bytes.ok());
+  auto img = decode_jpeg(bytes->data(), bytes->size());
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img->width, 48);
+}
+
+TEST(ClientCli, SweepSavesNumberedFramesAndAnOggOpusFile) {
+  testing::TestServer server;
+  testing::TempDir dir;
+  auto r = run_tool("hvcast-client", "--server " + server.address() +
+                                         " sweep --frames 4 --size 32x24 --quality draft"
+                                         " --audio-probe nc-bond --audio-seconds 0.5 --out " +
+                                         dir.file("s"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int i = 1; i <= 4; ++i) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("s/frame-000" + std::to_string(i) + ".jpg")));
+  }
+  auto audio = read_binary_file(dir.file("s/audio.opus"));
+  ASSERT_TRUE(audio.ok());
+  auto pcm = decode_ogg_opus(*audio);
+  ASSERT_TRUE(pcm.ok()) << pcm.status().to_string();
+  EXPECT_EQ(pcm->size(), 24000u);
+}
+
+TEST(ClientCli, InteractReportsFpsAndLatency) {
+  testing::TestServer server;
+  auto r = run_tool("hvcast-client", "--server " + server.address() +
+                                         " interact --size 32x24 --quality draft --seconds 1"
+                                         " --update-rate 30 --audio");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(\d+ frames in [0-9.]+ s: [0-9.]+ fps)")))
+      << r.out;
+  EXPECT_NE(r.out.find("p99"), std::string::npos) << r.out;
+}
+
+TEST(ClientCli, CreateThenJoinAsViewerSavesWhatArrives) {
+  testing::TestServer server;
+  testing::TempDir dir;
+  const std::string at = "--server " + server.address() + " ";
+  auto created = run_tool("hvcast-client", at + "create --size 32x24");
+  ASSERT_EQ(created.exit_code, 0) << created.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      created.out, m, std::regex(R"(session (\w+)\npresenter token (\w+)\nviewer token (\w+))")))
+      << created.out;
+  auto joined = run_tool("hvcast-client", at + "join --session " + m[1].str() + " --token " +
+                                              m[3].str() + " --seconds 1 --out " + dir.file("j"));
+  ASSERT_EQ(joined.exit_code, 0) << joined.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("j/frame-00001.jpg")));
+  auto wrong =
+      run_tool("hvcast-client", at + "join --session " + m[1].str() + " --token nope --seconds 1");
+  EXPECT_NE(wrong.exit_code, 0);
+  EXPECT_NE(wrong.err.find("token"), std::string::npos) << wrong.err;
+}
+
+TEST(ClientCli, ReportsAnUnreachableServerAndBadArguments) {
+  auto r = run_tool("hvcast-client", "--server 127.0.0.1:1 list");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("unavailable"), std::string::npos) << r.err;
+  r = run_tool("hvcast-client", "frame --size 0x0 --out x.jpg");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--size"), std::string::npos);
+  r = run_tool("hvcast-client", "frobnicate");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace hvc

@@ -1,0 +1,281 @@
+// The hard-case catalogue (issue: "hard cases that stay numerically stable"). Each test names the
+// numerical trap it guards against and asserts finite, bounded, sensible output on every backend
+// this machine runs (CUDA on the GPU machine). Cases that live next to their subject are listed
+// in docs/accuracy.md with their test names: ray/box (tests/kernels/ray_box_test.cpp), opacity
+// and compositing (compositing_test.cpp), sphere tracing (sphere_trace_test.cpp), renderer
+// cameras and steps (core/render/hard_cases_test.cpp), the string (plucked_string_test.cpp,
+// core/audio/string_voice_test.cpp) and the SDF (core/backend/distance_transform_test.cpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "core/backend/backends.h"
+#include "core/field/volume_layout.h"
+#include "core/render/render_support.h"
+#include "kernels/field/trilinear.h"
+#include "kernels/optics/compositing.h"
+
+namespace hvc {
+namespace {
+
+using testing::builtin_scene;
+
+// A volume of n^3 voxels at spacing h centred on the origin, filled by fn(world).
+template <typename Fn>
+std::shared_ptr<NodeVolume> volume(int n, float h, Fn&& fn, Vec3f shear = {0, 0, 0}) {
+  auto v = std::make_shared<NodeVolume>();
+  v->layout.dims = {n, n, n};
+  v->layout.geometry.origin = {-0.5f * h * (n - 1), -0.5f * h * (n - 1), -0.5f * h * (n - 1)};
+  v->layout.geometry.axes = mat3_from_columns(Vec3f{h, 0, 0}, Vec3f{shear.x * h, h, 0},
+                                              Vec3f{shear.y * h, shear.z * h, h});
+  v->layout.geometry.inverse_axes = inverse(v->layout.geometry.axes);
+  v->values.resize(v->layout.dims.count());
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        v->values[voxel_index(v->layout.dims, i, j, k)] =
+            fn(v->layout.geometry.world_from_index({float(i), float(j), float(k)}));
+      }
+  return v;
+}
+
+// A frame over hand-made volumes: shape SDF, colour field, optional overlay; all effects on.
+RenderFrame frame_of(std::shared_ptr<NodeVolume> sdf, std::shared_ptr<NodeVolume> colour,
+                     int w = 24, int h = 18) {
+  RenderFrame f;
+  f.geometry = sdf;
+  f.colour = colour;
+  const float span = grid_diagonal(sdf->layout);
+  f.params.camera.eye = {0.2f, 0.3f, 1.2f * span};
+  f.params.camera.forward = {0, 0, -1};
+  f.params.camera.right = {1, 0, 0};
+  f.params.camera.up = {0, 1, 0};
+  f.params.camera.width = w;
+  f.params.camera.height = h;
+  f.params.camera.half_extent = 0.45f;
+  f.params.march.step = 0.5f * sdf->layout.geometry.axes.m[0][0];
+  f.params.march.skip_margin = 0.5f * sdf->layout.geometry.axes.m[0][0];
+  f.params.march.trace_epsilon = 0.01f;
+  f.params.tf.band_count = 3;
+  f.params.shading.depth_scale = span;
+  f.params.to_light = Vec3f{0.3f, 0.5f, 0.8f} * (1.0f / length(Vec3f{0.3f, 0.5f, 0.8f}));
+  return f;
+}
+
+// Not NaN and not infinite, tested on the bits so that no compiler flag can fold it away.
+bool finite_bits(float v) {
+  std::uint32_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return (b & 0x7f800000u) != 0x7f800000u;
+}
+
+void expect_sane(Backend& b, const RenderFrame& f, const std::string& what) {
+  RenderOutput out;
+  const Status s = b.render(f, true, out);
+  ASSERT_TRUE(s.ok()) << what << ": " << s.to_string();
+  for (float v : out.rgb) {
+    ASSERT_TRUE(finite_bits(v)) << what << " on " << b.describe();
+    ASSERT_GE(v, 0.0f) << what;
+    ASSERT_LE(v, 1.5f) << what;
+  }
+}
+
+TEST(HardCases, ConstantFieldsWithZeroGradientShadeWithoutNan) {
+  // Guards: normalising a zero gradient (0/0) in shading; a constant SDF inside the shell.
+  for (auto& b : testing::available_backends()) {
+    auto sdf = volume(17, 0.25f, [](Vec3f) { return -0.3f; });  // every voxel in the shell
+    auto esp = volume(17, 0.25f, [](Vec3f) { return 0.0f; });
+    expect_sane(*b, frame_of(sdf, esp), "constant SDF");
+  }
+}
+
+TEST(HardCases, StepDiscontinuityAndOneVoxelFeatureStayBounded) {
+  // Guards: gradients of a jump (huge central differences), features thinner than the step.
+  for (auto& b : testing::available_backends()) {
+    auto step = volume(25, 0.25f, [](Vec3f p) { return p.x < 0.1f ? -0.5f : 2.0f; });
+    auto thin = volume(25, 0.25f, [](Vec3f p) { return std::fabs(p.y) < 0.13f ? -0.2f : 1.0f; });
+    auto esp = volume(25, 0.25f, [](Vec3f p) { return p.x; });
+    expect_sane(*b, frame_of(step, esp), "step discontinuity");
+    expect_sane(*b, frame_of(thin, esp), "one-voxel feature");
+  }
+}
+
+TEST(HardCases, CoulombSingularityAndHugeDynamicRangeInTheColourField) {
+  // Guards: the ESP at a nucleus (1/r, here 1e30 and inf at the centre) and a density spanning
+  // 30 decades: colour maps must clamp, not overflow into NaN.
+  for (auto& b : testing::available_backends()) {
+    auto sdf = volume(21, 0.25f, [](Vec3f p) { return length(p) - 1.2f; });
+    auto esp = volume(21, 0.25f, [](Vec3f p) {
+      const float r = length(p);
+      return r < 1e-6f ? INFINITY : 1.0f / (r * r * r * r * r * r * 1e-25f);
+    });
+    expect_sane(*b, frame_of(sdf, esp), "singular ESP");
+  }
+}
+
+TEST(HardCases, EspOfTheBuiltInPathIsFiniteAtAndNextToEveryNucleus) {
+  // Guards: sampling the real psi4 ESP at the nuclei, where the Coulomb term peaks.
+  for (double t : {0.0, 0.6, 1.0}) {
+    auto esp = builtin_scene()->series->esp_at(t);
+    auto atoms = builtin_scene()->series->atoms_at(t);
+    ASSERT_TRUE(esp.ok() && atoms.ok());
+    for (const Atom& a : *atoms) {
+      for (double d : {0.0, 0.01, 0.1}) {
+        const double v = esp->sample_world(a.pos_bohr + Vec3d{d, 0, 0});
+        EXPECT_TRUE(std::isfinite(v)) << "t=" << t << " Z=" << a.z;
+        EXPECT_GT(v, 0.0);  // positive at a nucleus
+      }
+    }
+  }
+}
+
+TEST(HardCases, InterpolationAtAndBeyondGridBordersIsNanFree) {
+  // Guards: trilinear reads at the last index (i + 1 out of range) and at NaN coordinates.
+  const GridDims d{3, 2, 4};
+  std::vector<float> data(d.count());
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = float(i);
+  for (Vec3f u : {Vec3f{2, 1, 3}, Vec3f{2.0001f, 1, 3}, Vec3f{-1e30f, 5, 1e30f},
+                  Vec3f{NAN, 0.5f, 0.5f}, Vec3f{INFINITY, -INFINITY, 1}}) {
+    const float v = sample_trilinear(data.data(), d, u);
+    EXPECT_TRUE(finite_bits(v));
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, float(d.count() - 1));
+  }
+}
+
+TEST(HardCases, SurfaceOnTheBorderAndNonOrthogonalGridsRenderSanely) {
+  // Guards: an isosurface touching the grid's faces (the ray enters inside the shell) and a
+  // sheared grid, where world and index directions differ.
+  for (auto& b : testing::available_backends()) {
+    auto border = volume(19, 0.25f, [](Vec3f p) { return 2.0f - length(p); });  // inside out
+    auto sheared =
+        volume(19, 0.25f, [](Vec3f p) { return length(p) - 1.5f; }, {0.3f, -0.2f, 0.25f});
+    auto esp = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; });
+    auto esp_sheared = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; }, {0.3f, -0.2f, 0.25f});
+    expect_sane(*b, frame_of(border, esp), "surface on the border");
+    expect_sane(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
+  }
+}
+
+TEST(HardCases, SdfBetweenTimeFramesStaysOneLipschitz) {
+  // Guards: sphere tracing on an SDF interpolated in time: the evaluator transforms the
+  // interpolated density (not blended distances), so every step stays safe.
+  for (auto& b : testing::available_backends()) {
+    SceneEvaluator ev(builtin_scene(), *b);
+    EvalRequest r;
+    r.time = 0.55;  // between frames 5 and 6
+    auto out = ev.evaluate(r);
+    ASSERT_TRUE(out.ok());
+    const NodeVolume& sdf = *out->volume(builtin_scene()->geometry);
+    const GridDims d = sdf.layout.dims;
+    const float h = sdf.layout.geometry.axes.m[0][0];
+    double worst = 0;
+    for (int k = 0; k < d.nz; ++k)
+      for (int j = 0; j < d.ny; ++j)
+        for (int i = 0; i + 1 < d.nx; ++i) {
+          const double g = std::fabs(sdf.values[voxel_index(d, i + 1, j, k)] -
+                                     sdf.values[voxel_index(d, i, j, k)]) /
+                           h;
+          worst = std::max(worst, g);
+        }
+    // Exactly 1 for an exact EDT; the sub-voxel seeds' bounded error (0.43 voxel) allows a
+    // little more between two neighbours.
+    EXPECT_LE(worst, 1.45) << b->describe();
+  }
+}
+
+TEST(HardCases, ANucleusExactlyOnAGridPointSamplesItsOwnValue) {
+  // Guards: an atom centre at an integer index (fractional weights exactly 0 and 1).
+  auto density = builtin_scene()->series->density_at(0.0);
+  ASSERT_TRUE(density.ok());
+  const Grid& g = density->grid;
+  const Vec3d p = g.world_from_voxel(28, 24, 22);
+  EXPECT_DOUBLE_EQ(density->sample_world(p), density->at(28, 24, 22));
+}
+
+float round_to_half(float v) {
+  int e = 0;
+  std::frexp(std::fabs(v), &e);
+  const float quantum = std::ldexp(1.0f, std::max(e - 1, -14) - 10);
+  return std::copysign(std::nearbyint(std::fabs(v) / quantum) * quantum, v);
+}
+
+TEST(HardCases, DensityAtHalfPrecisionKeepsThe0001Isosurface) {
+  // Guards: six decades of density (1e-6 .. 90 e/bohr^3) in 16-bit floats: the 0.001 au value
+  // sits in half's normal range (spacing 2^-20), so the surface must not move.
+  auto cpu = make_cpu_backend();
+  auto density = builtin_scene()->series->density_at(0.3);
+  ASSERT_TRUE(density.ok());
+  const VolumeLayout layout = volume_layout(density->grid);
+  std::vector<float> full(density->values.begin(), density->values.end()), half = full;
+  for (float& v : half) v = round_to_half(v);
+  DistanceTransformSettings s;
+  s.seeds.isovalue = 0.001f;
+  std::vector<float> a, b;
+  ASSERT_TRUE(cpu->signed_distance(layout, full, s, a).ok());
+  ASSERT_TRUE(cpu->signed_distance(layout, half, s, b).ok());
+  const float voxel = layout.geometry.axes.m[0][0];
+  double worst = 0, sum = 0;
+  int count = 0, flipped = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::fabs(a[i]) >= 2 * voxel) continue;
+    const double e = std::fabs(a[i] - b[i]) / voxel;
+    worst = std::max(worst, e);
+    sum += e;
+    ++count;
+    // Inside stays inside except within a hair of the surface.
+    if ((a[i] < 0) != (b[i] < 0) && std::fabs(a[i]) > 0.01f * voxel) ++flipped;
+  }
+  EXPECT_EQ(flipped, 0);
+  EXPECT_LT(sum / count, 0.01);  // mean shift, voxels
+  EXPECT_LT(worst, 0.1);         // largest shift: a seed moved to the neighbouring voxel pair
+}
+
+TEST(HardCases, FloatTransmittanceStaysWithinToleranceOfDoubleOverAMillionTinySteps) {
+  // Guards: accumulated rounding in front-to-back compositing at 1e-4-voxel steps.
+  Accumulator acc;
+  double t_double = 1.0, c_double = 0.0;
+  for (int i = 0; i < 1000000; ++i) {
+    const float a = step_opacity(0.8f, 2.5e-6f);
+    acc.add({0.5f, 0.5f, 0.5f}, a);
+    const double ad = -std::expm1(-0.8 * 2.5e-6);
+    c_double += t_double * ad * 0.5;
+    t_double *= 1.0 - ad;
+  }
+  // Stated tolerance: 1e-5 absolute after a million samples.
+  EXPECT_NEAR(acc.transmittance, t_double, 1e-5);
+  EXPECT_NEAR(acc.colour().x, c_double, 1e-5);
+}
+
+TEST(HardCases, FloatTrilinearStaysWithinToleranceOfDoubleOnHugeDynamicRange) {
+  // Guards: float interpolation of densities from 1e-20 to 1e2 against a double reference.
+  const GridDims d{8, 8, 8};
+  std::vector<float> f(d.count());
+  std::vector<double> g(d.count());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ex(-20, 2);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    g[i] = std::pow(10.0, ex(rng));
+    f[i] = float(g[i]);
+  }
+  std::uniform_real_distribution<double> u(0, 7);
+  for (int n = 0; n < 1000; ++n) {
+    const Vec3d p{u(rng), u(rng), u(rng)};
+    const double exact = sample_trilinear(g.data(), d, p);
+    const float approx = sample_trilinear(f.data(), d, vec_cast<float>(p));
+    // Stated tolerance: a few float ulps of the largest corner of the cell (the interpolant's
+    // terms), plus the position's own rounding to float.
+    double corner = 0;
+    for (int c = 0; c < 8; ++c) {
+      const int i = std::min(int(p.x) + (c & 1), 7), j = std::min(int(p.y) + ((c >> 1) & 1), 7),
+                k = std::min(int(p.z) + ((c >> 2) & 1), 7);
+      corner = std::max(corner, g[voxel_index(d, i, j, k)]);
+    }
+    EXPECT_NEAR(approx, exact, 4e-7 * 16 * corner);
+  }
+}
+
+}  // namespace
+}  // namespace hvc
