@@ -30,12 +30,16 @@ StatusOr<QualityPreset> parse_quality(std::string_view text) {
 QualitySettings quality_settings(QualityPreset preset) {
   QualitySettings q;
   switch (preset) {
+    // Chosen from the accuracy/time front of hvcast-bench accuracy (docs/accuracy.md).
     case QualityPreset::kDraft:
       q.step_voxels = 1.0f;
       q.termination = 0.05f;
       q.gradient = GradientMethod::kTrilinearAnalytic;
       break;
     case QualityPreset::kInteractive:
+      q.step_voxels = 0.75f;
+      q.termination = 0.05f;
+      q.gradient = GradientMethod::kTrilinearAnalytic;
       break;
     case QualityPreset::kFinal:
       q.step_voxels = 0.25f;

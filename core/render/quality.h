@@ -17,7 +17,7 @@ struct QualitySettings {
   float termination = 0.02f;           // early termination transmittance
   bool skip_empty = true;              // SDF sphere tracing through empty space
   float skip_margin_voxels = 0.5f;     // covers the sub-voxel SDF's overestimate (max 0.43 voxel)
-  float trace_epsilon_voxels = 0.05f;  // overlay sphere-tracing hit tolerance
+  float trace_epsilon_voxels = 0.01f;  // overlay sphere-tracing hit tolerance
   GradientMethod gradient = GradientMethod::kCentralDifference;
   bool opacity_correction = true;
 };

@@ -63,7 +63,10 @@ HVC_HD inline Vec3f blinn_phong(const ShadingParams& s, const SurfaceCoefficient
   h = safe_normal(h, n);
   const float nh = dot(n, h);
   const float diffuse = k.diffuse * (nl > 0.0f ? nl : 0.0f);
-  const float spec = nl > 0.0f && nh > 0.0f ? k.specular * std::pow(nh, s.shininess) : 0.0f;
+  // pow only where the highlight can reach a visible level: nh^n < 2^-12 below the cutoff
+  // (nh < 2^(-12/n)), which spares most samples a libm call.
+  const float cutoff = std::exp2(-12.0f / s.shininess);
+  const float spec = nl > 0.0f && nh > cutoff ? k.specular * std::pow(nh, s.shininess) : 0.0f;
   const float lit = light * cue;
   return colour * (k.ambient + diffuse * lit) + Vec3f{1, 1, 1} * (spec * lit);
 }

@@ -68,19 +68,26 @@ TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
     for (const GoldenCase& g : kGolden) {
       auto golden = read_png_file(golden_path(g));
       ASSERT_TRUE(golden.ok()) << golden.status().to_string();
-      for (QualityPreset q : {QualityPreset::kInteractive, QualityPreset::kFinal}) {
+      // Stated tolerances per preset: no channel off by more than 8/255 on all but `share` of
+      // the pixels, and an RMSE bound (the interactive preset marches 0.75 voxel steps with
+      // trilinear-derivative normals; final 0.25 voxel with central differences).
+      const struct {
+        QualityPreset preset;
+        double share, rmse;
+      } tolerances[] = {{QualityPreset::kInteractive, 0.03, 0.015},
+                        {QualityPreset::kFinal, 0.01, 0.008}};
+      for (const auto& tol : tolerances) {
         RenderRequest r = golden_request(g);
-        r.quality = q;
+        r.quality = tol.preset;
         auto img = renderer.render(r);
         ASSERT_TRUE(img.ok()) << img.status().to_string();
         ASSERT_EQ(img->pixels.width, golden->width);
-        // Per pixel: no channel off by more than 8/255 on 99% of the pixels; RMSE under 1.5%.
         const auto d = compare_float(testing::to_float(img->pixels.rgb8),
                                      testing::to_float(golden->pixels), 8.0 / 255.0);
-        EXPECT_LT(d.share_over, 0.01) << g.name << " " << quality_name(q) << " on "
-                                      << backend->describe() << ": max " << d.max;
-        EXPECT_LT(d.rmse, 0.015) << g.name << " " << quality_name(q) << " on "
-                                 << backend->describe();
+        EXPECT_LT(d.share_over, tol.share) << g.name << " " << quality_name(tol.preset) << " on "
+                                           << backend->describe() << ": max " << d.max;
+        EXPECT_LT(d.rmse, tol.rmse)
+            << g.name << " " << quality_name(tol.preset) << " on " << backend->describe();
       }
     }
   }
