@@ -24,11 +24,12 @@ struct ServerConfig {
   int keepalive_ms = 20000;  // pings idle clients; dead ones go within a minute
   int keepalive_timeout_ms = 10000;
   int refine_after_ms = 120;
-  int pipeline_depth = 3;  // frames of one session rendering or encoding at once  // camera still this long: a FINAL frame follows
-  int encode_threads = 0;     // 0: half the cores, at least 2
-  int render_workers = 0;     // 0: 2 on CUDA, 1 on the CPU backend
-  std::string api_token;      // non-empty: every call needs "authorization:
-                              // Bearer TOKEN" metadata
+  int pipeline_depth = 3;  // frames of one session rendering or encoding at once  // camera still
+                           // this long: a FINAL frame follows
+  int encode_threads = 0;  // 0: half the cores, at least 2
+  int render_workers = 0;  // 0: 2 on CUDA, 1 on the CPU backend
+  std::string api_token;   // non-empty: every call needs "authorization:
+                           // Bearer TOKEN" metadata
   std::size_t max_resident_bytes_per_scene = std::size_t(2) << 30;
   bool pool_buffers = true;  // reuse frame buffers (off only to measure what the pool saves)
 };

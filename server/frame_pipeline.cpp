@@ -68,6 +68,7 @@ void FramePipeline::render_loop() {
     EncodeJob e{std::move(job), {}, steady_now_us()};
     e.image.pixels.rgb8 = pool_.acquire();
     const Status s = e.job.scene->renderer->render_into(e.job.request, e.image);
+    if (e.job.rendered) e.job.rendered();
     if (!s.ok()) {
       pool_.release(std::move(e.image.pixels.rgb8));
       e.job.done(s);

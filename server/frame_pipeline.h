@@ -50,6 +50,9 @@ class FramePipeline {
     std::uint64_t update_sequence = 0;
     std::int64_t update_client_time_us = 0;
     Done done;
+    // Called on the render worker once the ray cast is done (before encoding): a session
+    // renders its next frame from then on, while this one encodes.
+    std::function<void()> rendered;
   };
   void submit(Job job);
   void stop();

@@ -136,7 +136,9 @@ void Session::maybe_render() {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   // A few frames in the pipeline at most: one rendering while the previous ones encode (JPEG
   // encoding of a 1080p frame takes longer than its ray cast on a GPU).
-  if (in_flight_ >= config_.pipeline_depth || sinks_.empty()) return;
+  // One frame rendering at a time per session (more would only queue behind it and add
+  // latency); up to pipeline_depth in the pipeline when encoders are the bottleneck.
+  if (rendering_ > 0 || in_flight_ >= config_.pipeline_depth || sinks_.empty()) return;
   if (!std::any_of(sinks_.begin(), sinks_.end(), [](FrameSink* s) { return s->wants_frame(); })) {
     return;
   }
@@ -167,6 +169,14 @@ void Session::maybe_render() {
   job.update_client_time_us = update_client_time_us_;
   const std::uint64_t sequence = ++submitted_;
   ++in_flight_;
+  ++rendering_;
+  job.rendered = [self = shared_from_this()] {
+    {
+      std::lock_guard<std::recursive_mutex> guard(self->mutex_);
+      --self->rendering_;
+    }
+    self->maybe_render();
+  };
   job.done = [self = shared_from_this(), sequence](StatusOr<std::shared_ptr<EncodedFrame>> f) {
     self->deliver(sequence, std::move(f));
   };

@@ -104,9 +104,10 @@ class Session : public std::enable_shared_from_this<Session> {
   mutable std::recursive_mutex mutex_;
   SessionView view_;
   std::vector<FrameSink*> sinks_;
-  bool dirty_ = true;     // state changed since the last frame submitted
-  bool refined_ = false;  // a FINAL frame of the current state was submitted
-  int in_flight_ = 0;
+  bool dirty_ = true;                            // state changed since the last frame submitted
+  bool refined_ = false;                         // a FINAL frame of the current state was submitted
+  int in_flight_ = 0;                            // submitted, not yet delivered
+  int rendering_ = 0;                            // submitted, not yet ray cast
   std::uint64_t submitted_ = 0, delivered_ = 0;  // render sequence numbers
   std::uint64_t update_sequence_ = 0;
   std::int64_t update_client_time_us_ = 0;

@@ -1,5 +1,6 @@
 // hvcast-bench accuracy: what accuracy costs in time. Each knob that trades one for the other is
-// moved alone from the interactive preset, then the presets themselves; every image is compared
+// moved alone from the interactive preset (0.75-voxel step, trilinear-derivative normals,
+// termination 0.05, 0.01-voxel overlay epsilon), then the presets themselves; every image is compared
 // with a reference the tool renders first (the CPU backend at the reference preset: step 1/16
 // voxel, no skipping, central-difference normals, near-zero termination). Audio knobs are
 // measured against the exact pitch. Writes DIR/accuracy.md (a table), DIR/accuracy.csv (a row per
@@ -402,7 +403,7 @@ int bench_accuracy(int argc, char** argv) {
   const bool gpu = (*backend)->kind() == BackendKind::kCuda;
   if (size.width == 0)
     size = quick ? ImageSize{160, 120} : (gpu ? ImageSize{1920, 1080} : ImageSize{640, 480});
-  if (repeat == 0) repeat = quick ? 2 : (gpu ? 20 : 3);
+  if (repeat == 0) repeat = quick ? 2 : (gpu ? 20 : 5);
   auto loaded = load_builtin_scene("hcn-hnc");
   exit_on_error(loaded.status(), "scene");
   Context c;
@@ -446,14 +447,18 @@ int bench_accuracy(int argc, char** argv) {
     std::snprintf(buf, sizeof buf, "margin %g voxel", m);
     knob(c, "skip band margin", buf, [m](QualitySettings& q) { q.skip_margin_voxels = m; });
   }
-  for (float e : {0.01f, 0.2f, 0.5f}) {
+  for (float e : {0.05f, 0.2f, 0.5f}) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g voxel", e);
     knob(c, "sphere-tracing epsilon", buf, [e](QualitySettings& q) { q.trace_epsilon_voxels = e; });
   }
-  knob(c, "gradient", "trilinear analytic",
-       [](QualitySettings& q) { q.gradient = GradientMethod::kTrilinearAnalytic; });
-  for (float t : {0.05f, 0.1f}) {
+  knob(c, "gradient", "central differences",
+       [](QualitySettings& q) { q.gradient = GradientMethod::kCentralDifference; });
+  knob(c, "gradient", "central differences, step 0.5 voxel", [](QualitySettings& q) {
+    q.gradient = GradientMethod::kCentralDifference;
+    q.step_voxels = 0.5f;
+  });
+  for (float t : {0.01f, 0.1f}) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", t);
     knob(c, "early termination", buf, [t](QualitySettings& q) { q.termination = t; });

@@ -21,7 +21,38 @@ struct RenderBenchOptions {
   int repeat = 0;
   QualityPreset quality = QualityPreset::kInteractive;
   double time = 0.5;
+  std::string effects;     // "" = the scene's; else a list of ea|ss, shading, highlight, overlay
+  double step_voxels = 0;  // > 0 overrides the preset's step
 };
+
+// "ea,shading": the optical model and the effects that are on; the rest off.
+Status parse_effects(std::string_view text, hvcast::v1::Effects& fx) {
+  fx = {};
+  fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item = text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    if (item == "ea") {
+      fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+    } else if (item == "ss") {
+      fx.set_optical_model(hvcast::v1::Effects::SINGLE_SCATTERING);
+    } else if (item == "shading") {
+      fx.set_shading(true);
+    } else if (item == "highlight") {
+      fx.set_isosurface_highlight(true);
+    } else if (item == "overlay") {
+      fx.set_balls_and_sticks(true);
+    } else {
+      return invalid_argument("--effects: unknown effect '" + std::string(item) +
+                              "' (ea, ss, shading, highlight, overlay)");
+    }
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return ok_status();
+}
 
 double rmse(const std::vector<float>& a, const std::vector<float>& b) {
   double s = 0;
@@ -81,6 +112,12 @@ Status parse(int argc, char** argv, RenderBenchOptions& o) {
       HVC_ASSIGN_OR_RETURN(o.quality, parse_quality(v));
     } else if (flag == "--time") {
       HVC_ASSIGN_OR_RETURN(o.time, parse_number_arg(flag, v));
+    } else if (flag == "--effects") {
+      hvcast::v1::Effects fx;
+      HVC_RETURN_IF_ERROR(parse_effects(v, fx));
+      o.effects = v;
+    } else if (flag == "--step") {
+      HVC_ASSIGN_OR_RETURN(o.step_voxels, parse_number_arg(flag, v));
     } else {
       return invalid_argument("unknown option '" + flag + "'");
     }
@@ -114,6 +151,13 @@ int bench_render(int argc, char** argv) {
   r.camera = framing_camera(volume_layout(shared->series->grid()));
   r.quality = QualityPreset::kReference;
   r.want_float = true;
+  std::string effects_name = "all effects";
+  if (!o.effects.empty()) {
+    hvcast::v1::Effects fx;
+    exit_on_error(parse_effects(o.effects, fx), "--effects");
+    r.effects = fx;
+    effects_name = "effects " + o.effects;
+  }
   const double t0 = now_ms();
   auto reference = renderer.render(r);
   exit_on_error(reference.status(), "reference render");
@@ -125,6 +169,8 @@ int bench_render(int argc, char** argv) {
   std::printf("reference (step 1/16 voxel, no skipping) took %.1f ms, %.1f samples/px\n",
               reference_ms, double(reference->pixels.samples) / pixels);
   QualitySettings q = quality_settings(o.quality);
+  if (o.step_voxels > 0) q.step_voxels = static_cast<float>(o.step_voxels);
+  exit_on_error(check_quality_settings(q), "--step");
   r.settings = q;
   const Measured skipping = measure(renderer, r, reference->pixels.rgb, o.repeat);
   q.skip_empty = false;
