@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "kernels/field/trilinear.h"
+
 namespace hvc {
 namespace {
 
@@ -167,6 +169,58 @@ TEST(SceneEvaluator, ProducesFiniteVolumesWithTheSurfaceWhereTheDensityIsTheIsov
   const auto& t = out->volume(builtin()->lighting)->values;
   for (float x : t) ASSERT_TRUE(x >= 0.0f && x <= 1.0f);
   EXPECT_LT(*std::min_element(t.begin(), t.end()), 0.5f);  // the molecule casts a shadow
+}
+
+}  // namespace
+}  // namespace hvc
+
+namespace hvc {
+namespace {
+
+TEST(SceneEvaluator, LightingVolumeAtHalfResolutionCoversTheGridAndAgreesWithFullResolution) {
+  auto cpu = make_cpu_backend();
+  hvcast::v1::Scene spec = builtin()->spec;
+  for (auto& n : *spec.mutable_nodes())
+    if (n.has_lighting_volume()) n.mutable_lighting_volume()->set_resolution_scale(0.5);
+  auto half_scene = compile_scene(spec, builtin()->series);
+  ASSERT_TRUE(half_scene.ok());
+  auto half = std::make_shared<const Scene>(std::move(half_scene).value());
+  SceneEvaluator full_eval(builtin(), *cpu), half_eval(half, *cpu);
+  EvalRequest r;
+  r.time = 0.6;
+  auto a = full_eval.evaluate(r);
+  auto b = half_eval.evaluate(r);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const NodeVolume& full = *a->volume(builtin()->lighting);
+  const NodeVolume& low = *b->volume(half->lighting);
+  const GridDims d = full.layout.dims;
+  EXPECT_EQ(low.layout.dims.nx, (d.nx + 1) / 2);
+  EXPECT_EQ(low.layout.dims.ny, (d.ny + 1) / 2);
+  EXPECT_EQ(low.layout.dims.nz, (d.nz + 1) / 2);
+  // Same world box: the far corner maps to the same point.
+  const Vec3f far_full =
+      full.layout.geometry.world_from_index({float(d.nx - 1), float(d.ny - 1), float(d.nz - 1)});
+  const Vec3f far_low = low.layout.geometry.world_from_index({float(low.layout.dims.nx - 1),
+                                                              float(low.layout.dims.ny - 1),
+                                                              float(low.layout.dims.nz - 1)});
+  EXPECT_NEAR(length(far_full - far_low), 0.0f, 1e-4f);
+  // Transmittance sampled at the same world points differs little (mean under 0.02).
+  double sum = 0;
+  int count = 0;
+  for (int k = 0; k < d.nz; k += 3)
+    for (int j = 0; j < d.ny; j += 3)
+      for (int i = 0; i < d.nx; i += 3) {
+        const Vec3f p = full.layout.geometry.world_from_index({float(i), float(j), float(k)});
+        const float t_low = sample_trilinear(low.values.data(), low.layout.dims,
+                                             low.layout.geometry.index_from_world(p));
+        const float t_full = full.values[voxel_index(d, i, j, k)];
+        ASSERT_GE(t_low, 0.0f);
+        ASSERT_LE(t_low, 1.0f);
+        sum += std::fabs(t_low - t_full);
+        ++count;
+      }
+  EXPECT_LT(sum / count, 0.02);
+  EXPECT_LT(b->volume(half->lighting)->bytes(), full.bytes() / 6);
 }
 
 }  // namespace
