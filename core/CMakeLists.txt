@@ -26,6 +26,7 @@ add_library(hvcast_core STATIC
   render/camera.cpp
   render/quality.cpp
   render/renderer.cpp
+  render/gradient_volume.cpp
   image/image_io.cpp
   audio/probe.cpp
   audio/string_voice.cpp

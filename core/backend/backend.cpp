@@ -75,6 +75,11 @@ Status check_render_frame(const RenderFrame& frame) {
       return invalid_argument("render: overlay volume is on another grid");
     }
   }
+  for (const auto& g : frame.gradient) {
+    if (!g) continue;
+    HVC_RETURN_IF_ERROR(check_volume(g->layout, g->values, "gradient"));
+    if (!same_grid(*g)) return invalid_argument("render: gradient volume is on another grid");
+  }
   if (frame.lighting) {
     HVC_RETURN_IF_ERROR(check_volume(frame.lighting->layout, frame.lighting->values, "lighting"));
   }

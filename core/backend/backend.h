@@ -44,6 +44,7 @@ struct RenderFrame {
   std::shared_ptr<const NodeVolume> geometry, colour;  // required, on one grid
   std::shared_ptr<const NodeVolume> overlay;           // optional, same grid
   std::shared_ptr<const NodeVolume> lighting;          // optional, its own grid
+  std::shared_ptr<const NodeVolume> gradient[3];       // optional, the geometry's grid
   std::vector<AtomPaint> atoms;
 };
 
@@ -106,6 +107,7 @@ RenderVolumes make_render_volumes(const RenderFrame& f, DataOf&& data_of, const 
   r.colour = view(f.colour);
   r.overlay = view(f.overlay);
   r.lighting = view(f.lighting);
+  for (int a = 0; a < 3; ++a) r.gradient[a] = view(f.gradient[a]);
   r.atoms = atoms;
   r.atom_count = static_cast<int>(f.atoms.size());
   return r;

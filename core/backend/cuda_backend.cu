@@ -238,7 +238,8 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
     std::lock_guard<std::mutex> lock(render_mutex_);
     std::map<const NodeVolume*, const float*> device;
-    for (const auto* v : {&frame.geometry, &frame.colour, &frame.overlay, &frame.lighting}) {
+    for (const auto* v : {&frame.geometry, &frame.colour, &frame.overlay, &frame.lighting,
+                          &frame.gradient[0], &frame.gradient[1], &frame.gradient[2]}) {
       if (!*v) continue;
       HVC_ASSIGN_OR_RETURN(device[v->get()], volumes_.device_copy(*v));
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/chem/elements.h"
+#include "core/render/gradient_volume.h"
 
 namespace hvc {
 namespace {
@@ -74,6 +75,10 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   if (p.effects.single_scattering && scene.lighting >= 0) {
     frame.lighting = evaluated.volumes.at(scene.lighting);
   }
+  if (q.gradient == GradientMethod::kPrecomputed) {
+    const auto g = gradient_of(frame.geometry);
+    for (int a = 0; a < 3; ++a) frame.gradient[a] = g[static_cast<std::size_t>(a)];
+  }
   const VolumeLayout& layout = frame.geometry->layout;
   const float voxel = voxel_size(layout);
   p.march.step = q.step_voxels * voxel;
@@ -94,6 +99,19 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
     frame.atoms.push_back({vec_cast<float>(a.pos_bohr), {c.r, c.g, c.b}});
   }
   return frame;
+}
+
+std::array<std::shared_ptr<const NodeVolume>, 3> SceneRenderer::gradient_of(
+    const std::shared_ptr<const NodeVolume>& sdf) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  gradients_.erase(std::remove_if(gradients_.begin(), gradients_.end(),
+                                  [](const StoredGradient& g) { return g.source.expired(); }),
+                   gradients_.end());
+  for (const StoredGradient& g : gradients_) {
+    if (g.source.lock() == sdf) return g.gradient;
+  }
+  gradients_.push_back({sdf, precompute_gradient(*sdf)});
+  return gradients_.back().gradient;
 }
 
 StatusOr<RenderedImage> SceneRenderer::render(const RenderRequest& request) {

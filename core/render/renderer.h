@@ -5,6 +5,7 @@
 // renderer's own mutex.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,9 +53,18 @@ class SceneRenderer {
   Backend& backend() { return backend_; }
 
  private:
+  // The stored gradient of a geometry volume, kept while that volume lives.
+  std::array<std::shared_ptr<const NodeVolume>, 3> gradient_of(
+      const std::shared_ptr<const NodeVolume>& sdf);
+
   Backend& backend_;
   mutable std::mutex mutex_;  // the evaluator's cache is not thread-safe
   SceneEvaluator evaluator_;
+  struct StoredGradient {
+    std::weak_ptr<const NodeVolume> source;
+    std::array<std::shared_ptr<const NodeVolume>, 3> gradient;
+  };
+  std::vector<StoredGradient> gradients_;  // guarded by mutex_
 };
 
 // The smallest voxel spacing of a grid, bohr: what "a step of one voxel" means.

@@ -1,8 +1,8 @@
 // hvcast-bench accuracy: what accuracy costs in time. Each knob that trades one for the other is
 // moved alone from the interactive preset (0.75-voxel step, trilinear-derivative normals,
-// termination 0.05, 0.01-voxel overlay epsilon), then the presets themselves; every image is compared
-// with a reference the tool renders first (the CPU backend at the reference preset: step 1/16
-// voxel, no skipping, central-difference normals, near-zero termination). Audio knobs are
+// termination 0.05, 0.01-voxel overlay epsilon), then the presets themselves; every image is
+// compared with a reference the tool renders first (the CPU backend at the reference preset: step
+// 1/16 voxel, no skipping, central-difference normals, near-zero termination). Audio knobs are
 // measured against the exact pitch. Writes DIR/accuracy.md (a table), DIR/accuracy.csv (a row per
 // setting, the knob first) and DIR/accuracy.svg (error against time, the Pareto front marked).
 //   hvcast-bench accuracy [--backend cpu|cuda|auto] [--quick] [--size WxH] [--repeat R] --out DIR
@@ -454,6 +454,8 @@ int bench_accuracy(int argc, char** argv) {
   }
   knob(c, "gradient", "central differences",
        [](QualitySettings& q) { q.gradient = GradientMethod::kCentralDifference; });
+  knob(c, "gradient", "precomputed (stored central differences)",
+       [](QualitySettings& q) { q.gradient = GradientMethod::kPrecomputed; });
   knob(c, "gradient", "central differences, step 0.5 voxel", [](QualitySettings& q) {
     q.gradient = GradientMethod::kCentralDifference;
     q.step_voxels = 0.5f;

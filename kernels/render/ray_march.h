@@ -59,10 +59,11 @@ struct RenderParams {
 };
 
 struct RenderVolumes {
-  VolumeView geometry;  // SDF of the molecule's surface (required)
-  VolumeView colour;    // colour field, ESP (required)
-  VolumeView overlay;   // balls-and-sticks SDF (optional)
-  VolumeView lighting;  // transmittance toward the light (optional)
+  VolumeView geometry;     // SDF of the molecule's surface (required)
+  VolumeView colour;       // colour field, ESP (required)
+  VolumeView overlay;      // balls-and-sticks SDF (optional)
+  VolumeView lighting;     // transmittance toward the light (optional)
+  VolumeView gradient[3];  // world-space gradient of the geometry SDF per voxel (optional)
   const AtomPaint* atoms = nullptr;
   int atom_count = 0;
 };
@@ -106,8 +107,15 @@ HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVol
     const float k = rp.shading.ambient;
     return base * (k + (1.0f - k) * light);
   }
-  samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
-  const Vec3f n = safe_normal(v.geometry.gradient(p, rp.gradient), -ray.direction);
+  Vec3f g;
+  if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
+    samples += 3;
+    g = {v.gradient[0].sample(p), v.gradient[1].sample(p), v.gradient[2].sample(p)};
+  } else {
+    samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
+    g = v.geometry.gradient(p, rp.gradient);
+  }
+  const Vec3f n = safe_normal(g, -ray.direction);
   const SurfaceCoefficients k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
                                                      highlight, rp.tf.highlight_threshold);
   return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light,
@@ -118,8 +126,12 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const RenderV
                                            const Ray& ray, float t, int& samples) {
   const Vec3f p = ray.origin + ray.direction * t;
   const Vec3f base = nearest_atom_colour(v, p);
-  samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
-  const Vec3f n = safe_normal(v.overlay.gradient(p, rp.gradient), -ray.direction);
+  // The overlay has no stored gradient: precomputed falls back to central differences.
+  const GradientMethod m = rp.gradient == GradientMethod::kPrecomputed
+                               ? GradientMethod::kCentralDifference
+                               : rp.gradient;
+  samples += m == GradientMethod::kCentralDifference ? 6 : 1;
+  const Vec3f n = safe_normal(v.overlay.gradient(p, m), -ray.direction);
   const SurfaceCoefficients k{rp.shading.ambient, rp.shading.diffuse, rp.shading.specular};
   return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction,
                      light_at(rp, v, p, samples), depth_cue(rp.shading, t));

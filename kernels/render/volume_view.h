@@ -13,6 +13,8 @@ namespace hvc {
 enum class GradientMethod : int {
   kCentralDifference = 0,  // six extra samples one voxel apart
   kTrilinearAnalytic = 1,  // derivative of the trilinear interpolant in the sample's cell
+  kPrecomputed = 2,        // central differences stored per voxel, interpolated (3 samples;
+                           // equal to kCentralDifference away from the border)
 };
 
 struct VolumeView {
@@ -28,8 +30,8 @@ struct VolumeView {
   // axes, d/dp = (A^-1)^T d/du.
   HVC_HD Vec3f gradient(Vec3f world, GradientMethod method) const {
     const Vec3f u = geometry.index_from_world(world);
-    const Vec3f g = method == GradientMethod::kCentralDifference ? central_difference(u)
-                                                                 : trilinear_derivative(u);
+    const Vec3f g = method == GradientMethod::kTrilinearAnalytic ? trilinear_derivative(u)
+                                                                 : central_difference(u);
     const Mat3<float>& m = geometry.inverse_axes;
     return {m.m[0][0] * g.x + m.m[1][0] * g.y + m.m[2][0] * g.z,
             m.m[0][1] * g.x + m.m[1][1] * g.y + m.m[2][1] * g.z,
