@@ -1,5 +1,6 @@
-// The server's configuration: where it listens, what it renders with, and its limits. Every
-// field has a command-line flag (server/main.cpp) and a default that suits one workstation.
+// The server's configuration: where it listens, what it renders with, and its limits. Each
+// field has a default that suits one workstation; the ones a deployment sets have command-line
+// flags (server/main.cpp), the rest are for tests and benchmarks.
 #pragma once
 
 #include <cstddef>
@@ -23,15 +24,14 @@ struct ServerConfig {
   int max_sequence_frames = 10000;
   int keepalive_ms = 20000;  // pings idle clients; dead ones go within a minute
   int keepalive_timeout_ms = 10000;
-  int refine_after_ms = 120;
-  int pipeline_depth = 3;  // frames of one session rendering or encoding at once  // camera still
-                           // this long: a FINAL frame follows
-  int encode_threads = 0;  // 0: half the cores, at least 2
-  int render_workers = 0;  // 0: 2 on CUDA, 1 on the CPU backend
-  std::string api_token;   // non-empty: every call needs "authorization:
-                           // Bearer TOKEN" metadata
+  int refine_after_ms = 120;  // camera still this long: a FINAL frame follows
+  int pipeline_depth = 3;     // frames of one session rendering or encoding at once
+  int encode_threads = 0;     // 0: half the cores, at least 2
+  int render_workers = 0;     // 0: 4 on CUDA (each renders on its own stream), 1 on the CPU
+  std::string api_token;      // non-empty: every call needs "authorization: Bearer TOKEN"
   std::size_t max_resident_bytes_per_scene = std::size_t(2) << 30;
   bool pool_buffers = true;  // reuse frame buffers (off only to measure what the pool saves)
+  bool planar_jpeg = true;   // 4:2:0 frames as YUV planes from the backend (off: RGB, to measure)
 };
 
 }  // namespace hvc::server

@@ -18,8 +18,8 @@ void keep_large_buffers_mapped() {
 }
 
 FramePipeline::FramePipeline(int render_workers, int encode_threads, Metrics& metrics,
-                             BufferPool& pool)
-    : metrics_(metrics), pool_(pool) {
+                             BufferPool& pool, bool planar_jpeg)
+    : metrics_(metrics), pool_(pool), planar_jpeg_(planar_jpeg) {
   for (int i = 0; i < render_workers; ++i) threads_.emplace_back([this] { render_loop(); });
   for (int i = 0; i < encode_threads; ++i) threads_.emplace_back([this] { encode_loop(); });
 }
@@ -66,11 +66,15 @@ void FramePipeline::render_loop() {
       render_queue_.pop_front();
     }
     EncodeJob e{std::move(job), {}, steady_now_us()};
+    const bool planar = planar_jpeg_ && e.job.jpeg.subsampling == ChromaSubsampling::k420;
+    e.job.request.outputs.rgb8 = !planar;
+    e.job.request.outputs.yuv420 = planar;
     e.image.pixels.rgb8 = pool_.acquire();
+    if (planar) e.image.pixels.yuv420 = pool_.acquire();
     const Status s = e.job.scene->renderer->render_into(e.job.request, e.image);
     if (e.job.rendered) e.job.rendered();
     if (!s.ok()) {
-      pool_.release(std::move(e.image.pixels.rgb8));
+      release_pixels(e.image.pixels);
       e.job.done(s);
       continue;
     }
@@ -80,6 +84,11 @@ void FramePipeline::render_loop() {
     encode_queue_.push_back(std::move(e));
     encode_wake_.notify_one();
   }
+}
+
+void FramePipeline::release_pixels(RenderOutput& pixels) {
+  pool_.release(std::move(pixels.rgb8));
+  pool_.release(std::move(pixels.yuv420));
 }
 
 void FramePipeline::encode_loop() {
@@ -98,10 +107,14 @@ void FramePipeline::encode_loop() {
     frame->jpeg = pool_.acquire();
     const auto t0 = std::chrono::steady_clock::now();
     const RenderOutput& px = e.image.pixels;
-    const Status s = encoder.encode(px.rgb8.data(), px.width, px.height, e.job.jpeg, frame->jpeg);
+    const Status s =
+        e.job.request.outputs.yuv420
+            ? encoder.encode_yuv420(px.yuv420.data(), px.width, px.height, e.job.jpeg.quality,
+                                    frame->jpeg)
+            : encoder.encode(px.rgb8.data(), px.width, px.height, e.job.jpeg, frame->jpeg);
     frame->encode_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    pool_.release(std::move(e.image.pixels.rgb8));
+    release_pixels(e.image.pixels);
     if (!s.ok()) {
       e.job.done(s);
       continue;

@@ -40,7 +40,10 @@ class FramePipeline {
  public:
   using Done = std::function<void(StatusOr<std::shared_ptr<EncodedFrame>>)>;
 
-  FramePipeline(int render_workers, int encode_threads, Metrics& metrics, BufferPool& pool);
+  // planar_jpeg: 4:2:0 frames leave the backend as YUV planes (converted where they were
+  // rendered: half the bytes of RGB off the GPU) and go to libjpeg-turbo's planar encoder.
+  FramePipeline(int render_workers, int encode_threads, Metrics& metrics, BufferPool& pool,
+                bool planar_jpeg = true);
   ~FramePipeline();
 
   struct Job {
@@ -65,9 +68,11 @@ class FramePipeline {
   };
   void render_loop();
   void encode_loop();
+  void release_pixels(RenderOutput& pixels);  // its buffers back to the pool
 
   Metrics& metrics_;
   BufferPool& pool_;
+  const bool planar_jpeg_;
   std::mutex mutex_;
   std::condition_variable render_wake_, encode_wake_;
   std::deque<Job> render_queue_;

@@ -14,7 +14,7 @@ constexpr const char* kUsage =
     "usage: hvcast-server [--listen ADDR] [--backend cpu|cuda|auto] [--scenes DIR]\n"
     "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
     "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
-    "                     [--api-token TOKEN] [--log-level debug|info|warn]\n"
+    "                     [--render-workers N] [--api-token TOKEN] [--log-level debug|info|warn]\n"
     "  Serves the built-in scenes (and the *.json scene files of DIR) on ADDR\n"
     "  (default 127.0.0.1:50051). CUDA where a GPU exists, else the CPU backend (auto).\n"
     "  With --api-token, every call needs 'authorization: Bearer TOKEN' metadata.\n"
@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
       } else if (flag == "--encode-threads") {
         HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 256));
         config.encode_threads = static_cast<int>(n);
+      } else if (flag == "--render-workers") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 64));
+        config.render_workers = static_cast<int>(n);
       } else if (flag == "--api-token") {
         config.api_token = v;
       } else if (flag == "--log-level") {

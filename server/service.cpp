@@ -96,8 +96,9 @@ HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, Backend& backen
   const int encoders = config_.encode_threads > 0 ? config_.encode_threads
                                                   : static_cast<int>(std::max(2u, cores / 2));
   const int renderers = config_.render_workers > 0 ? config_.render_workers
-                                                   : (backend.kind() == BackendKind::kCuda ? 2 : 1);
-  pipeline_ = std::make_unique<FramePipeline>(renderers, encoders, metrics_, pool_);
+                                                   : (backend.kind() == BackendKind::kCuda ? 4 : 1);
+  pipeline_ =
+      std::make_unique<FramePipeline>(renderers, encoders, metrics_, pool_, config_.planar_jpeg);
   sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_);
   log::get("server")->info("backend {}; {} render worker(s), {} JPEG encoder(s)",
                            backend.describe(), renderers, encoders);

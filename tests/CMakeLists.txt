@@ -14,6 +14,7 @@ add_executable(hvcast_core_tests
   core/backend/backend_test.cpp
   core/backend/distance_transform_test.cpp
   core/backend/light_sweep_test.cpp
+  core/backend/render_outputs_test.cpp
   core/scene/scene_test.cpp
   core/scene/evaluator_test.cpp
   core/tools/inspect_cli_test.cpp
@@ -28,6 +29,7 @@ add_executable(hvcast_core_tests
   core/tools/sonify_cli_test.cpp
   kernels/plucked_string_test.cpp
   kernels/fast_math_test.cpp
+  kernels/yuv420_test.cpp
   core/hard_cases/hard_cases_test.cpp
   kernels/grid_index_test.cpp
   kernels/trilinear_test.cpp

@@ -55,6 +55,13 @@ Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<fl
   return ok_status();
 }
 
+Status check_output_formats(const OutputFormats& formats) {
+  if (!formats.rgb8 && !formats.rgb_float && !formats.yuv420) {
+    return invalid_argument("render: no output format asked for (rgb8, rgb_float or yuv420)");
+  }
+  return ok_status();
+}
+
 Status check_render_frame(const RenderFrame& frame) {
   const RenderParams& p = frame.params;
   if (!frame.geometry || !frame.colour) {

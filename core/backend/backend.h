@@ -48,12 +48,21 @@ struct RenderFrame {
   std::vector<AtomPaint> atoms;
 };
 
+// Which images a render returns; on CUDA each one is a device-to-host copy, so a server that
+// encodes 4:2:0 JPEG asks for the YUV planes alone (half the bytes of RGB).
+struct OutputFormats {
+  bool rgb8 = true;        // RenderOutput::rgb8
+  bool rgb_float = false;  // RenderOutput::rgb (tests, the accuracy report)
+  bool yuv420 = false;     // RenderOutput::yuv420
+};
+
 struct RenderOutput {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb8;  // width * height * 3, top row first
-  std::vector<float> rgb;          // the same in float, when asked for (tests, accuracy)
-  std::uint64_t samples = 0;       // trilinear samples taken over the image
-  double kernel_ms = -1.0;         // device time of the ray-casting kernel; negative on CPU
+  std::vector<std::uint8_t> rgb8;    // width * height * 3, top row first, when asked for
+  std::vector<float> rgb;            // the same in float, when asked for
+  std::vector<std::uint8_t> yuv420;  // JFIF 4:2:0 planes (kernels/image/yuv420.h), when asked for
+  std::uint64_t samples = 0;         // trilinear samples taken over the image
+  double kernel_ms = -1.0;           // device time of the ray-casting kernel; negative on CPU
 };
 
 struct DistanceTransformSettings {
@@ -89,9 +98,10 @@ class Backend {
                                      const std::vector<float>& extinction, Vec3f light_direction,
                                      std::vector<float>& transmittance) = 0;
 
-  // Ray casts one image (kernels/render/ray_march.h per pixel). `want_float` also fills
-  // out.rgb. Safe to call from several threads; calls may be serialised.
-  virtual Status render(const RenderFrame& frame, bool want_float, RenderOutput& out) = 0;
+  // Ray casts one image (kernels/render/ray_march.h per pixel) and fills the outputs `formats`
+  // asks for (at least one); the others are left empty. Safe to call from several threads.
+  virtual Status render(const RenderFrame& frame, const OutputFormats& formats,
+                        RenderOutput& out) = 0;
 };
 
 // The kernels' view of a frame's volumes; data_of(volume) gives the pointer the backend reads
@@ -118,6 +128,7 @@ inline constexpr int kMaxImageSide = 8192;
 // Checks a frame before either backend renders it: required volumes present and consistent,
 // image size and march parameters in range.
 Status check_render_frame(const RenderFrame& frame);
+Status check_output_formats(const OutputFormats& formats);
 
 // Checks shared by every backend before it runs a distance transform or a light sweep.
 Status check_volume(const VolumeLayout& layout, const std::vector<float>& values, const char* what);

@@ -4,6 +4,7 @@
 #include "core/backend/backend.h"
 #include "core/backend/thread_pool.h"
 #include "kernels/field/sample_points.h"
+#include "kernels/image/yuv420.h"
 #include "kernels/lighting/light_sweep.h"
 #include "kernels/sdf/distance_transform_1d.h"
 
@@ -95,7 +96,9 @@ class CpuBackend final : public Backend {
     return ok_status();
   }
 
-  Status render(const RenderFrame& frame, bool want_float, RenderOutput& out) override {
+  Status render(const RenderFrame& frame, const OutputFormats& formats,
+                RenderOutput& out) override {
+    HVC_RETURN_IF_ERROR(check_output_formats(formats));
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
     const RenderVolumes volumes = make_render_volumes(
         frame, [](const NodeVolume& v) { return v.values.data(); }, frame.atoms.data());
@@ -103,12 +106,13 @@ class CpuBackend final : public Backend {
     const int w = rp.camera.width, h = rp.camera.height;
     out.width = w;
     out.height = h;
+    // The 8-bit image is where the YUV planes come from, so it is drawn even when not returned.
     out.rgb8.resize(static_cast<std::size_t>(w) * h * 3);
-    if (want_float)
+    if (formats.rgb_float)
       out.rgb.resize(out.rgb8.size());
     else
       out.rgb.clear();
-    float* rgb = want_float ? out.rgb.data() : nullptr;
+    float* rgb = formats.rgb_float ? out.rgb.data() : nullptr;
     // Rows interleaved over the threads: a molecule in the middle of the image would leave the
     // threads holding the top and bottom rows idle with contiguous blocks.
     const long long threads = pool_.size();
@@ -124,6 +128,18 @@ class CpuBackend final : public Backend {
       samples += local;
     });
     out.samples = samples.load();
+    if (formats.yuv420) {
+      const Yuv420Layout l = yuv420_layout(w, h);
+      out.yuv420.resize(l.total_bytes());
+      pool_.parallel_for(l.chroma_height, [&](long long b, long long e) {
+        for (long long cy = b; cy < e; ++cy)
+          for (int cx = 0; cx < l.chroma_width; ++cx)
+            rgb_to_yuv420_block(out.rgb8.data(), l, cx, static_cast<int>(cy), out.yuv420.data());
+      });
+    } else {
+      out.yuv420.clear();
+    }
+    if (!formats.rgb8) out.rgb8.clear();  // keeps its capacity for the next frame
     return ok_status();
   }
 

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -9,6 +10,7 @@
 #include "kernels/cuda/light_sweep.cuh"
 #include "kernels/cuda/render.cuh"
 #include "kernels/cuda/sample_points.cuh"
+#include "kernels/cuda/yuv420.cuh"
 
 namespace hvc {
 namespace {
@@ -118,6 +120,49 @@ struct ReusableBuffer {
     capacity = 0;
     HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&ptr, count * sizeof(T)));
     capacity = count;
+    return ok_status();
+  }
+};
+
+// Page-locked host memory that grows and is reused: device-to-host copies into it run at the
+// bus's speed and asynchronously on a stream (pageable memory is staged by the driver).
+struct PinnedBuffer {
+  unsigned char* ptr = nullptr;
+  std::size_t capacity = 0;
+  ~PinnedBuffer() {
+    if (ptr != nullptr) cudaFreeHost(ptr);
+  }
+  Status reserve(std::size_t bytes) {
+    if (bytes <= capacity) return ok_status();
+    if (ptr != nullptr) cudaFreeHost(ptr);
+    ptr = nullptr;
+    capacity = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaMallocHost(&ptr, bytes));
+    capacity = bytes;
+    return ok_status();
+  }
+};
+
+// What one render in flight owns: its stream, its device outputs, its pinned staging and its
+// timing events. Renders from different threads take different slots, so their kernels and
+// copies overlap on the device instead of queueing behind one lock.
+struct RenderSlot {
+  cudaStream_t stream = nullptr;
+  cudaEvent_t begin = nullptr, end = nullptr;
+  ReusableBuffer<AtomPaint> atoms;
+  ReusableBuffer<unsigned char> rgb8, yuv420;
+  ReusableBuffer<float> rgb;
+  ReusableBuffer<unsigned long long> samples;
+  PinnedBuffer staging;
+  ~RenderSlot() {
+    if (begin) cudaEventDestroy(begin);
+    if (end) cudaEventDestroy(end);
+    if (stream) cudaStreamDestroy(stream);
+  }
+  Status create() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&begin));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&end));
     return ok_status();
   }
 };
@@ -234,69 +279,133 @@ class CudaBackend final : public Backend {
     return d_t.download(transmittance, d.count());
   }
 
-  Status render(const RenderFrame& frame, bool want_float, RenderOutput& out) override {
+  Status render(const RenderFrame& frame, const OutputFormats& formats,
+                RenderOutput& out) override {
+    HVC_RETURN_IF_ERROR(check_output_formats(formats));
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
-    std::lock_guard<std::mutex> lock(render_mutex_);
     std::map<const NodeVolume*, const float*> device;
-    for (const auto* v : {&frame.geometry, &frame.colour, &frame.overlay, &frame.lighting,
-                          &frame.gradient[0], &frame.gradient[1], &frame.gradient[2]}) {
-      if (!*v) continue;
-      HVC_ASSIGN_OR_RETURN(device[v->get()], volumes_.device_copy(*v));
+    {
+      std::lock_guard<std::mutex> lock(volumes_mutex_);
+      for (const auto* v : {&frame.geometry, &frame.colour, &frame.overlay, &frame.lighting,
+                            &frame.gradient[0], &frame.gradient[1], &frame.gradient[2]}) {
+        if (!*v) continue;
+        HVC_ASSIGN_OR_RETURN(device[v->get()], volumes_.device_copy(*v));
+      }
     }
-    HVC_RETURN_IF_ERROR(atoms_.reserve(std::max<std::size_t>(frame.atoms.size(), 1)));
-    if (!frame.atoms.empty()) {
-      HVC_CUDA_RETURN_IF_ERROR(cudaMemcpy(atoms_.ptr, frame.atoms.data(),
-                                          frame.atoms.size() * sizeof(AtomPaint),
-                                          cudaMemcpyHostToDevice));
-    }
-    const RenderVolumes volumes = make_render_volumes(
-        frame, [&](const NodeVolume& v) { return device.at(&v); }, atoms_.ptr);
-    const RenderParams& rp = frame.params;
-    const std::size_t channels = static_cast<std::size_t>(rp.camera.width) * rp.camera.height * 3;
-    HVC_RETURN_IF_ERROR(rgb8_.reserve(channels));
-    if (want_float) {
-      HVC_RETURN_IF_ERROR(rgb_.reserve(channels));
-    }
-    HVC_RETURN_IF_ERROR(samples_.reserve(1));
-    HVC_CUDA_RETURN_IF_ERROR(cudaMemset(samples_.ptr, 0, sizeof(unsigned long long)));
-    const dim3 block(16, 8);
-    const dim3 grid((rp.camera.width + block.x - 1) / block.x,
-                    (rp.camera.height + block.y - 1) / block.y);
-    KernelTimer timer;
-    HVC_RETURN_IF_ERROR(timer.start());
-    cuda::render_kernel<<<grid, block>>>(rp, volumes, rgb8_.ptr, want_float ? rgb_.ptr : nullptr,
-                                         samples_.ptr);
-    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    HVC_RETURN_IF_ERROR(timer.stop(out.kernel_ms));
-    out.width = rp.camera.width;
-    out.height = rp.camera.height;
-    out.rgb8.resize(channels);
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMemcpy(out.rgb8.data(), rgb8_.ptr, channels, cudaMemcpyDeviceToHost));
-    if (want_float) {
-      out.rgb.resize(channels);
-      HVC_CUDA_RETURN_IF_ERROR(
-          cudaMemcpy(out.rgb.data(), rgb_.ptr, channels * sizeof(float), cudaMemcpyDeviceToHost));
-    } else {
-      out.rgb.clear();
-    }
-    unsigned long long samples = 0;
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMemcpy(&samples, samples_.ptr, sizeof samples, cudaMemcpyDeviceToHost));
-    out.samples = samples;
-    return ok_status();
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<RenderSlot> slot, take_slot());
+    const Status s = render_on(*slot, frame, device, formats, out);
+    give_back_slot(std::move(slot));
+    return s;
   }
 
   double last_kernel_ms() const override { return last_kernel_ms_; }
 
  private:
+  StatusOr<std::unique_ptr<RenderSlot>> take_slot() {
+    {
+      std::lock_guard<std::mutex> lock(slots_mutex_);
+      if (!free_slots_.empty()) {
+        auto slot = std::move(free_slots_.back());
+        free_slots_.pop_back();
+        return StatusOr<std::unique_ptr<RenderSlot>>(std::move(slot));
+      }
+    }
+    auto slot = std::make_unique<RenderSlot>();
+    HVC_RETURN_IF_ERROR(slot->create());
+    return StatusOr<std::unique_ptr<RenderSlot>>(std::move(slot));
+  }
+  void give_back_slot(std::unique_ptr<RenderSlot> slot) {
+    std::lock_guard<std::mutex> lock(slots_mutex_);
+    free_slots_.push_back(std::move(slot));
+  }
+
+  // The ray cast, the optional YUV conversion and the copies back, all on the slot's stream.
+  Status render_on(RenderSlot& slot, const RenderFrame& frame,
+                   const std::map<const NodeVolume*, const float*>& device,
+                   const OutputFormats& formats, RenderOutput& out) {
+    cudaStream_t st = slot.stream;
+    HVC_RETURN_IF_ERROR(slot.atoms.reserve(std::max<std::size_t>(frame.atoms.size(), 1)));
+    if (!frame.atoms.empty()) {
+      HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(slot.atoms.ptr, frame.atoms.data(),
+                                               frame.atoms.size() * sizeof(AtomPaint),
+                                               cudaMemcpyHostToDevice, st));
+    }
+    const RenderVolumes volumes = make_render_volumes(
+        frame, [&](const NodeVolume& v) { return device.at(&v); }, slot.atoms.ptr);
+    const RenderParams& rp = frame.params;
+    const int w = rp.camera.width, h = rp.camera.height;
+    const std::size_t channels = static_cast<std::size_t>(w) * h * 3;
+    const Yuv420Layout yuv = yuv420_layout(w, h);
+    HVC_RETURN_IF_ERROR(slot.rgb8.reserve(channels));
+    if (formats.rgb_float) HVC_RETURN_IF_ERROR(slot.rgb.reserve(channels));
+    if (formats.yuv420) HVC_RETURN_IF_ERROR(slot.yuv420.reserve(yuv.total_bytes()));
+    HVC_RETURN_IF_ERROR(slot.samples.reserve(1));
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemsetAsync(slot.samples.ptr, 0, sizeof(unsigned long long), st));
+
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(slot.begin, st));
+    const dim3 block(16, 8);
+    const dim3 grid((w + block.x - 1) / block.x, (h + block.y - 1) / block.y);
+    cuda::render_kernel<<<grid, block, 0, st>>>(
+        rp, volumes, slot.rgb8.ptr, formats.rgb_float ? slot.rgb.ptr : nullptr, slot.samples.ptr);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(slot.end, st));
+    if (formats.yuv420) {
+      const dim3 yblock(32, 8);
+      const dim3 ygrid((yuv.chroma_width + 31) / 32, (yuv.chroma_height + 7) / 8);
+      cuda::yuv420_kernel<<<ygrid, yblock, 0, st>>>(slot.rgb8.ptr, yuv, slot.yuv420.ptr);
+      HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    }
+
+    // One staging area: samples, then each output asked for.
+    struct Part {
+      const void* device;
+      std::size_t bytes;
+    };
+    std::vector<Part> parts{{slot.samples.ptr, sizeof(unsigned long long)}};
+    if (formats.rgb8) parts.push_back({slot.rgb8.ptr, channels});
+    if (formats.rgb_float) parts.push_back({slot.rgb.ptr, channels * sizeof(float)});
+    if (formats.yuv420) parts.push_back({slot.yuv420.ptr, yuv.total_bytes()});
+    std::size_t total = 0;
+    for (const Part& p : parts) total += (p.bytes + 15) / 16 * 16;
+    HVC_RETURN_IF_ERROR(slot.staging.reserve(total));
+    std::vector<const unsigned char*> staged;
+    std::size_t offset = 0;
+    for (const Part& p : parts) {
+      HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(slot.staging.ptr + offset, p.device, p.bytes,
+                                               cudaMemcpyDeviceToHost, st));
+      staged.push_back(slot.staging.ptr + offset);
+      offset += (p.bytes + 15) / 16 * 16;
+    }
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(st));
+    float kernel_ms = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventElapsedTime(&kernel_ms, slot.begin, slot.end));
+
+    out.width = w;
+    out.height = h;
+    out.kernel_ms = kernel_ms;
+    unsigned long long samples = 0;
+    std::memcpy(&samples, staged[0], sizeof samples);
+    out.samples = samples;
+    std::size_t next = 1;
+    auto unstage = [&](bool wanted, auto& vec, std::size_t count) {
+      if (!wanted) {
+        vec.clear();
+        return;
+      }
+      vec.resize(count);
+      std::memcpy(vec.data(), staged[next++], count * sizeof(vec[0]));
+    };
+    unstage(formats.rgb8, out.rgb8, channels);
+    unstage(formats.rgb_float, out.rgb, channels);
+    unstage(formats.yuv420, out.yuv420, yuv.total_bytes());
+    return ok_status();
+  }
+
   cudaDeviceProp prop_;
-  std::mutex render_mutex_;
-  DeviceVolumeCache volumes_;
-  ReusableBuffer<AtomPaint> atoms_;
-  ReusableBuffer<unsigned char> rgb8_;
-  ReusableBuffer<float> rgb_;
-  ReusableBuffer<unsigned long long> samples_;
+  std::mutex volumes_mutex_;
+  DeviceVolumeCache volumes_;  // guarded by volumes_mutex_
+  std::mutex slots_mutex_;
+  std::vector<std::unique_ptr<RenderSlot>> free_slots_;  // guarded by slots_mutex_
   double last_kernel_ms_ = -1.0;
 };
 

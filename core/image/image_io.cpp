@@ -7,6 +7,8 @@
 #include <fstream>
 #include <memory>
 
+#include "kernels/image/yuv420.h"
+
 namespace hvc {
 namespace {
 
@@ -52,14 +54,27 @@ JpegEncoder::~JpegEncoder() {
   if (handle_ != nullptr) tjDestroy(static_cast<tjhandle>(handle_));
 }
 
+namespace {
+
+Status check_jpeg_request(void* handle, int width, int height, int quality) {
+  if (handle == nullptr) return internal_error("libjpeg-turbo: no compressor");
+  if (width < 1 || height < 1) return invalid_argument("jpeg: empty image");
+  if (quality < 1 || quality > 100) {
+    return invalid_argument("jpeg quality must lie in 1..100, not " + std::to_string(quality));
+  }
+  return ok_status();
+}
+
+Status libjpeg_error(void* handle) {
+  return internal_error(std::string("libjpeg-turbo: ") +
+                        tjGetErrorStr2(static_cast<tjhandle>(handle)));
+}
+
+}  // namespace
+
 Status JpegEncoder::encode(const std::uint8_t* rgb, int width, int height,
                            const JpegOptions& options, std::vector<std::uint8_t>& out) {
-  if (handle_ == nullptr) return internal_error("libjpeg-turbo: no compressor");
-  if (width < 1 || height < 1) return invalid_argument("jpeg: empty image");
-  if (options.quality < 1 || options.quality > 100) {
-    return invalid_argument("jpeg quality must lie in 1..100, not " +
-                            std::to_string(options.quality));
-  }
+  HVC_RETURN_IF_ERROR(check_jpeg_request(handle_, width, height, options.quality));
   const int samp = tj_subsampling(options.subsampling);
   out.resize(tjBufSize(width, height, samp));
   unsigned char* dst = out.data();
@@ -67,8 +82,31 @@ Status JpegEncoder::encode(const std::uint8_t* rgb, int width, int height,
   // TJFLAG_NOREALLOC: write into our buffer (sized by tjBufSize), never reallocate it.
   if (tjCompress2(static_cast<tjhandle>(handle_), rgb, width, 0, height, TJPF_RGB, &dst, &size,
                   samp, options.quality, TJFLAG_NOREALLOC | TJFLAG_FASTDCT) != 0) {
-    return internal_error(std::string("libjpeg-turbo: ") +
-                          tjGetErrorStr2(static_cast<tjhandle>(handle_)));
+    return libjpeg_error(handle_);
+  }
+  out.resize(size);
+  return ok_status();
+}
+
+Status JpegEncoder::encode_yuv420(const std::uint8_t* planes, int width, int height, int quality,
+                                  std::vector<std::uint8_t>& out) {
+  HVC_RETURN_IF_ERROR(check_jpeg_request(handle_, width, height, quality));
+  const Yuv420Layout l = yuv420_layout(width, height);
+  // Our planes are libjpeg-turbo's 4:2:0 plane sizes, so the strides are the plane widths.
+  if (tjPlaneWidth(0, width, TJSAMP_420) != l.luma_width ||
+      tjPlaneHeight(1, height, TJSAMP_420) != l.chroma_height) {
+    return internal_error("jpeg: libjpeg-turbo's 4:2:0 plane sizes differ from ours");
+  }
+  const unsigned char* src[3] = {planes, planes + l.luma_bytes(),
+                                 planes + l.luma_bytes() + l.chroma_bytes()};
+  const int strides[3] = {l.luma_width, l.chroma_width, l.chroma_width};
+  out.resize(tjBufSize(width, height, TJSAMP_420));
+  unsigned char* dst = out.data();
+  unsigned long size = static_cast<unsigned long>(out.size());
+  if (tjCompressFromYUVPlanes(static_cast<tjhandle>(handle_), src, width, strides, height,
+                              TJSAMP_420, &dst, &size, quality,
+                              TJFLAG_NOREALLOC | TJFLAG_FASTDCT) != 0) {
+    return libjpeg_error(handle_);
   }
   out.resize(size);
   return ok_status();

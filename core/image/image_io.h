@@ -34,6 +34,10 @@ class JpegEncoder {
   // Encodes into `out` (resized to the JPEG's length).
   Status encode(const std::uint8_t* rgb, int width, int height, const JpegOptions& options,
                 std::vector<std::uint8_t>& out);
+  // Encodes 4:2:0 from JFIF YCbCr planes laid out as kernels/image/yuv420.h makes them (what a
+  // backend returns as RenderOutput::yuv420): no colour conversion or downsampling here.
+  Status encode_yuv420(const std::uint8_t* planes, int width, int height, int quality,
+                       std::vector<std::uint8_t>& out);
 
  private:
   void* handle_;

@@ -123,7 +123,7 @@ StatusOr<RenderedImage> SceneRenderer::render(const RenderRequest& request) {
 Status SceneRenderer::render_into(const RenderRequest& request, RenderedImage& out) {
   HVC_ASSIGN_OR_RETURN(const RenderFrame frame, prepare(request, &out.evaluate_ms));
   const auto t0 = std::chrono::steady_clock::now();
-  HVC_RETURN_IF_ERROR(backend_.render(frame, request.want_float, out.pixels));
+  HVC_RETURN_IF_ERROR(backend_.render(frame, request.outputs, out.pixels));
   out.render_ms = elapsed_ms(t0);
   out.kernel_ms = out.pixels.kernel_ms;
   out.step_bohr = frame.params.march.step;

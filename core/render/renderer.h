@@ -25,7 +25,7 @@ struct RenderRequest {
   std::optional<QualitySettings> settings;  // hand-set knobs instead of the preset's
   std::optional<hvcast::v1::Effects> effects;
   std::optional<Vec3f> light_direction;
-  bool want_float = false;  // also return the float image
+  OutputFormats outputs;  // 8-bit RGB unless asked otherwise
 };
 
 struct RenderedImage {

@@ -67,11 +67,11 @@ struct Context {
 // the ray-casting time (kernel time on CUDA) and the error against the reference.
 Row measure(Context& c, SceneRenderer& renderer, RenderRequest r, const std::string& knob,
             const std::string& setting) {
-  r.want_float = true;
+  r.outputs.rgb_float = true;
   auto first = renderer.render(r);
   exit_on_error(first.status(), (knob + " " + setting).c_str());
   const Error e = image_error(first->pixels.rgb, c.reference);
-  r.want_float = false;
+  r.outputs.rgb_float = false;
   std::vector<double> ms;
   for (int i = 0; i < c.repeat; ++i) {
     auto img = renderer.render(r);
@@ -111,7 +111,7 @@ void scene_knob(Context& c, const std::string& name, const std::string& setting,
     SceneRenderer renderer(variant, *c.backend);  // fresh: nothing cached
     RenderRequest r = c.base;
     r.quality = QualityPreset::kInteractive;
-    r.want_float = i == 0;
+    r.outputs.rgb_float = i == 0;
     auto img = renderer.render(r);
     exit_on_error(img.status(), name.c_str());
     if (i == 0) {
@@ -184,12 +184,12 @@ void storage_precision(Context& c) {
       }
     }
     RenderOutput out;
-    exit_on_error(c.backend->render(f, true, out), "render");
+    exit_on_error(c.backend->render(f, {.rgb8 = true, .rgb_float = true}, out), "render");
     const Error e = image_error(out.rgb, c.reference);
     std::vector<double> ms;
     for (int i = 0; i < c.repeat; ++i) {
       const double t0 = now_ms();
-      exit_on_error(c.backend->render(f, false, out), "render");
+      exit_on_error(c.backend->render(f, {}, out), "render");
       ms.push_back(out.kernel_ms >= 0 ? out.kernel_ms : now_ms() - t0);
     }
     c.rows.push_back({"storage precision", half ? "half (values rounded)" : "float", summarise(ms),
@@ -420,7 +420,7 @@ int bench_accuracy(int argc, char** argv) {
     SceneRenderer reference(c.scene, *cpu);
     RenderRequest r = c.base;
     r.quality = QualityPreset::kReference;
-    r.want_float = true;
+    r.outputs.rgb_float = true;
     std::fprintf(stderr, "rendering the reference on the CPU (%dx%d)...\n", size.width,
                  size.height);
     auto img = reference.render(r);

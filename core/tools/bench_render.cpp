@@ -68,12 +68,12 @@ struct Measured {
 Measured measure(SceneRenderer& renderer, RenderRequest r, const std::vector<float>& reference,
                  int repeat) {
   Measured m;
-  r.want_float = true;
+  r.outputs.rgb_float = true;
   auto first = renderer.render(r);
   exit_on_error(first.status(), "render");
   m.rmse = rmse(first->pixels.rgb, reference);
   m.samples_per_pixel = double(first->pixels.samples) / (double(r.width) * r.height);
-  r.want_float = false;
+  r.outputs.rgb_float = false;
   std::vector<double> wall, kernel;
   for (int i = 0; i < repeat; ++i) {
     auto img = renderer.render(r);
@@ -150,7 +150,7 @@ int bench_render(int argc, char** argv) {
   r.height = o.size.height;
   r.camera = framing_camera(volume_layout(shared->series->grid()));
   r.quality = QualityPreset::kReference;
-  r.want_float = true;
+  r.outputs.rgb_float = true;
   std::string effects_name = "all effects";
   if (!o.effects.empty()) {
     hvcast::v1::Effects fx;

@@ -10,6 +10,8 @@
 //            each viewer receives per second
 //   pool     frames per second and pool hits with the buffer pool and glibc's thresholds on
 //            (as the server runs) against off (malloc's defaults: frames fault in again)
+// --jpeg-from rgb sends 4:2:0 frames through RGB (the baseline) instead of the backend's YUV
+// planes.
 #include <grpcpp/grpcpp.h>
 #include <malloc.h>
 
@@ -144,7 +146,8 @@ int main(int argc, char** argv) {
   hvc::ImageSize size{0, 0};
   double seconds = 4, rate = 0, p99_limit = 50, fps_target = 30;
   std::string clients = "10,25,50,100", viewers = "10,50,100,200";
-  int encode_threads = 0;
+  int encode_threads = 0, render_workers = 0;
+  bool planar = true;
   hvc::ArgCursor args(argc, argv, 2);
   while (!args.done()) {
     const std::string flag(args.flag());
@@ -176,6 +179,13 @@ int main(int argc, char** argv) {
       viewers = *v;
     } else if (flag == "--encode-threads") {
       encode_threads = std::stoi(std::string(*v));
+    } else if (flag == "--render-workers") {
+      render_workers = std::stoi(std::string(*v));
+    } else if (flag == "--jpeg-from") {
+      if (*v != "yuv" && *v != "rgb") {
+        s = hvc::invalid_argument("--jpeg-from must be yuv or rgb, not '" + std::string(*v) + "'");
+      }
+      planar = *v == "yuv";
     } else {
       s = hvc::invalid_argument("unknown option '" + flag + "'");
     }
@@ -188,7 +198,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: hvcast-bench-stream single|many|viewers|pool [--backend B] [--size WxH]\n"
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
-                 "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n");
+                 "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
+                 "       [--render-workers N] [--jpeg-from yuv|rgb]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;
@@ -206,6 +217,8 @@ int main(int argc, char** argv) {
   config.encode_threads = encode_threads;
   config.max_updates_per_second = 1e6;
   config.pool_buffers = !pool_off;
+  config.planar_jpeg = planar;
+  config.render_workers = render_workers;
   auto server = hvc::server::RunningServer::start(config, **backend);
   if (!server.ok()) {
     std::fprintf(stderr, "hvcast-bench-stream: %s\n", server.status().to_string().c_str());
@@ -228,8 +241,8 @@ int main(int argc, char** argv) {
     a.mutable_image()->set_height(h);
     return a;
   };
-  std::printf("== streaming, built-in scene, %s, %s mode, loopback gRPC\n",
-              (*backend)->describe().c_str(), mode.c_str());
+  std::printf("== streaming, built-in scene, %s, %s mode, loopback gRPC, JPEG from %s\n",
+              (*backend)->describe().c_str(), mode.c_str(), planar ? "YUV planes" : "RGB");
 
   if (mode == "single" || mode == "pool") {
     if (size.width == 0) size = gpu ? hvc::ImageSize{1920, 1080} : hvc::ImageSize{640, 480};

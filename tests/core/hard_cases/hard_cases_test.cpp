@@ -73,7 +73,7 @@ bool finite_bits(float v) {
 
 void expect_sane(Backend& b, const RenderFrame& f, const std::string& what) {
   RenderOutput out;
-  const Status s = b.render(f, true, out);
+  const Status s = b.render(f, {.rgb8 = true, .rgb_float = true}, out);
   ASSERT_TRUE(s.ok()) << what << ": " << s.to_string();
   for (float v : out.rgb) {
     ASSERT_TRUE(finite_bits(v)) << what << " on " << b.describe();

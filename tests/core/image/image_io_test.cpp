@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <utility>
+
+#include "kernels/image/yuv420.h"
 
 #include "test_support.h"
 
@@ -30,6 +34,44 @@ TEST(ImageIo, PngRoundTripIsLossless) {
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->width, 37);
   EXPECT_EQ(back->pixels, img.pixels);
+}
+
+TEST(ImageIo, JpegFromYuvPlanesMatchesJpegFromRgbAtOddSizes) {
+  for (auto [w, h] : {std::pair{37, 23}, std::pair{64, 48}, std::pair{1, 1}, std::pair{2, 7}}) {
+    const Rgb8Image img =
+        w > 2 ? gradient_image(w, h)
+              : Rgb8Image{w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 3, 200)};
+    const Yuv420Layout l = yuv420_layout(w, h);
+    std::vector<std::uint8_t> planes(l.total_bytes());
+    for (int cy = 0; cy < l.chroma_height; ++cy)
+      for (int cx = 0; cx < l.chroma_width; ++cx)
+        rgb_to_yuv420_block(img.pixels.data(), l, cx, cy, planes.data());
+    JpegEncoder encoder;
+    std::vector<std::uint8_t> from_planes, from_rgb;
+    ASSERT_TRUE(encoder.encode_yuv420(planes.data(), w, h, 90, from_planes).ok()) << w << "x" << h;
+    ASSERT_TRUE(
+        encoder.encode(img.pixels.data(), w, h, {90, ChromaSubsampling::k420}, from_rgb).ok());
+    auto a = decode_jpeg(from_planes.data(), from_planes.size());
+    auto b = decode_jpeg(from_rgb.data(), from_rgb.size());
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->width, w);
+    ASSERT_EQ(a->height, h);
+    // The same transform and downsampling, rounded in float here and in fixed point there: a
+    // level of YCbCr moves a quantised coefficient now and then, no more.
+    int worst = 0;
+    double mean = 0;
+    for (std::size_t i = 0; i < a->pixels.size(); ++i) {
+      const int d = std::abs(int(a->pixels[i]) - int(b->pixels[i]));
+      worst = std::max(worst, d);
+      mean += double(d) / double(a->pixels.size());
+    }
+    EXPECT_LE(worst, 6) << w << "x" << h;
+    EXPECT_LT(mean, 0.5) << w << "x" << h;
+  }
+  JpegEncoder encoder;
+  std::vector<std::uint8_t> planes(6), out;
+  EXPECT_FALSE(encoder.encode_yuv420(planes.data(), 1, 1, 0, out).ok());
+  EXPECT_FALSE(encoder.encode_yuv420(planes.data(), 0, 1, 90, out).ok());
 }
 
 TEST(ImageIo, JpegRoundTripIsCloseAtEverySubsampling) {

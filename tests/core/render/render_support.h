@@ -46,7 +46,7 @@ inline RenderRequest framed_request(const Scene& scene, int w, int h, double azi
   r.width = w;
   r.height = h;
   r.camera = framing_camera(volume_layout(scene.series->grid()), azimuth, elevation);
-  r.want_float = true;
+  r.outputs.rgb_float = true;
   return r;
 }
 

@@ -1,0 +1,97 @@
+// What a backend's render returns: the formats asked for and no others, YUV 4:2:0 planes equal to
+// converting its own 8-bit image, and renders from several threads at once (CUDA gives each its
+// own stream and buffers) identical to the same renders one after another.
+#include <gtest/gtest.h>
+
+#include <thread>
+#include <vector>
+
+#include "core/backend/backends.h"
+#include "core/render/render_support.h"
+#include "kernels/image/yuv420.h"
+
+namespace hvc {
+namespace {
+
+std::vector<std::uint8_t> host_yuv420(const RenderOutput& out) {
+  const Yuv420Layout l = yuv420_layout(out.width, out.height);
+  std::vector<std::uint8_t> planes(l.total_bytes());
+  for (int cy = 0; cy < l.chroma_height; ++cy)
+    for (int cx = 0; cx < l.chroma_width; ++cx)
+      rgb_to_yuv420_block(out.rgb8.data(), l, cx, cy, planes.data());
+  return planes;
+}
+
+TEST(RenderOutputs, YuvPlanesEqualTheConvertedRgbImageOnEveryBackend) {
+  for (auto& backend : testing::available_backends()) {
+    SceneRenderer renderer(testing::builtin_scene(), *backend);
+    RenderRequest r = testing::framed_request(*testing::builtin_scene(), 75, 41);  // odd sizes
+    r.outputs = {.rgb8 = true, .rgb_float = false, .yuv420 = true};
+    auto both = renderer.render(r);
+    ASSERT_TRUE(both.ok()) << both.status().to_string();
+    ASSERT_EQ(both->pixels.yuv420.size(), yuv420_layout(75, 41).total_bytes());
+    EXPECT_TRUE(both->pixels.rgb.empty());
+    const auto expected = host_yuv420(both->pixels);
+    // Device and host round the same float expressions; contraction may move a value by one.
+    int worst = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      worst = std::max(worst, std::abs(int(expected[i]) - int(both->pixels.yuv420[i])));
+    EXPECT_LE(worst, 1) << backend->describe();
+
+    r.outputs = {.rgb8 = false, .rgb_float = false, .yuv420 = true};
+    auto planes_only = renderer.render(r);
+    ASSERT_TRUE(planes_only.ok());
+    EXPECT_TRUE(planes_only->pixels.rgb8.empty()) << backend->describe();
+    EXPECT_EQ(planes_only->pixels.yuv420, both->pixels.yuv420) << backend->describe();
+    EXPECT_EQ(planes_only->pixels.samples, both->pixels.samples);
+  }
+}
+
+TEST(RenderOutputs, AskingForNoOutputIsRefused) {
+  for (auto& backend : testing::available_backends()) {
+    SceneRenderer renderer(testing::builtin_scene(), *backend);
+    RenderRequest r = testing::framed_request(*testing::builtin_scene(), 8, 8);
+    r.outputs = {.rgb8 = false, .rgb_float = false, .yuv420 = false};
+    const auto out = renderer.render(r);
+    ASSERT_FALSE(out.ok());
+    EXPECT_NE(out.status().message().find("output format"), std::string::npos);
+  }
+}
+
+TEST(RenderOutputs, ConcurrentRendersMatchTheSameRendersOneAfterAnother) {
+  for (auto& backend : testing::available_backends()) {
+    SceneRenderer renderer(testing::builtin_scene(), *backend);
+    constexpr int kThreads = 4;
+    std::vector<RenderRequest> requests;
+    for (int i = 0; i < kThreads; ++i) {
+      RenderRequest r =
+          testing::framed_request(*testing::builtin_scene(), 48 + 8 * i, 36, 30.0 * i);
+      r.outputs = {.rgb8 = true, .rgb_float = false, .yuv420 = true};
+      requests.push_back(r);
+    }
+    std::vector<RenderedImage> serial(kThreads), parallel(kThreads);
+    for (int i = 0; i < kThreads; ++i) {
+      auto img = renderer.render(requests[i]);
+      ASSERT_TRUE(img.ok());
+      serial[i] = *img;
+    }
+    std::vector<std::thread> threads;
+    std::vector<Status> status(kThreads, ok_status());
+    for (int round = 0; round < 3; ++round) {
+      for (int i = 0; i < kThreads; ++i)
+        threads.emplace_back(
+            [&, i] { status[i] = renderer.render_into(requests[i], parallel[i]); });
+      for (auto& t : threads) t.join();
+      threads.clear();
+      for (int i = 0; i < kThreads; ++i) {
+        ASSERT_TRUE(status[i].ok()) << status[i].to_string();
+        EXPECT_EQ(parallel[i].pixels.rgb8, serial[i].pixels.rgb8)
+            << backend->describe() << " " << i;
+        EXPECT_EQ(parallel[i].pixels.yuv420, serial[i].pixels.yuv420) << backend->describe();
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hvc
