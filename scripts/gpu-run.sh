@@ -5,11 +5,11 @@
 #   tests.log      each test binary's output
 #   bench.log      the card, then every benchmark (SDF, render, streaming)
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
-#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,bench,accuracy]
+#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,bench,stream,accuracy]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bundle=${1:-bundle}
-parts=${2:-tests,bench,accuracy}
+parts=${2:-tests,bench,stream,accuracy}
 out=${OUT:-out/gpu}
 mkdir -p "$out"
 export LD_LIBRARY_PATH="$PWD/$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -40,16 +40,25 @@ if [[ $parts == *bench* ]]; then
   run "$bin/hvcast-bench" render --backend cuda --size 3840x2160 --repeat 20
   run "$bin/hvcast-bench" render --backend cpu --size 640x480 --repeat 5
   run "$bin/hvcast-bench" audio
-  # Streaming over loopback gRPC (server in process, clients on threads).
+  grep -vE '^(EDT|re-eval)' "$out/bench.log" | tail -n 40
+fi
+
+if [[ $parts == *stream* ]]; then
+  # Streaming over loopback gRPC (server in process, clients on threads); each figure with its
+  # baseline in the same run: JPEG from the backend's YUV planes against JPEG from RGB.
   s="$bin/hvcast-bench-stream"
-  run "$s" single --backend cuda --size 1920x1080 --seconds 6 --encode-threads 12
+  for from in yuv rgb; do
+    run "$s" single --backend cuda --size 1920x1080 --seconds 6 --encode-threads 12 --jpeg-from $from
+  done
   HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
   run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 \
+    --clients 10,25,50,75,100,125,150 --encode-threads 14 --jpeg-from yuv
   run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 --clients 10,25,50,75,100 \
-    --encode-threads 14
+    --encode-threads 14 --jpeg-from rgb
   run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 5 --viewers 10,25,50,100,200 \
     --encode-threads 14
-  grep -vE '^(EDT|sweep|re-eval)' "$out/bench.log" | tail -n 60
+  grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
 fi
 
 if [[ $parts == *accuracy* ]]; then

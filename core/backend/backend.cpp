@@ -69,10 +69,18 @@ Status check_render_frame(const RenderFrame& frame) {
   }
   HVC_RETURN_IF_ERROR(check_volume(frame.geometry->layout, frame.geometry->values, "geometry"));
   HVC_RETURN_IF_ERROR(check_volume(frame.colour->layout, frame.colour->values, "colour"));
+  // The same dimensions and geometry: the kernels index these volumes with the geometry's
+  // index-space position (one transform per sample for all of them).
   auto same_grid = [&](const NodeVolume& v) {
-    return v.layout.dims.nx == frame.geometry->layout.dims.nx &&
-           v.layout.dims.ny == frame.geometry->layout.dims.ny &&
-           v.layout.dims.nz == frame.geometry->layout.dims.nz;
+    const VolumeLayout& g = frame.geometry->layout;
+    const GridDims a = v.layout.dims, b = g.dims;
+    if (a.nx != b.nx || a.ny != b.ny || a.nz != b.nz) return false;
+    for (int r = 0; r < 3; ++r) {
+      if (v.layout.geometry.origin[r] != g.geometry.origin[r]) return false;
+      for (int c = 0; c < 3; ++c)
+        if (v.layout.geometry.axes.m[r][c] != g.geometry.axes.m[r][c]) return false;
+    }
+    return true;
   };
   if (!same_grid(*frame.colour))
     return invalid_argument("render: colour volume is on another grid");
@@ -110,12 +118,13 @@ Status check_render_frame(const RenderFrame& frame) {
 
 bool cuda_compiled() { return HVCAST_HAVE_CUDA != 0; }
 
-StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested) {
+StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested,
+                                                const BackendOptions& options) {
   if (requested == BackendKind::kCpu) return make_cpu_backend();
 #if HVCAST_HAVE_CUDA
-  if (requested == BackendKind::kCuda) return make_cuda_backend();
+  if (requested == BackendKind::kCuda) return make_cuda_backend(options);
   if (cuda_device_count() > 0) {
-    auto cuda = make_cuda_backend();
+    auto cuda = make_cuda_backend(options);
     if (cuda.ok()) return cuda;
     log::get("backend")->warn("CUDA device present but unusable ({}); using the CPU backend",
                               cuda.status().message());
@@ -123,6 +132,7 @@ StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested) {
     log::get("backend")->info("no CUDA device found; using the CPU backend");
   }
 #else
+  (void)options;
   if (requested == BackendKind::kCuda) {
     return failed_precondition("the CUDA backend was asked for, but this build has no CUDA");
   }

@@ -145,13 +145,21 @@ bool cuda_compiled();
 // Number of usable CUDA devices (0 when not compiled or none present).
 int cuda_device_count();
 
+// How the CUDA backend launches (the CPU backend has no options).
+struct BackendOptions {
+  // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
+  // instead of a launch per slice; off only to measure what the graph saves.
+  bool cuda_graphs = true;
+};
+
 // kCpu: always. kCuda: an error when CUDA was not built or no device exists (never a silent
 // switch). kAuto: CUDA where a device exists, else CPU, said once in the log.
-StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested);
+StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested,
+                                                const BackendOptions& options = {});
 
 std::unique_ptr<Backend> make_cpu_backend();
 #if HVCAST_HAVE_CUDA
-StatusOr<std::unique_ptr<Backend>> make_cuda_backend();
+StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& options);
 #endif
 
 }  // namespace hvc

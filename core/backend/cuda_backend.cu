@@ -40,9 +40,10 @@ struct DeviceBuffer {
   }
 };
 
-// Device time between start() and stop() on the default stream.
+// Device time between start() and stop() on a stream (the default one unless given).
 struct KernelTimer {
   cudaEvent_t begin = nullptr, end = nullptr;
+  cudaStream_t stream = nullptr;
   ~KernelTimer() {
     if (begin) cudaEventDestroy(begin);
     if (end) cudaEventDestroy(end);
@@ -50,11 +51,11 @@ struct KernelTimer {
   Status start() {
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&begin));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&end));
-    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(begin));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(begin, stream));
     return ok_status();
   }
   Status stop(double& ms) {
-    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(end));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(end, stream));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventSynchronize(end));
     float f = 0;
     HVC_CUDA_RETURN_IF_ERROR(cudaEventElapsedTime(&f, begin, end));
@@ -103,6 +104,52 @@ class DeviceVolumeCache {
     }
   }
   std::map<const NodeVolume*, Entry> entries_;
+};
+
+// The light sweep as one CUDA graph: captured per call (the light direction and buffers are
+// kernel arguments), applied to the cached executable graph by an update when only arguments
+// changed, instantiated again when the shape (slice count) did.
+class SweepGraph {
+ public:
+  ~SweepGraph() {
+    if (exec_) cudaGraphExecDestroy(exec_);
+    if (stream_) cudaStreamDestroy(stream_);
+  }
+  cudaStream_t stream() { return stream_; }
+  Status ensure_stream() {
+    if (stream_ == nullptr) HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreate(&stream_));
+    return ok_status();
+  }
+  // Records `launches` and makes the executable graph current; launch() runs it.
+  template <typename Launches>
+  Status capture(Launches&& launches) {
+    cudaGraph_t graph = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+    launches(stream_);
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamEndCapture(stream_, &graph));
+    if (exec_ != nullptr) {
+      cudaGraphExecUpdateResultInfo info{};
+      if (cudaGraphExecUpdate(exec_, graph, &info) != cudaSuccess) {
+        cudaGetLastError();  // a topology change: instantiate afresh below
+        cudaGraphExecDestroy(exec_);
+        exec_ = nullptr;
+      }
+    }
+    const cudaError_t made =
+        exec_ != nullptr ? cudaSuccess : cudaGraphInstantiate(&exec_, graph, 0);
+    cudaGraphDestroy(graph);
+    if (made != cudaSuccess) exec_ = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(made);
+    return ok_status();
+  }
+  Status launch() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(exec_, stream_));
+    return ok_status();
+  }
+
+ private:
+  cudaStream_t stream_ = nullptr;
+  cudaGraphExec_t exec_ = nullptr;
 };
 
 // A device buffer that grows and is reused across calls (frame outputs).
@@ -174,7 +221,7 @@ dim3 voxel_blocks(GridDims d, dim3 block) {
 
 class CudaBackend final : public Backend {
  public:
-  explicit CudaBackend(cudaDeviceProp prop) : prop_(prop) {}
+  CudaBackend(cudaDeviceProp prop, BackendOptions options) : prop_(prop), options_(options) {}
   BackendKind kind() const override { return BackendKind::kCuda; }
   std::string describe() const override {
     return std::string("cuda (") + prop_.name + ", sm_" + std::to_string(prop_.major) +
@@ -269,12 +316,26 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(d_t.allocate(d.count()));
     const dim3 block(16, 16);
     const dim3 grid((na + 15) / 16, (nb + 15) / 16);
+    auto launches = [&](cudaStream_t stream) {
+      for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
+        cuda::light_slice_kernel<<<grid, block, 0, stream>>>(d_sigma.ptr, d_t.ptr, d, sweep, slice,
+                                                             na, nb);
+      }
+    };
     KernelTimer timer;
-    HVC_RETURN_IF_ERROR(timer.start());
-    for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
-      cuda::light_slice_kernel<<<grid, block>>>(d_sigma.ptr, d_t.ptr, d, sweep, slice, na, nb);
+    if (!options_.cuda_graphs) {
+      HVC_RETURN_IF_ERROR(timer.start());
+      launches(nullptr);
+      HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+      HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
+      return d_t.download(transmittance, d.count());
     }
-    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    std::lock_guard<std::mutex> lock(sweep_mutex_);
+    HVC_RETURN_IF_ERROR(sweep_graph_.ensure_stream());
+    HVC_RETURN_IF_ERROR(sweep_graph_.capture(launches));
+    timer.stream = sweep_graph_.stream();
+    HVC_RETURN_IF_ERROR(timer.start());
+    HVC_RETURN_IF_ERROR(sweep_graph_.launch());
     HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
     return d_t.download(transmittance, d.count());
   }
@@ -402,6 +463,9 @@ class CudaBackend final : public Backend {
   }
 
   cudaDeviceProp prop_;
+  BackendOptions options_;
+  std::mutex sweep_mutex_;
+  SweepGraph sweep_graph_;  // guarded by sweep_mutex_
   std::mutex volumes_mutex_;
   DeviceVolumeCache volumes_;  // guarded by volumes_mutex_
   std::mutex slots_mutex_;
@@ -420,14 +484,14 @@ int cuda_device_count() {
   return count;
 }
 
-StatusOr<std::unique_ptr<Backend>> make_cuda_backend() {
+StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& options) {
   if (cuda_device_count() == 0) {
     return failed_precondition("the CUDA backend was asked for, but no CUDA device is present");
   }
   cudaDeviceProp prop{};
   HVC_CUDA_RETURN_IF_ERROR(cudaGetDeviceProperties(&prop, 0));
   HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(0));
-  return std::unique_ptr<Backend>(std::make_unique<CudaBackend>(prop));
+  return std::unique_ptr<Backend>(std::make_unique<CudaBackend>(prop, options));
 }
 
 }  // namespace hvc

@@ -192,8 +192,9 @@ void storage_precision(Context& c) {
       exit_on_error(c.backend->render(f, {}, out), "render");
       ms.push_back(out.kernel_ms >= 0 ? out.kernel_ms : now_ms() - t0);
     }
+    const double spp = double(out.samples) / (double(out.width) * out.height);
     c.rows.push_back({"storage precision", half ? "half (values rounded)" : "float", summarise(ms),
-                      e.rmse, e.psnr, e.max, 0, "", true});
+                      e.rmse, e.psnr, e.max, spp, "samples/px", true});
   }
 }
 

@@ -59,7 +59,9 @@ void print_row(const char* what, const std::pair<Timing, Timing>& t, const std::
   std::printf("  %s\n", extra.c_str());
 }
 
-int bench_sdf(hvc::Backend& backend, int n, int repeat) {
+// `loop` (CUDA only): the same backend launching the light sweep slice by slice instead of as a
+// CUDA graph, measured in the same run as the baseline.
+int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
   const float h = 8.0f / static_cast<float>(n);
   const hvc::Grid g = *hvc::Grid::create({n, n, n}, {-4, -4, -4}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
   const hvc::VolumeLayout l = hvc::volume_layout(g);
@@ -107,10 +109,11 @@ int bench_sdf(hvc::Backend& backend, int n, int repeat) {
        {std::pair<const char*, hvc::Vec3f>{"sweep, axis-aligned light", {0, 0, 1}},
         {"sweep, oblique light", {0.4f, -0.5f, 0.77f}}}) {
     std::vector<float> t;
-    print_row(
-        name,
-        time_runs(repeat, backend, [&] { return backend.light_transmittance(l, sigma, dir, t); }),
-        "");
+    const auto sweep = [&](hvc::Backend& b) {
+      return time_runs(repeat, b, [&] { return b.light_transmittance(l, sigma, dir, t); });
+    };
+    print_row(name, sweep(backend), loop != nullptr ? "one CUDA graph" : "");
+    if (loop != nullptr) print_row(name, sweep(*loop), "a launch per slice (baseline)");
   }
   // Re-evaluation of the built-in scene after a time change.
   auto scene = hvc::load_builtin_scene("hcn-hnc");
@@ -187,5 +190,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hvcast-bench: %s\n", backend.status().message().c_str());
     return 1;
   }
-  return bench_sdf(**backend, size, repeat);
+  std::unique_ptr<hvc::Backend> loop;
+  if ((*backend)->kind() == hvc::BackendKind::kCuda) {
+    auto b = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_graphs = false});
+    if (b.ok()) loop = std::move(b).value();
+  }
+  return bench_sdf(**backend, loop.get(), size, repeat);
 }

@@ -26,9 +26,10 @@ __global__ void edt_pass_kernel(int axis, GridDims d, float spacing, const float
   const long long line = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (line >= edt_line_count(axis, d)) return;
   const EdtLine l = edt_line(axis, d, line);
+  // Scratch interleaved across lines: element q of this line at [line + q * lines].
+  const long long lines = edt_line_count(axis, d);
   squared_distance_line(d2_in + l.start, feat_in + l.start, d2_out + l.start, feat_out + l.start,
-                        l.stride, l.n, spacing, v_scratch + line * l.n,
-                        z_scratch + line * (l.n + 1));
+                        l.stride, l.n, spacing, v_scratch + line, z_scratch + line, lines);
 }
 
 __global__ void correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds, GridDims d,

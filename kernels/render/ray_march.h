@@ -96,12 +96,13 @@ HVC_HD inline float light_at(const RenderParams& rp, const RenderVolumes& v, Vec
   return v.lighting.sample(p) * rp.light_intensity;
 }
 
-// Colour emitted by the volume sample at p with SDF value d.
+// Colour emitted by the volume sample at world position p (index-space u on the geometry's
+// grid, which the colour and gradient volumes share) with SDF value d.
 HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVolumes& v,
-                                         const Ray& ray, float t, Vec3f p, float d, float highlight,
-                                         int& samples) {
+                                         const Ray& ray, float t, Vec3f p, Vec3f u, float d,
+                                         float highlight, int& samples) {
   ++samples;
-  const Vec3f base = diverging_colour(v.colour.sample(p), rp.tf.colour_min, rp.tf.colour_max);
+  const Vec3f base = diverging_colour(v.colour.sample_index(u), rp.tf.colour_min, rp.tf.colour_max);
   const float light = light_at(rp, v, p, samples);
   if (!rp.effects.shading) {
     const float k = rp.shading.ambient;
@@ -110,10 +111,11 @@ HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVol
   Vec3f g;
   if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
     samples += 3;
-    g = {v.gradient[0].sample(p), v.gradient[1].sample(p), v.gradient[2].sample(p)};
+    g = {v.gradient[0].sample_index(u), v.gradient[1].sample_index(u),
+         v.gradient[2].sample_index(u)};
   } else {
     samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
-    g = v.geometry.gradient(p, rp.gradient);
+    g = v.geometry.gradient_at_index(u, rp.gradient);
   }
   const Vec3f n = safe_normal(g, -ray.direction);
   const SurfaceCoefficients k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
@@ -155,11 +157,15 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
   const float band_out = tf_support_outside(rp.tf) + rp.march.skip_margin;
   const float band_in = tf_support_inside(rp.tf) + rp.march.skip_margin;
   const float step = rp.march.step;
+  // The march runs in the geometry grid's index space (shared by the colour and gradient
+  // volumes): one transform per ray instead of one per sample and volume.
+  const Vec3f u_origin = v.geometry.geometry.index_from_world(ray.origin);
+  const Vec3f u_direction = v.geometry.geometry.inverse_axes * ray.direction;
   Accumulator acc;
   float t = span.t_enter;
   while (t < t_end) {
-    const Vec3f p = ray.origin + ray.direction * t;
-    const float d = v.geometry.sample(p);
+    const Vec3f u = u_origin + u_direction * t;
+    const float d = v.geometry.sample_index(u);
     ++out.samples;
     if (rp.march.skip_empty) {
       const float clear = d > band_out ? d - band_out : (-d > band_in ? -d - band_in : 0.0f);
@@ -175,7 +181,8 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
     const float alpha = rp.march.opacity_correction ? step_opacity(sigma, segment)
                                                     : step_opacity_linear(sigma, segment);
     if (alpha > 0.0f) {
-      acc.add(volume_sample_colour(rp, v, ray, t, p, d, h, out.samples), alpha);
+      const Vec3f p = ray.origin + ray.direction * t;
+      acc.add(volume_sample_colour(rp, v, ray, t, p, u, d, h, out.samples), alpha);
       if (acc.opaque(rp.march.termination)) break;
     }
     t += step;

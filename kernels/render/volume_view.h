@@ -29,7 +29,9 @@ struct VolumeView {
   // Gradient in world space (per bohr): the index-space gradient through the transposed inverse
   // axes, d/dp = (A^-1)^T d/du.
   HVC_HD Vec3f gradient(Vec3f world, GradientMethod method) const {
-    const Vec3f u = geometry.index_from_world(world);
+    return gradient_at_index(geometry.index_from_world(world), method);
+  }
+  HVC_HD Vec3f gradient_at_index(Vec3f u, GradientMethod method) const {
     const Vec3f g = method == GradientMethod::kTrilinearAnalytic ? trilinear_derivative(u)
                                                                  : central_difference(u);
     const Mat3<float>& m = geometry.inverse_axes;

@@ -12,10 +12,15 @@ namespace hvc {
 
 // Line of n samples at in[q * stride] (squared distances, negative = no seed yet) with features
 // feat_in[q * stride]; writes out/feat_out at the same offsets. spacing: sample distance (bohr).
-// Scratch: v (n ints), z (n + 1 floats).
+// Scratch: v (n ints), z (n + 1 floats), element q at [q * scratch_stride]: the CUDA backend
+// interleaves the scratch of neighbouring lines (stride = line count) so that a warp's threads,
+// one line each, touch neighbouring words instead of one sector each.
 HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, float* out,
                                          int* feat_out, long long stride, int n, float spacing,
-                                         int* v, float* z) {
+                                         int* v_scratch, float* z_scratch,
+                                         long long scratch_stride = 1) {
+  auto v = [&](int q) -> int& { return v_scratch[q * scratch_stride]; };
+  auto z = [&](int q) -> float& { return z_scratch[q * scratch_stride]; };
   int k = -1;
   for (int q = 0; q < n; ++q) {
     const float fq = in[q * stride];
@@ -24,22 +29,22 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
     for (;;) {
       if (k < 0) {
         k = 0;
-        v[0] = q;
-        z[0] = -3.0e38f;
-        z[1] = 3.0e38f;
+        v(0) = q;
+        z(0) = -3.0e38f;
+        z(1) = 3.0e38f;
         break;
       }
-      const int p = v[k];
+      const int p = v(k);
       const float xp = static_cast<float>(p) * spacing;
       const float s = ((fq + xq * xq) - (in[p * stride] + xp * xp)) / (2.0f * (xq - xp));
-      if (s <= z[k]) {
+      if (s <= z(k)) {
         --k;
         continue;
       }
       ++k;
-      v[k] = q;
-      z[k] = s;
-      z[k + 1] = 3.0e38f;
+      v(k) = q;
+      z(k) = s;
+      z(k + 1) = 3.0e38f;
       break;
     }
   }
@@ -53,8 +58,8 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
   int j = 0;
   for (int q = 0; q < n; ++q) {
     const float xq = static_cast<float>(q) * spacing;
-    while (z[j + 1] < xq) ++j;
-    const int p = v[j];
+    while (z(j + 1) < xq) ++j;
+    const int p = v(j);
     const float dx = xq - static_cast<float>(p) * spacing;
     out[q * stride] = in[p * stride] + dx * dx;
     feat_out[q * stride] = feat_in[p * stride];

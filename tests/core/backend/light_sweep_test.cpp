@@ -75,3 +75,33 @@ TEST(LightSweep, StaysInZeroToOneUnderHugeExtinctionAndRefusesAZeroDirection) {
 
 }  // namespace
 }  // namespace hvc
+
+namespace hvc {
+namespace {
+
+// The CUDA graph is captured per call and updated or instantiated again when the slice count
+// changes; every call, in any order of shapes and lights, must give what a launch per slice gives.
+TEST(LightSweep, CudaGraphGivesWhatALaunchPerSliceGivesAcrossShapesAndLights) {
+  if (cuda_device_count() == 0) GTEST_SKIP() << "no CUDA device: the graph runs on the GPU machine";
+  auto graph = make_backend(BackendKind::kCuda, {.cuda_graphs = true});
+  auto loop = make_backend(BackendKind::kCuda, {.cuda_graphs = false});
+  ASSERT_TRUE(graph.ok() && loop.ok());
+  int calls = 0;
+  for (GridDims d : {GridDims{16, 12, 20}, GridDims{30, 9, 11}, GridDims{16, 12, 20}}) {
+    const VolumeLayout l = cube_layout(d, 0.3f);
+    std::vector<float> extinction(d.count());
+    for (std::size_t i = 0; i < extinction.size(); ++i) extinction[i] = 0.1f * float(i % 17);
+    for (Vec3f dir : {Vec3f{0, 0, 1}, Vec3f{1, 0, 0}, Vec3f{0.3f, -0.5f, 0.8f}, Vec3f{0, -1, 0}}) {
+      std::vector<float> a, b;
+      ASSERT_TRUE((*graph)->light_transmittance(l, extinction, dir, a).ok());
+      ASSERT_TRUE((*loop)->light_transmittance(l, extinction, dir, b).ok());
+      EXPECT_EQ(a, b) << d.nx << "x" << d.ny << "x" << d.nz << " light " << dir.x << "," << dir.y
+                      << "," << dir.z;
+      ++calls;
+    }
+  }
+  EXPECT_EQ(calls, 12);
+}
+
+}  // namespace
+}  // namespace hvc
