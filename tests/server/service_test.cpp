@@ -362,5 +362,50 @@ TEST(Service, HealthCheckingAnswersServing) {
   EXPECT_EQ(bytes, std::string("\x08\x01", 2));  // status: SERVING
 }
 
+// Server reflection (grpcurl's way in), spoken as raw protobuf over a generic stream so the test
+// needs no copy of reflection.proto: ServerReflectionRequest{list_services: ""} is field 7, an
+// empty string; the answer lists the services by full name.
+TEST(Service, ReflectionListsTheServiceAndHealth) {
+  TestServer server;
+  grpc::GenericStub generic(server.channel());
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  grpc::CompletionQueue cq;
+  auto call = generic.PrepareCall(
+      &ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  auto step = [&](void* tag) {
+    void* got = nullptr;
+    bool ok = false;
+    return cq.Next(&got, &ok) && ok && got == tag;
+  };
+  int tags[5];
+  call->StartCall(&tags[0]);
+  ASSERT_TRUE(step(&tags[0]));
+  const std::string list_services("\x3a\x00", 2);
+  grpc::Slice slice(list_services);
+  grpc::ByteBuffer request(&slice, 1), response;
+  call->Write(request, &tags[1]);
+  ASSERT_TRUE(step(&tags[1]));
+  call->Read(&response, &tags[2]);
+  ASSERT_TRUE(step(&tags[2]));
+  call->WritesDone(&tags[3]);
+  ASSERT_TRUE(step(&tags[3]));
+  grpc::Status status;
+  call->Finish(&status, &tags[4]);
+  ASSERT_TRUE(step(&tags[4]));
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  std::vector<grpc::Slice> slices;
+  ASSERT_TRUE(response.Dump(&slices).ok());
+  std::string bytes;
+  for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  EXPECT_NE(bytes.find("hvcast.v1.HvcastService"), std::string::npos);
+  EXPECT_NE(bytes.find("grpc.health.v1.Health"), std::string::npos);
+  cq.Shutdown();
+  void* tag = nullptr;
+  bool ok = false;
+  while (cq.Next(&tag, &ok)) {
+  }
+}
+
 }  // namespace
 }  // namespace hvc
