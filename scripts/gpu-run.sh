@@ -5,11 +5,14 @@
 #   tests.log      each test binary's output
 #   bench.log      the card, then every benchmark (SDF, render, streaming)
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
-#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,bench,stream,accuracy]
+#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,bench,cpubench,stream,pool,accuracy]
+# (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
+# on the GPU host)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bundle=${1:-bundle}
-parts=${2:-tests,bench,stream,accuracy}
+parts=${2:-tests,bench,cpubench,stream,pool,accuracy}
+has() { [[ ",$parts," == *",$1,"* ]]; }
 out=${OUT:-out/gpu}
 mkdir -p "$out"
 export LD_LIBRARY_PATH="$PWD/$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -19,7 +22,7 @@ status=0
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee "$out/bench.log"
 lscpu | grep -E '^Model name|^CPU\(s\)' >> "$out/bench.log"
 
-if [[ $parts == *tests* ]]; then
+if has tests; then
   : > "$out/tests.log"
   for t in "$bin"/hvcast_*_tests; do
     echo "===== $(basename "$t")" >> "$out/tests.log"
@@ -32,36 +35,44 @@ run() {  # one benchmark, appended to bench.log and echoed
   echo "===== $*" >> "$out/bench.log"
   timeout 300 "$@" >> "$out/bench.log" 2>&1 || { status=1; echo "(failed: $*)" >> "$out/bench.log"; }
 }
-if [[ $parts == *bench* ]]; then
-  # The CUDA figures with the CPU baseline of the same machine, in the same run.
+if has bench; then
+  # The CUDA figures; the light sweep's launch-per-slice baseline runs in the same call.
   run "$bin/hvcast-bench" sdf --backend cuda --size 256 --repeat 5
-  run "$bin/hvcast-bench" sdf --backend cpu --size 256 --repeat 3
   run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 50
   run "$bin/hvcast-bench" render --backend cuda --size 3840x2160 --repeat 20
+  # A sparse volume like the issue's synthetic one: the scene padded onto 256^3.
+  run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 20 --padded 256
+fi
+if has cpubench; then
+  run "$bin/hvcast-bench" sdf --backend cpu --size 256 --repeat 3
   run "$bin/hvcast-bench" render --backend cpu --size 640x480 --repeat 5
   run "$bin/hvcast-bench" audio
+fi
+if has bench; then
   grep -vE '^(EDT|re-eval)' "$out/bench.log" | tail -n 40
 fi
 
-if [[ $parts == *stream* ]]; then
+if has stream; then
   # Streaming over loopback gRPC (server in process, clients on threads); each figure with its
   # baseline in the same run: JPEG from the backend's YUV planes against JPEG from RGB.
   s="$bin/hvcast-bench-stream"
   for from in yuv rgb; do
     run "$s" single --backend cuda --size 1920x1080 --seconds 6 --encode-threads 12 --jpeg-from $from
   done
-  HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
-  run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+  if has pool; then
+    HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+    run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+  fi
   run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 \
     --clients 10,25,50,75,100,125,150 --encode-threads 14 --jpeg-from yuv
   run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 --clients 10,25,50,75,100 \
     --encode-threads 14 --jpeg-from rgb
-  run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 5 --viewers 10,25,50,100,200 \
+  run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 5 --viewers ${VIEWERS:-10,25,50,100,200} \
     --encode-threads 14
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
 fi
 
-if [[ $parts == *accuracy* ]]; then
+if has accuracy; then
   timeout 400 "$bin/hvcast-bench" accuracy --backend cuda --out "$out" > "$out/accuracy.log" 2>&1 || status=1
   cat "$out/accuracy.log" >> "$out/bench.log"
   rm -f "$out/accuracy.log"

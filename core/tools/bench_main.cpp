@@ -26,7 +26,7 @@ constexpr const char* kUsage =
     "usage: hvcast-bench sdf [--backend cpu|cuda|auto] [--size N] [--repeat R]\n"
     "       hvcast-bench render [--backend cpu|cuda|auto] [--size WxH] [--repeat R]\n"
     "                           [--quality PRESET] [--time T] [--effects ea,shading,...]\n"
-    "                           [--step VOXELS]\n"
+    "                           [--step VOXELS] [--padded N]\n"
     "       hvcast-bench audio\n"
     "       hvcast-bench accuracy [--backend cpu|cuda|auto] [--quick] [--size WxH] [--repeat R]"
     " --out DIR\n";

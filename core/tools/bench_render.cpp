@@ -3,12 +3,14 @@
 // step (same early termination), both measured against the reference preset on the same
 // backend in the same run. Prints time per frame (median, min..max), samples per pixel,
 // achieved trilinear samples per second and the image error of each.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "core/field/volume_layout.h"
 #include "core/render/renderer.h"
+#include "core/series/field_series.h"
 #include "core/tools/bench_util.h"
 #include "core/util/cli_args.h"
 
@@ -23,6 +25,7 @@ struct RenderBenchOptions {
   double time = 0.5;
   std::string effects;     // "" = the scene's; else a list of ea|ss, shading, highlight, overlay
   double step_voxels = 0;  // > 0 overrides the preset's step
+  int padded = 0;          // > 0: the scene resampled onto a padded N^3 grid (sparse volume)
 };
 
 // "ea,shading": the optical model and the effects that are on; the rest off.
@@ -118,11 +121,63 @@ Status parse(int argc, char** argv, RenderBenchOptions& o) {
       o.effects = v;
     } else if (flag == "--step") {
       HVC_ASSIGN_OR_RETURN(o.step_voxels, parse_number_arg(flag, v));
+    } else if (flag == "--padded") {
+      HVC_ASSIGN_OR_RETURN(const long long n, parse_integer_arg(flag, v, 16, 512));
+      o.padded = static_cast<int>(n);
     } else {
       return invalid_argument("unknown option '" + flag + "'");
     }
   }
   return ok_status();
+}
+
+// The built-in scene at time t on a cube grid of n^3 points spanning twice the built-in grid's
+// largest side, centred on it: the molecule fills about a tenth of the box, as in a cube file
+// written with a wide margin, and most of every ray crosses empty space. Values beyond the
+// built-in grid are its border values (density far below the isovalue). One frame.
+std::shared_ptr<const Scene> padded_scene(const Scene& builtin, double t, int n) {
+  const Grid& g = builtin.series->grid();
+  Vec3d lo = g.origin(), hi = g.origin();
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d p = g.world_from_voxel(c & 1 ? g.dims.nx - 1 : 0, c & 2 ? g.dims.ny - 1 : 0,
+                                       c & 4 ? g.dims.nz - 1 : 0);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  }
+  const Vec3d centre = (lo + hi) * 0.5;
+  const double side = 2.0 * std::max(hi.x - lo.x, std::max(hi.y - lo.y, hi.z - lo.z));
+  const double h = side / (n - 1);
+  auto grid = Grid::create({n, n, n}, centre - Vec3d{side, side, side} * 0.5, {h, 0, 0}, {0, h, 0},
+                           {0, 0, h});
+  exit_on_error(grid.status(), "padded grid");
+  auto density = builtin.series->density_at(t);
+  auto esp = builtin.series->esp_at(t);
+  auto atoms = builtin.series->atoms_at(t);
+  exit_on_error(density.status(), "density");
+  exit_on_error(esp.status(), "esp");
+  exit_on_error(atoms.status(), "atoms");
+  SeriesFrame frame;
+  frame.name = frame.label = "padded";
+  frame.atoms = *atoms;
+  for (auto [from, to] : {std::pair{&*density, &frame.density}, std::pair{&*esp, &frame.esp}}) {
+    to->grid = *grid;
+    to->name = from->name;
+    to->values.resize(grid->dims.count());
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          to->at(i, j, k) = from->sample_world(grid->world_from_voxel(i, j, k));
+  }
+  std::vector<SeriesFrame> frames;
+  frames.push_back(std::move(frame));
+  auto series = FieldSeries::create(std::move(frames));
+  exit_on_error(series.status(), "padded series");
+  auto scene =
+      compile_scene(builtin.spec, std::make_shared<const FieldSeries>(std::move(series).value()));
+  exit_on_error(scene.status(), "padded scene");
+  return std::make_shared<const Scene>(std::move(scene).value());
 }
 
 }  // namespace
@@ -142,13 +197,22 @@ int bench_render(int argc, char** argv) {
   auto scene = load_builtin_scene("hcn-hnc");
   exit_on_error(scene.status(), "scene");
   auto shared = std::make_shared<const Scene>(std::move(scene).value());
+  // The camera frames the molecule (the built-in grid) either way.
+  const CameraSpec camera = framing_camera(volume_layout(shared->series->grid()));
+  std::string scene_name = "built-in scene hcn-hnc";
+  if (o.padded > 0) {
+    shared = padded_scene(*shared, o.time, o.padded);
+    const Grid& g = shared->series->grid();
+    scene_name = "built-in scene hcn-hnc padded onto " + std::to_string(g.dims.nx) + "^3 (" +
+                 std::to_string(g.axis(0).x).substr(0, 5) + " bohr spacing)";
+  }
   SceneRenderer renderer(shared, **backend);
 
   RenderRequest r;
-  r.time = o.time;
+  r.time = o.padded > 0 ? 0.0 : o.time;  // the padded series holds the one frame at o.time
   r.width = o.size.width;
   r.height = o.size.height;
-  r.camera = framing_camera(volume_layout(shared->series->grid()));
+  r.camera = camera;
   r.quality = QualityPreset::kReference;
   r.outputs.rgb_float = true;
   std::string effects_name = "all effects";
@@ -164,8 +228,9 @@ int bench_render(int argc, char** argv) {
   const double reference_ms = now_ms() - t0;
 
   const double pixels = double(r.width) * r.height;
-  std::printf("== render, built-in scene hcn-hnc t=%.2f, %dx%d, %s, all effects, %s preset\n",
-              o.time, r.width, r.height, (*backend)->describe().c_str(), quality_name(o.quality));
+  std::printf("== render, %s t=%.2f, %dx%d, %s, %s, %s preset\n", scene_name.c_str(), o.time,
+              r.width, r.height, (*backend)->describe().c_str(), effects_name.c_str(),
+              quality_name(o.quality));
   std::printf("reference (step 1/16 voxel, no skipping) took %.1f ms, %.1f samples/px\n",
               reference_ms, double(reference->pixels.samples) / pixels);
   QualitySettings q = quality_settings(o.quality);
