@@ -44,6 +44,8 @@ QualitySettings quality_settings(QualityPreset preset) {
     case QualityPreset::kFinal:
       q.step_voxels = 0.25f;
       q.termination = 0.005f;
+      // Central differences' image from half their samples (stored per voxel).
+      q.gradient = GradientMethod::kPrecomputed;
       break;
     case QualityPreset::kReference:
       // Fine enough that halving the step again changes the image by less than 8-bit rounding

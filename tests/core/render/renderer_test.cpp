@@ -70,7 +70,7 @@ TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
       ASSERT_TRUE(golden.ok()) << golden.status().to_string();
       // Stated tolerances per preset: no channel off by more than 8/255 on all but `share` of
       // the pixels, and an RMSE bound (the interactive preset marches 0.75 voxel steps with
-      // trilinear-derivative normals; final 0.25 voxel with central differences).
+      // trilinear-derivative normals; final 0.25 voxel with precomputed central differences).
       const struct {
         QualityPreset preset;
         double share, rmse;
