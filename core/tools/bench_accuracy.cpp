@@ -24,6 +24,7 @@
 #include "core/render/renderer.h"
 #include "core/tools/bench_util.h"
 #include "core/util/cli_args.h"
+#include "kernels/image/yuv420.h"
 
 namespace hvc::bench {
 namespace {
@@ -202,26 +203,42 @@ void jpeg_knobs(Context& c, const RenderOutput& image) {
   std::vector<float> exact(image.rgb8.size());
   for (std::size_t i = 0; i < exact.size(); ++i) exact[i] = image.rgb8[i] / 255.0f;
   JpegEncoder encoder;
+  auto measure = [&](const std::string& setting,
+                     const std::function<Status(std::vector<std::uint8_t>&)>& encode) {
+    std::vector<std::uint8_t> bytes;
+    std::vector<double> ms;
+    for (int i = 0; i < std::max(c.repeat, 3); ++i) {
+      const double t0 = now_ms();
+      exit_on_error(encode(bytes), "jpeg");
+      ms.push_back(now_ms() - t0);
+    }
+    auto decoded = decode_jpeg(bytes.data(), bytes.size());
+    exit_on_error(decoded.status(), "jpeg decode");
+    std::vector<float> back(decoded->pixels.size());
+    for (std::size_t i = 0; i < back.size(); ++i) back[i] = decoded->pixels[i] / 255.0f;
+    const Error e = image_error(back, exact);
+    c.rows.push_back({"jpeg", setting, summarise(ms), e.rmse, e.psnr, e.max, double(bytes.size()),
+                      "bytes", false});
+  };
   for (ChromaSubsampling sub : {ChromaSubsampling::k420, ChromaSubsampling::k444}) {
     for (int q : {50, 75, 90, 95}) {
-      std::vector<std::uint8_t> bytes;
-      std::vector<double> ms;
-      for (int i = 0; i < std::max(c.repeat, 3); ++i) {
-        const double t0 = now_ms();
-        exit_on_error(encoder.encode(image.rgb8.data(), image.width, image.height, {q, sub}, bytes),
-                      "jpeg");
-        ms.push_back(now_ms() - t0);
-      }
-      auto decoded = decode_jpeg(bytes.data(), bytes.size());
-      exit_on_error(decoded.status(), "jpeg decode");
-      std::vector<float> back(decoded->pixels.size());
-      for (std::size_t i = 0; i < back.size(); ++i) back[i] = decoded->pixels[i] / 255.0f;
-      const Error e = image_error(back, exact);
-      c.rows.push_back(
-          {"jpeg", "q" + std::to_string(q) + (sub == ChromaSubsampling::k420 ? " 4:2:0" : " 4:4:4"),
-           summarise(ms), e.rmse, e.psnr, e.max, double(bytes.size()), "bytes", false});
+      measure(
+          "q" + std::to_string(q) + (sub == ChromaSubsampling::k420 ? " 4:2:0" : " 4:4:4"),
+          [&](std::vector<std::uint8_t>& bytes) {
+            return encoder.encode(image.rgb8.data(), image.width, image.height, {q, sub}, bytes);
+          });
     }
   }
+  // What the server does with 4:2:0 frames: the backend converts, the encoder skips colour
+  // conversion and downsampling. (Planes made here on the host, as the CPU backend makes them.)
+  const Yuv420Layout l = yuv420_layout(image.width, image.height);
+  std::vector<std::uint8_t> planes(l.total_bytes());
+  for (int cy = 0; cy < l.chroma_height; ++cy)
+    for (int cx = 0; cx < l.chroma_width; ++cx)
+      rgb_to_yuv420_block(image.rgb8.data(), l, cx, cy, planes.data());
+  measure("q90 4:2:0 from YUV planes", [&](std::vector<std::uint8_t>& bytes) {
+    return encoder.encode_yuv420(planes.data(), image.width, image.height, 90, bytes);
+  });
 }
 
 double cpu_seconds() {
