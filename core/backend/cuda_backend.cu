@@ -152,41 +152,32 @@ class SweepGraph {
   cudaGraphExec_t exec_ = nullptr;
 };
 
-// A device buffer that grows and is reused across calls (frame outputs).
-template <typename T>
+// A buffer that grows and is reused across calls: device memory (frame outputs), or page-locked
+// host memory (staging: device-to-host copies into it run at the bus's speed and asynchronously
+// on a stream, where pageable memory is staged by the driver).
+enum class Memory { kDevice, kPinnedHost };
+
+template <typename T, Memory kind = Memory::kDevice>
 struct ReusableBuffer {
   T* ptr = nullptr;
   std::size_t capacity = 0;
-  ~ReusableBuffer() {
-    if (ptr != nullptr) cudaFree(ptr);
-  }
+  ~ReusableBuffer() { release(); }
   Status reserve(std::size_t count) {
     if (count <= capacity) return ok_status();
-    if (ptr != nullptr) cudaFree(ptr);
-    ptr = nullptr;
-    capacity = 0;
-    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&ptr, count * sizeof(T)));
+    release();
+    void* p = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(kind == Memory::kDevice ? cudaMalloc(&p, count * sizeof(T))
+                                                     : cudaMallocHost(&p, count * sizeof(T)));
+    ptr = static_cast<T*>(p);
     capacity = count;
     return ok_status();
   }
-};
 
-// Page-locked host memory that grows and is reused: device-to-host copies into it run at the
-// bus's speed and asynchronously on a stream (pageable memory is staged by the driver).
-struct PinnedBuffer {
-  unsigned char* ptr = nullptr;
-  std::size_t capacity = 0;
-  ~PinnedBuffer() {
-    if (ptr != nullptr) cudaFreeHost(ptr);
-  }
-  Status reserve(std::size_t bytes) {
-    if (bytes <= capacity) return ok_status();
-    if (ptr != nullptr) cudaFreeHost(ptr);
+ private:
+  void release() {
+    if (ptr != nullptr) kind == Memory::kDevice ? cudaFree(ptr) : cudaFreeHost(ptr);
     ptr = nullptr;
     capacity = 0;
-    HVC_CUDA_RETURN_IF_ERROR(cudaMallocHost(&ptr, bytes));
-    capacity = bytes;
-    return ok_status();
   }
 };
 
@@ -200,7 +191,7 @@ struct RenderSlot {
   ReusableBuffer<unsigned char> rgb8, yuv420;
   ReusableBuffer<float> rgb;
   ReusableBuffer<unsigned long long> samples;
-  PinnedBuffer staging;
+  ReusableBuffer<unsigned char, Memory::kPinnedHost> staging;
   ~RenderSlot() {
     if (begin) cudaEventDestroy(begin);
     if (end) cudaEventDestroy(end);
