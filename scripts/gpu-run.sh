@@ -55,25 +55,31 @@ fi
 if has stream; then
   # Streaming over loopback gRPC (server in process, clients on threads); each figure with its
   # baseline in the same run: JPEG from the backend's YUV planes against JPEG from RGB.
+  # Shorter runs for a scarce machine: STREAM_SECONDS, CLIENTS_YUV, CLIENTS_RGB, VIEWERS
+  # (VIEWERS=none skips the fan-out run).
   s="$bin/hvcast-bench-stream"
+  secs=${STREAM_SECONDS:-5}
   for from in yuv rgb; do
-    run "$s" single --backend cuda --size 1920x1080 --seconds 6 --encode-threads 12 --jpeg-from $from
+    run "$s" single --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12 --jpeg-from $from
   done
   if has pool; then
-    HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
-    run "$s" pool --backend cuda --size 1920x1080 --seconds 5 --encode-threads 12
+    HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12
+    run "$s" pool --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12
   fi
-  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 \
-    --clients 10,25,50,75,100,125,150 --encode-threads 14 --jpeg-from yuv
-  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds 5 --clients 10,25,50,75,100 \
-    --encode-threads 14 --jpeg-from rgb
-  run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 5 --viewers ${VIEWERS:-10,25,50,100,200} \
-    --encode-threads 14
+  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds "$secs" \
+    --clients "${CLIENTS_YUV:-10,25,50,75,100,125,150}" --encode-threads 14 --jpeg-from yuv
+  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds "$secs" \
+    --clients "${CLIENTS_RGB:-10,25,50,75,100}" --encode-threads 14 --jpeg-from rgb
+  if [[ ${VIEWERS:-} != none ]]; then
+    run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds "$secs" \
+      --viewers "${VIEWERS:-10,25,50,100,200}" --encode-threads 14
+  fi
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
 fi
 
 if has accuracy; then
-  timeout 400 "$bin/hvcast-bench" accuracy --backend cuda --out "$out" > "$out/accuracy.log" 2>&1 || status=1
+  timeout 400 "$bin/hvcast-bench" accuracy --backend cuda ${ACC_REPEAT:+--repeat $ACC_REPEAT} --out "$out" \
+    > "$out/accuracy.log" 2>&1 || status=1
   cat "$out/accuracy.log" >> "$out/bench.log"
   rm -f "$out/accuracy.log"
   tail -n 8 "$out/accuracy.md"
