@@ -62,6 +62,26 @@ Status check_output_formats(const OutputFormats& formats) {
   return ok_status();
 }
 
+Status check_combine_sdf(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) {
+    return invalid_argument("SDF operation: inputs of " + std::to_string(a.size()) + " and " +
+                            std::to_string(b.size()) + " voxels");
+  }
+  return ok_status();
+}
+
+Status check_extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
+                               const VolumeLayout& lit, Vec3f ratio) {
+  HVC_RETURN_IF_ERROR(check_volume(shape_layout, shape, "extinction input"));
+  for (int a = 0; a < 3; ++a) {
+    if (lit.dims[a] < 1 || !(ratio[a] > 0.0f) ||
+        (lit.dims[a] - 1) * ratio[a] > float(shape_layout.dims[a] - 1) + 1e-3f) {
+      return invalid_argument("extinction: the lighting grid does not lie within the shape's");
+    }
+  }
+  return ok_status();
+}
+
 Status check_render_frame(const RenderFrame& frame) {
   const RenderParams& p = frame.params;
   if (!frame.geometry || !frame.colour) {

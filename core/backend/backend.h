@@ -13,6 +13,7 @@
 #include "kernels/field/grid_index.h"
 #include "kernels/math/vec3.h"
 #include "kernels/render/ray_march.h"
+#include "kernels/sdf/node_ops.h"
 #include "kernels/sdf/surface_seeds.h"
 
 namespace hvc {
@@ -98,6 +99,20 @@ class Backend {
                                      const std::vector<float>& extinction, Vec3f light_direction,
                                      std::vector<float>& transmittance) = 0;
 
+  // The scene tree's geometric nodes (kernels/sdf/node_ops.h), so that every node runs on the
+  // backend: the union of `primitives` voxelised on `layout` (`empty` where there are none);
+  // a and b combined voxel by voxel; and the transfer function's extinction of `shape` (on
+  // shape_layout) on the lighting grid `lit`, whose index steps are `ratio` shape steps.
+  virtual Status voxelise_primitives(const VolumeLayout& layout,
+                                     const std::vector<SdfPrimitive>& primitives, float empty,
+                                     std::vector<float>& out) = 0;
+  virtual Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
+                             const std::vector<float>& b, std::vector<float>& out) = 0;
+  virtual Status extinction_volume(const VolumeLayout& shape_layout,
+                                   const std::vector<float>& shape, const VolumeLayout& lit,
+                                   Vec3f ratio, const TransferFunctionParams& tf,
+                                   std::vector<float>& sigma) = 0;
+
   // Ray casts one image (kernels/render/ray_march.h per pixel) and fills the outputs `formats`
   // asks for (at least one); the others are left empty. Safe to call from several threads.
   virtual Status render(const RenderFrame& frame, const OutputFormats& formats,
@@ -129,6 +144,10 @@ inline constexpr int kMaxImageSide = 8192;
 // image size and march parameters in range.
 Status check_render_frame(const RenderFrame& frame);
 Status check_output_formats(const OutputFormats& formats);
+// Input checks of the node operations above, shared by both backends.
+Status check_combine_sdf(const std::vector<float>& a, const std::vector<float>& b);
+Status check_extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
+                               const VolumeLayout& lit, Vec3f ratio);
 
 // Checks shared by every backend before it runs a distance transform or a light sweep.
 Status check_volume(const VolumeLayout& layout, const std::vector<float>& values, const char* what);

@@ -96,6 +96,39 @@ class CpuBackend final : public Backend {
     return ok_status();
   }
 
+  Status voxelise_primitives(const VolumeLayout& layout,
+                             const std::vector<SdfPrimitive>& primitives, float empty,
+                             std::vector<float>& out) override {
+    out.resize(layout.dims.count());
+    for_each_voxel(layout.dims, [&](int i, int j, int k) {
+      out[voxel_index(layout.dims, i, j, k)] = primitives_voxel(
+          layout.geometry, primitives.data(), static_cast<int>(primitives.size()), empty, i, j, k);
+    });
+    return ok_status();
+  }
+
+  Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
+                     const std::vector<float>& b, std::vector<float>& out) override {
+    HVC_RETURN_IF_ERROR(check_combine_sdf(a, b));
+    out.resize(a.size());
+    pool_.parallel_for(static_cast<long long>(a.size()), [&](long long lo, long long hi) {
+      for (long long i = lo; i < hi; ++i) out[i] = hvc::combine_sdf(op, a[i], b[i], smoothness);
+    });
+    return ok_status();
+  }
+
+  Status extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
+                           const VolumeLayout& lit, Vec3f ratio, const TransferFunctionParams& tf,
+                           std::vector<float>& sigma) override {
+    HVC_RETURN_IF_ERROR(check_extinction_volume(shape_layout, shape, lit, ratio));
+    sigma.resize(lit.dims.count());
+    for_each_voxel(lit.dims, [&](int i, int j, int k) {
+      sigma[voxel_index(lit.dims, i, j, k)] =
+          extinction_voxel(shape.data(), shape_layout.dims, ratio, tf, i, j, k);
+    });
+    return ok_status();
+  }
+
   Status render(const RenderFrame& frame, const OutputFormats& formats,
                 RenderOutput& out) override {
     HVC_RETURN_IF_ERROR(check_output_formats(formats));

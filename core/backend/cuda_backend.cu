@@ -8,6 +8,7 @@
 #include "core/backend/cuda_check.h"
 #include "kernels/cuda/distance_transform.cuh"
 #include "kernels/cuda/light_sweep.cuh"
+#include "kernels/cuda/node_ops.cuh"
 #include "kernels/cuda/render.cuh"
 #include "kernels/cuda/sample_points.cuh"
 #include "kernels/cuda/yuv420.cuh"
@@ -329,6 +330,51 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(sweep_graph_.launch());
     HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
     return d_t.download(transmittance, d.count());
+  }
+
+  Status voxelise_primitives(const VolumeLayout& layout,
+                             const std::vector<SdfPrimitive>& primitives, float empty,
+                             std::vector<float>& out) override {
+    const GridDims d = layout.dims;
+    DeviceBuffer<SdfPrimitive> d_prims;
+    DeviceBuffer<float> d_out;
+    if (!primitives.empty()) HVC_RETURN_IF_ERROR(d_prims.upload(primitives));
+    HVC_RETURN_IF_ERROR(d_out.allocate(d.count()));
+    const dim3 block(8, 8, 4);
+    cuda::primitives_kernel<<<voxel_blocks(d, block), block>>>(
+        layout.geometry, d, d_prims.ptr, static_cast<int>(primitives.size()), empty, d_out.ptr);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    return d_out.download(out, d.count());
+  }
+
+  Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
+                     const std::vector<float>& b, std::vector<float>& out) override {
+    HVC_RETURN_IF_ERROR(check_combine_sdf(a, b));
+    out.resize(a.size());
+    if (a.empty()) return ok_status();
+    DeviceBuffer<float> d_a, d_b, d_out;
+    HVC_RETURN_IF_ERROR(d_a.upload(a));
+    HVC_RETURN_IF_ERROR(d_b.upload(b));
+    HVC_RETURN_IF_ERROR(d_out.allocate(a.size()));
+    const long long n = static_cast<long long>(a.size());
+    cuda::combine_kernel<<<static_cast<unsigned>((n + 255) / 256), 256>>>(op, smoothness, d_a.ptr,
+                                                                          d_b.ptr, d_out.ptr, n);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    return d_out.download(out, a.size());
+  }
+
+  Status extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
+                           const VolumeLayout& lit, Vec3f ratio, const TransferFunctionParams& tf,
+                           std::vector<float>& sigma) override {
+    HVC_RETURN_IF_ERROR(check_extinction_volume(shape_layout, shape, lit, ratio));
+    DeviceBuffer<float> d_shape, d_sigma;
+    HVC_RETURN_IF_ERROR(d_shape.upload(shape));
+    HVC_RETURN_IF_ERROR(d_sigma.allocate(lit.dims.count()));
+    const dim3 block(8, 8, 4);
+    cuda::extinction_kernel<<<voxel_blocks(lit.dims, block), block>>>(
+        d_shape.ptr, shape_layout.dims, lit.dims, ratio, tf, d_sigma.ptr);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    return d_sigma.download(sigma, lit.dims.count());
   }
 
   Status render(const RenderFrame& frame, const OutputFormats& formats,

@@ -38,26 +38,6 @@ TransferFunctionParams transfer_function_params(const hvcast::v1::TransferFuncti
   return p;
 }
 
-namespace {
-
-// Fills a volume with fn(world position) per voxel.
-template <typename Fn>
-std::shared_ptr<NodeVolume> voxelise(const VolumeLayout& layout, Fn&& fn) {
-  auto v = std::make_shared<NodeVolume>();
-  v->layout = layout;
-  v->values.resize(layout.dims.count());
-  const GridDims d = layout.dims;
-  for (int k = 0; k < d.nz; ++k)
-    for (int j = 0; j < d.ny; ++j)
-      for (int i = 0; i < d.nx; ++i) {
-        v->values[voxel_index(d, i, j, k)] =
-            fn(layout.geometry.world_from_index({float(i), float(j), float(k)}));
-      }
-  return v;
-}
-
-}  // namespace
-
 SceneEvaluator::SceneEvaluator(std::shared_ptr<const Scene> scene, Backend& backend,
                                std::size_t max_resident_bytes)
     : scene_(std::move(scene)), backend_(backend), max_resident_bytes_(max_resident_bytes) {
@@ -223,54 +203,46 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
       const double scale = node.spec.atom_spheres().radius_scale() > 0
                                ? node.spec.atom_spheres().radius_scale()
                                : 0.5;
-      const float empty = grid_diagonal(layout_);
-      return std::shared_ptr<const NodeVolume>(voxelise(layout_, [&](Vec3f p) {
-        float d = empty;
-        for (const Atom& a : atoms) {
-          const float r =
-              static_cast<float>(scale * covalent_radius_angstrom(a.z) * kBohrPerAngstrom);
-          d = sdf_union(d, sdf_sphere(p, vec_cast<float>(a.pos_bohr), r));
-        }
-        return d;
-      }));
+      std::vector<SdfPrimitive> spheres;
+      for (const Atom& a : atoms) {
+        const Vec3f c = vec_cast<float>(a.pos_bohr);
+        spheres.push_back(
+            {c, c, static_cast<float>(scale * covalent_radius_angstrom(a.z) * kBohrPerAngstrom)});
+      }
+      HVC_RETURN_IF_ERROR(
+          backend_.voxelise_primitives(layout_, spheres, grid_diagonal(layout_), v->values)
+              .with_context("node '" + node.id + "'"));
+      return std::shared_ptr<const NodeVolume>(v);
     }
     case NodeKind::kBondSticks: {
       const float r = static_cast<float>(
           node.spec.bond_sticks().radius_bohr() > 0 ? node.spec.bond_sticks().radius_bohr() : 0.2);
-      const std::vector<Bond> bonds = find_bonds(atoms);
-      const float empty = grid_diagonal(layout_);
-      return std::shared_ptr<const NodeVolume>(voxelise(layout_, [&](Vec3f p) {
-        float d = empty;
-        for (const Bond& b : bonds) {
-          d = sdf_union(d, sdf_capsule(p, vec_cast<float>(atoms[b.a].pos_bohr),
-                                       vec_cast<float>(atoms[b.b].pos_bohr), r));
-        }
-        return d;
-      }));
+      std::vector<SdfPrimitive> sticks;
+      for (const Bond& b : find_bonds(atoms)) {
+        sticks.push_back(
+            {vec_cast<float>(atoms[b.a].pos_bohr), vec_cast<float>(atoms[b.b].pos_bohr), r});
+      }
+      HVC_RETURN_IF_ERROR(
+          backend_.voxelise_primitives(layout_, sticks, grid_diagonal(layout_), v->values)
+              .with_context("node '" + node.id + "'"));
+      return std::shared_ptr<const NodeVolume>(v);
     }
     case NodeKind::kSdfOperation: {
       const auto& spec = node.spec.sdf_operation();
+      const SdfCombine op =
+          spec.op() == hvcast::v1::SdfOperation::UNION          ? SdfCombine::kUnion
+          : spec.op() == hvcast::v1::SdfOperation::INTERSECTION ? SdfCombine::kIntersection
+          : spec.op() == hvcast::v1::SdfOperation::DIFFERENCE   ? SdfCombine::kDifference
+                                                                : SdfCombine::kSmoothUnion;
       v->values = input(0).values;
-      const float k = static_cast<float>(spec.smoothness_bohr());
+      std::vector<float> combined;
       for (std::size_t in = 1; in < node.inputs.size(); ++in) {
-        const std::vector<float>& b = input(static_cast<int>(in)).values;
-        for (std::size_t i = 0; i < v->values.size(); ++i) {
-          float& a = v->values[i];
-          switch (spec.op()) {
-            case hvcast::v1::SdfOperation::UNION:
-              a = sdf_union(a, b[i]);
-              break;
-            case hvcast::v1::SdfOperation::INTERSECTION:
-              a = sdf_intersection(a, b[i]);
-              break;
-            case hvcast::v1::SdfOperation::DIFFERENCE:
-              a = sdf_difference(a, b[i]);
-              break;
-            default:
-              a = sdf_smooth_union(a, b[i], k);
-              break;
-          }
-        }
+        HVC_RETURN_IF_ERROR(backend_
+                                .combine_sdf(op, static_cast<float>(spec.smoothness_bohr()),
+                                             v->values, input(static_cast<int>(in)).values,
+                                             combined)
+                                .with_context("node '" + node.id + "'"));
+        v->values.swap(combined);
       }
       return std::shared_ptr<const NodeVolume>(v);
     }
@@ -294,14 +266,10 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
           lit.geometry.axes.m[r][c] = layout_.geometry.axes.m[r][c] * ratio[c];
           lit.geometry.inverse_axes.m[c][r] = layout_.geometry.inverse_axes.m[c][r] / ratio[c];
         }
-      std::vector<float> sigma(lit.dims.count());
-      for (int k = 0; k < lit.dims.nz; ++k)
-        for (int j = 0; j < lit.dims.ny; ++j)
-          for (int i = 0; i < lit.dims.nx; ++i) {
-            const float d = sample_trilinear(shape.values.data(), layout_.dims,
-                                             Vec3f{i * ratio.x, j * ratio.y, k * ratio.z});
-            sigma[voxel_index(lit.dims, i, j, k)] = tf_extinction(params, d);
-          }
+      std::vector<float> sigma;
+      HVC_RETURN_IF_ERROR(
+          backend_.extinction_volume(layout_, shape.values, lit, ratio, params, sigma)
+              .with_context("node '" + node.id + "'"));
       v->layout = lit;
       HVC_RETURN_IF_ERROR(backend_.light_transmittance(lit, sigma, light, v->values)
                               .with_context("node '" + node.id + "'"));

@@ -1,17 +1,11 @@
 // CUDA kernels of the signed distance transform; the math is kernels/sdf/*.h.
 #pragma once
 
+#include "kernels/cuda/voxel_thread.cuh"
 #include "kernels/sdf/distance_transform_1d.h"
 #include "kernels/sdf/surface_seeds.h"
 
 namespace hvc::cuda {
-
-__device__ inline bool voxel_of_thread(GridDims d, int& i, int& j, int& k) {
-  i = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
-  j = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
-  k = static_cast<int>(blockIdx.z * blockDim.z + threadIdx.z);
-  return voxel_in_bounds(d, i, j, k);
-}
 
 __global__ void seed_kernel(const float* field, GridDims d, GridGeometryT<float> geom, SeedParams p,
                             float* d2, int* feature, Vec3f* seeds) {

@@ -1,0 +1,57 @@
+// Per-voxel work of the scene tree's geometric nodes, written once for the CPU and CUDA
+// backends: voxelising the balls-and-sticks primitives, combining two SDF volumes, and the
+// transfer function's extinction resampled onto the lighting volume's grid.
+#pragma once
+
+#include "kernels/field/grid_geometry.h"
+#include "kernels/field/grid_index.h"
+#include "kernels/field/trilinear.h"
+#include "kernels/hd.h"
+#include "kernels/optics/transfer_function.h"
+#include "kernels/sdf/sdf_ops.h"
+#include "kernels/sdf/sdf_primitives.h"
+
+namespace hvc {
+
+// A capsule around segment ab (a == b: a sphere), bohr.
+struct SdfPrimitive {
+  Vec3f a, b;
+  float radius = 0.0f;
+};
+
+// Distance at voxel (i, j, k) to the union of `count` primitives; `empty` where there are none.
+HVC_HD inline float primitives_voxel(const GridGeometryT<float>& g, const SdfPrimitive* prims,
+                                     int count, float empty, int i, int j, int k) {
+  const Vec3f p = g.world_from_index(Vec3f{float(i), float(j), float(k)});
+  float d = empty;
+  for (int n = 0; n < count; ++n)
+    d = sdf_union(d, sdf_capsule(p, prims[n].a, prims[n].b, prims[n].radius));
+  return d;
+}
+
+enum class SdfCombine : int { kUnion, kIntersection, kDifference, kSmoothUnion };
+
+// smoothness: the smooth union's blend width (bohr, > 0); unused by the others.
+HVC_HD inline float combine_sdf(SdfCombine op, float a, float b, float smoothness) {
+  switch (op) {
+    case SdfCombine::kUnion:
+      return sdf_union(a, b);
+    case SdfCombine::kIntersection:
+      return sdf_intersection(a, b);
+    case SdfCombine::kDifference:
+      return sdf_difference(a, b);
+    case SdfCombine::kSmoothUnion:
+      break;
+  }
+  return sdf_smooth_union(a, b, smoothness);
+}
+
+// Extinction at voxel (i, j, k) of a lighting grid whose index steps are `ratio` steps of the
+// shape's grid (same origin): the shape SDF sampled there, through the transfer function.
+HVC_HD inline float extinction_voxel(const float* shape, GridDims shape_dims, Vec3f ratio,
+                                     const TransferFunctionParams& tf, int i, int j, int k) {
+  const float d = sample_trilinear(shape, shape_dims, Vec3f{i * ratio.x, j * ratio.y, k * ratio.z});
+  return tf_extinction(tf, d);
+}
+
+}  // namespace hvc
