@@ -40,7 +40,8 @@ add_executable(hvcast_core_tests
   kernels/sphere_trace_test.cpp
 )
 set_source_files_properties(kernels/fast_math_test.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
-target_link_libraries(hvcast_core_tests PRIVATE hvcast::core hvcast::oggopus GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(hvcast_core_tests PRIVATE hvcast::core hvcast::oggopus GTest::gtest_main ZLIB::ZLIB
+  PkgConfig::TURBOJPEG)
 target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_core_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

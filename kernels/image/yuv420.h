@@ -4,8 +4,7 @@
 //
 // Planes follow libjpeg-turbo's 4:2:0 plane sizes: luma padded to even width and height (the
 // last column and row repeated), chroma half of that; Y, then Cb, then Cr, each tightly packed.
-// One call converts one 2x2 luma block and its chroma sample; chroma is the mean of the four
-// pixels' chroma, as libjpeg's h2v2 downsampling takes it.
+// One call converts one 2x2 luma block and its chroma sample.
 #pragma once
 
 #include <cstddef>
@@ -35,30 +34,29 @@ HVC_HD inline Yuv420Layout yuv420_layout(int width, int height) {
   return l;
 }
 
-HVC_HD inline std::uint8_t round_to_byte(float v) {
-  const float c = v < 0.0f ? 0.0f : (v > 255.0f ? 255.0f : v);
-  return static_cast<std::uint8_t>(c + 0.5f);
+// The JFIF transform (ITU-T T.871) in 16-bit fixed point, rounded as libjpeg rounds it (luma
+// half up, chroma half down, so 255.5 stays 255): Y in [0, 255], Cb and Cr centred on 128.
+// Integer arithmetic makes the planes exact and identical on host and device, and identical to
+// libjpeg-turbo's own conversion, so a JPEG from these planes is the JPEG it makes from RGB.
+HVC_HD inline int jfif_luma(int r, int g, int b) {
+  return (19595 * r + 38470 * g + 7471 * b + 32768) >> 16;
 }
-
-// The JFIF transform (ITU-T T.871): Y in [0, 255], Cb and Cr centred on 128.
-HVC_HD inline float jfif_luma(float r, float g, float b) {
-  return 0.299f * r + 0.587f * g + 0.114f * b;
+HVC_HD inline int jfif_cb(int r, int g, int b) {
+  return (-11059 * r - 21709 * g + 32768 * b + (128 << 16) + 32767) >> 16;
 }
-HVC_HD inline float jfif_cb(float r, float g, float b) {
-  return -0.168736f * r - 0.331264f * g + 0.5f * b + 128.0f;
-}
-HVC_HD inline float jfif_cr(float r, float g, float b) {
-  return 0.5f * r - 0.418688f * g - 0.081312f * b + 128.0f;
+HVC_HD inline int jfif_cr(int r, int g, int b) {
+  return (32768 * r - 27439 * g - 5329 * b + (128 << 16) + 32767) >> 16;
 }
 
 // Converts the 2x2 block whose chroma sample is (cx, cy) from `rgb` (width * height * 3, top
-// row first) into `planes` laid out by `l`.
+// row first) into `planes` laid out by `l`. Chroma: the four pixels' values summed with
+// libjpeg's alternating bias (1 on even columns, 2 on odd), divided by four.
 HVC_HD inline void rgb_to_yuv420_block(const std::uint8_t* rgb, const Yuv420Layout& l, int cx,
                                        int cy, std::uint8_t* planes) {
   std::uint8_t* y_plane = planes;
   std::uint8_t* cb_plane = planes + l.luma_bytes();
   std::uint8_t* cr_plane = cb_plane + l.chroma_bytes();
-  float cb = 0.0f, cr = 0.0f;
+  int cb = 0, cr = 0;
   for (int dy = 0; dy < 2; ++dy)
     for (int dx = 0; dx < 2; ++dx) {
       const int x = 2 * cx + dx, y = 2 * cy + dy;
@@ -66,14 +64,15 @@ HVC_HD inline void rgb_to_yuv420_block(const std::uint8_t* rgb, const Yuv420Layo
       const int sx = x < l.width ? x : l.width - 1;
       const int sy = y < l.height ? y : l.height - 1;
       const std::uint8_t* p = rgb + (std::size_t(sy) * l.width + sx) * 3;
-      const float r = p[0], g = p[1], b = p[2];
-      y_plane[std::size_t(y) * l.luma_width + x] = round_to_byte(jfif_luma(r, g, b));
-      cb += jfif_cb(r, g, b);
-      cr += jfif_cr(r, g, b);
+      y_plane[std::size_t(y) * l.luma_width + x] =
+          static_cast<std::uint8_t>(jfif_luma(p[0], p[1], p[2]));
+      cb += jfif_cb(p[0], p[1], p[2]);
+      cr += jfif_cr(p[0], p[1], p[2]);
     }
+  const int bias = (cx & 1) ? 2 : 1;
   const std::size_t c = std::size_t(cy) * l.chroma_width + cx;
-  cb_plane[c] = round_to_byte(0.25f * cb);
-  cr_plane[c] = round_to_byte(0.25f * cr);
+  cb_plane[c] = static_cast<std::uint8_t>((cb + bias) >> 2);
+  cr_plane[c] = static_cast<std::uint8_t>((cr + bias) >> 2);
 }
 
 }  // namespace hvc

@@ -1,5 +1,6 @@
-// RGB to JFIF YCbCr 4:2:0: the colour transform of T.871, chroma as the mean of each 2x2
-// block, and odd sizes padded by repeating the last column and row (libjpeg-turbo's planes).
+// RGB to JFIF YCbCr 4:2:0: the colour transform of T.871 in libjpeg's fixed point, chroma as
+// the mean of each 2x2 block, and odd sizes padded by repeating the last column and row
+// (libjpeg-turbo's planes; tests/core/image checks them against tjEncodeYUV3 exactly).
 #include "kernels/image/yuv420.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ TEST(Yuv420, GreyHasNeutralChromaAndPrimariesFollowJfif) {
   const auto r = convert(red, 2, 2);
   EXPECT_EQ(r[0], 76);   // 0.299 * 255
   EXPECT_EQ(r[4], 85);   // 128 - 0.168736 * 255
-  EXPECT_EQ(r[5], 255);  // 128 + 0.5 * 255, clamped
+  EXPECT_EQ(r[5], 255);  // 128 + 0.5 * 255 = 255.5, rounded half down as libjpeg does
   const auto black = convert(std::vector<std::uint8_t>(12, 0), 2, 2);
   const auto white = convert(std::vector<std::uint8_t>(12, 255), 2, 2);
   EXPECT_EQ(black[0], 0);

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <utility>
+
+#include <turbojpeg.h>
 
 #include "kernels/image/yuv420.h"
 
@@ -36,37 +39,59 @@ TEST(ImageIo, PngRoundTripIsLossless) {
   EXPECT_EQ(back->pixels, img.pixels);
 }
 
-TEST(ImageIo, JpegFromYuvPlanesMatchesJpegFromRgbAtOddSizes) {
+// The planes are libjpeg-turbo's own RGB -> YCbCr 4:2:0 (tjEncodeYUV3), so the JPEG made from
+// them is byte for byte the JPEG made from RGB where the image fills its 16x16 blocks: the
+// planar path changes speed, not the image.
+TEST(ImageIo, JpegFromYuvPlanesIsTheJpegFromRgb) {
   for (auto [w, h] : {std::pair{37, 23}, std::pair{64, 48}, std::pair{1, 1}, std::pair{2, 7}}) {
-    const Rgb8Image img =
-        w > 2 ? gradient_image(w, h)
-              : Rgb8Image{w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 3, 200)};
+    Rgb8Image img = gradient_image(std::max(w, 2), std::max(h, 2));
+    img.width = w;
+    img.height = h;
+    img.pixels.resize(std::size_t(w) * h * 3);
+    for (std::size_t i = 0; i < img.pixels.size(); ++i)
+      img.pixels[i] = std::uint8_t(img.pixels[i] ^ std::uint8_t(i * 37));  // every colour
     const Yuv420Layout l = yuv420_layout(w, h);
     std::vector<std::uint8_t> planes(l.total_bytes());
     for (int cy = 0; cy < l.chroma_height; ++cy)
       for (int cx = 0; cx < l.chroma_width; ++cx)
         rgb_to_yuv420_block(img.pixels.data(), l, cx, cy, planes.data());
+    std::vector<std::uint8_t> theirs(tjBufSizeYUV2(w, 1, h, TJSAMP_420));
+    tjhandle t = tjInitCompress();
+    ASSERT_EQ(
+        tjEncodeYUV3(t, img.pixels.data(), w, 0, h, TJPF_RGB, theirs.data(), 1, TJSAMP_420, 0), 0);
+    tjDestroy(t);
+    EXPECT_EQ(planes, theirs) << w << "x" << h;
     JpegEncoder encoder;
     std::vector<std::uint8_t> from_planes, from_rgb;
     ASSERT_TRUE(encoder.encode_yuv420(planes.data(), w, h, 90, from_planes).ok()) << w << "x" << h;
     ASSERT_TRUE(
         encoder.encode(img.pixels.data(), w, h, {90, ChromaSubsampling::k420}, from_rgb).ok());
-    auto a = decode_jpeg(from_planes.data(), from_planes.size());
-    auto b = decode_jpeg(from_rgb.data(), from_rgb.size());
-    ASSERT_TRUE(a.ok() && b.ok());
-    ASSERT_EQ(a->width, w);
-    ASSERT_EQ(a->height, h);
-    // The same transform and downsampling, rounded in float here and in fixed point there: a
-    // level of YCbCr moves a quantised coefficient now and then, no more.
-    int worst = 0;
-    double mean = 0;
-    for (std::size_t i = 0; i < a->pixels.size(); ++i) {
-      const int d = std::abs(int(a->pixels[i]) - int(b->pixels[i]));
-      worst = std::max(worst, d);
-      mean += double(d) / double(a->pixels.size());
+    auto back = decode_jpeg(from_planes.data(), from_planes.size());
+    auto reference = decode_jpeg(from_rgb.data(), from_rgb.size());
+    ASSERT_TRUE(back.ok() && reference.ok());
+    EXPECT_EQ(back->width, w);
+    EXPECT_EQ(back->height, h);
+    if (w % 16 == 0 && h % 16 == 0) {
+      EXPECT_EQ(from_planes, from_rgb) << w << "x" << h;
+    } else {
+      // Past the image, libjpeg fills the last 16x16 block from the planes' edge in one path and
+      // from the pixels' edge in the other, which moves the quantised edge blocks of this noise
+      // image a little; inside the whole blocks only the decoder's chroma upsampling, which reads
+      // the neighbouring block's chroma, carries a trace of it.
+      int worst = 0, inside = 0;
+      const int full_w = w / 16 * 16, full_h = h / 16 * 16;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w * 3; ++x) {
+          const std::size_t i = std::size_t(y) * w * 3 + x;
+          const int d = std::abs(int(back->pixels[i]) - int(reference->pixels[i]));
+          worst = std::max(worst, d);
+          if (y < full_h && x < full_w * 3) inside = std::max(inside, d);
+        }
+      std::printf("[ measure  ] %dx%d: decoded images differ by %d in whole blocks, %d at most\n",
+                  w, h, inside, worst);
+      EXPECT_LE(inside, 2) << w << "x" << h;
+      EXPECT_LE(worst, 32) << w << "x" << h;
     }
-    EXPECT_LE(worst, 6) << w << "x" << h;
-    EXPECT_LT(mean, 0.5) << w << "x" << h;
   }
   JpegEncoder encoder;
   std::vector<std::uint8_t> planes(6), out;
