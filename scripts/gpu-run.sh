@@ -26,7 +26,7 @@ if has tests; then
   : > "$out/tests.log"
   for t in "$bin"/hvcast_*_tests; do
     echo "===== $(basename "$t")" >> "$out/tests.log"
-    timeout 400 "$t" --gtest_brief=1 >> "$out/tests.log" 2>&1 || status=1
+    timeout "${TEST_TIMEOUT:-400}" "$t" --gtest_brief=1 >> "$out/tests.log" 2>&1 || status=1
   done
   grep -E '^=====|^\[  (PASSED|FAILED|SKIPPED) |^\[  FAILED  \]' "$out/tests.log"
 fi
