@@ -79,8 +79,11 @@ class DeviceVolumeCache {
     if (it != entries_.end()) return static_cast<const float*>(it->second.data);
     Entry e{volume, nullptr};
     HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume->bytes()));
-    const cudaError_t copied =
+    // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copy
+    // from their own non-blocking streams, so wait for it here (once per volume).
+    cudaError_t copied =
         cudaMemcpy(e.data, volume->values.data(), volume->bytes(), cudaMemcpyHostToDevice);
+    if (copied == cudaSuccess) copied = cudaStreamSynchronize(nullptr);
     if (copied != cudaSuccess) {
       cudaFree(e.data);
       HVC_CUDA_RETURN_IF_ERROR(copied);
@@ -117,8 +120,12 @@ class SweepGraph {
     if (stream_) cudaStreamDestroy(stream_);
   }
   cudaStream_t stream() { return stream_; }
+  // Non-blocking: a capturing stream that synchronised implicitly with the legacy default
+  // stream would make other threads' work on that stream fail during the capture.
   Status ensure_stream() {
-    if (stream_ == nullptr) HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreate(&stream_));
+    if (stream_ == nullptr) {
+      HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    }
     return ok_status();
   }
   // Records `launches` and makes the executable graph current; launch() runs it.
@@ -324,6 +331,8 @@ class CudaBackend final : public Backend {
     }
     std::lock_guard<std::mutex> lock(sweep_mutex_);
     HVC_RETURN_IF_ERROR(sweep_graph_.ensure_stream());
+    // The upload ran on the legacy stream, which the non-blocking sweep stream does not wait for.
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(nullptr));
     HVC_RETURN_IF_ERROR(sweep_graph_.capture(launches));
     timer.stream = sweep_graph_.stream();
     HVC_RETURN_IF_ERROR(timer.start());
