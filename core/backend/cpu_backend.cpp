@@ -165,9 +165,8 @@ class CpuBackend final : public Backend {
       const Yuv420Layout l = yuv420_layout(w, h);
       out.yuv420.resize(l.total_bytes());
       pool_.parallel_for(l.chroma_height, [&](long long b, long long e) {
-        for (long long cy = b; cy < e; ++cy)
-          for (int cx = 0; cx < l.chroma_width; ++cx)
-            rgb_to_yuv420_block(out.rgb8.data(), l, cx, static_cast<int>(cy), out.yuv420.data());
+        rgb_to_yuv420_rows(out.rgb8.data(), l, static_cast<int>(b), static_cast<int>(e),
+                           out.yuv420.data());
       });
     } else {
       out.yuv420.clear();

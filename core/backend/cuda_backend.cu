@@ -472,16 +472,19 @@ class CudaBackend final : public Backend {
     if (formats.rgb8) parts.push_back({slot.rgb8.ptr, channels});
     if (formats.rgb_float) parts.push_back({slot.rgb.ptr, channels * sizeof(float)});
     if (formats.yuv420) parts.push_back({slot.yuv420.ptr, yuv.total_bytes()});
+    // Each part starts 16-byte aligned in the staging buffer.
+    std::vector<std::size_t> offsets;
     std::size_t total = 0;
-    for (const Part& p : parts) total += (p.bytes + 15) / 16 * 16;
+    for (const Part& p : parts) {
+      offsets.push_back(total);
+      total += (p.bytes + 15) / 16 * 16;
+    }
     HVC_RETURN_IF_ERROR(slot.staging.reserve(total));
     std::vector<const unsigned char*> staged;
-    std::size_t offset = 0;
-    for (const Part& p : parts) {
-      HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(slot.staging.ptr + offset, p.device, p.bytes,
-                                               cudaMemcpyDeviceToHost, st));
-      staged.push_back(slot.staging.ptr + offset);
-      offset += (p.bytes + 15) / 16 * 16;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(slot.staging.ptr + offsets[i], parts[i].device,
+                                               parts[i].bytes, cudaMemcpyDeviceToHost, st));
+      staged.push_back(slot.staging.ptr + offsets[i]);
     }
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(st));
     float kernel_ms = 0;

@@ -1,7 +1,6 @@
 // The world-space gradient of an SDF volume, stored per voxel (three volumes, x, y, z): the
-// "precomputed" normal method. Central differences one voxel apart (one-sided at the borders,
-// as the clamped sampler gives them), through the grid's transposed inverse axes. Computed once
-// per geometry volume and kept while it lives.
+// "precomputed" normal method: VolumeView's central difference (kernels/render/volume_view.h)
+// at every voxel centre. Computed once per geometry volume and kept while it lives.
 #pragma once
 
 #include <array>

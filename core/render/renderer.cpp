@@ -75,7 +75,7 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   if (p.effects.single_scattering && scene.lighting >= 0) {
     frame.lighting = evaluated.volumes.at(scene.lighting);
   }
-  if (q.gradient == GradientMethod::kPrecomputed) {
+  if (q.gradient == GradientMethod::kPrecomputed && p.effects.shading) {  // normals are for shading
     const auto g = gradient_of(frame.geometry);
     for (int a = 0; a < 3; ++a) frame.gradient[a] = g[static_cast<std::size_t>(a)];
   }

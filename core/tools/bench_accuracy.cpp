@@ -233,9 +233,7 @@ void jpeg_knobs(Context& c, const RenderOutput& image) {
   // conversion and downsampling. (Planes made here on the host, as the CPU backend makes them.)
   const Yuv420Layout l = yuv420_layout(image.width, image.height);
   std::vector<std::uint8_t> planes(l.total_bytes());
-  for (int cy = 0; cy < l.chroma_height; ++cy)
-    for (int cx = 0; cx < l.chroma_width; ++cx)
-      rgb_to_yuv420_block(image.rgb8.data(), l, cx, cy, planes.data());
+  rgb_to_yuv420_rows(image.rgb8.data(), l, 0, l.chroma_height, planes.data());
   measure("q90 4:2:0 from YUV planes", [&](std::vector<std::uint8_t>& bytes) {
     return encoder.encode_yuv420(planes.data(), image.width, image.height, 90, bytes);
   });

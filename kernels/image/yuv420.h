@@ -75,4 +75,12 @@ HVC_HD inline void rgb_to_yuv420_block(const std::uint8_t* rgb, const Yuv420Layo
   cr_plane[c] = static_cast<std::uint8_t>((cr + bias) >> 2);
 }
 
+// The blocks of chroma rows [cy_begin, cy_end): the host's loop (the CPU backend hands row ranges
+// to its threads; tools and tests convert whole images with 0 .. chroma_height).
+inline void rgb_to_yuv420_rows(const std::uint8_t* rgb, const Yuv420Layout& l, int cy_begin,
+                               int cy_end, std::uint8_t* planes) {
+  for (int cy = cy_begin; cy < cy_end; ++cy)
+    for (int cx = 0; cx < l.chroma_width; ++cx) rgb_to_yuv420_block(rgb, l, cx, cy, planes);
+}
+
 }  // namespace hvc

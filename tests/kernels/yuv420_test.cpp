@@ -13,9 +13,7 @@ namespace {
 std::vector<std::uint8_t> convert(const std::vector<std::uint8_t>& rgb, int w, int h) {
   const Yuv420Layout l = yuv420_layout(w, h);
   std::vector<std::uint8_t> planes(l.total_bytes(), 0xAB);
-  for (int cy = 0; cy < l.chroma_height; ++cy)
-    for (int cx = 0; cx < l.chroma_width; ++cx)
-      rgb_to_yuv420_block(rgb.data(), l, cx, cy, planes.data());
+  rgb_to_yuv420_rows(rgb.data(), l, 0, l.chroma_height, planes.data());
   return planes;
 }
 

@@ -16,9 +16,7 @@ namespace {
 std::vector<std::uint8_t> host_yuv420(const RenderOutput& out) {
   const Yuv420Layout l = yuv420_layout(out.width, out.height);
   std::vector<std::uint8_t> planes(l.total_bytes());
-  for (int cy = 0; cy < l.chroma_height; ++cy)
-    for (int cx = 0; cx < l.chroma_width; ++cx)
-      rgb_to_yuv420_block(out.rgb8.data(), l, cx, cy, planes.data());
+  rgb_to_yuv420_rows(out.rgb8.data(), l, 0, l.chroma_height, planes.data());
   return planes;
 }
 

@@ -52,9 +52,7 @@ TEST(ImageIo, JpegFromYuvPlanesIsTheJpegFromRgb) {
       img.pixels[i] = std::uint8_t(img.pixels[i] ^ std::uint8_t(i * 37));  // every colour
     const Yuv420Layout l = yuv420_layout(w, h);
     std::vector<std::uint8_t> planes(l.total_bytes());
-    for (int cy = 0; cy < l.chroma_height; ++cy)
-      for (int cx = 0; cx < l.chroma_width; ++cx)
-        rgb_to_yuv420_block(img.pixels.data(), l, cx, cy, planes.data());
+    rgb_to_yuv420_rows(img.pixels.data(), l, 0, l.chroma_height, planes.data());
     std::vector<std::uint8_t> theirs(tjBufSizeYUV2(w, 1, h, TJSAMP_420));
     tjhandle t = tjInitCompress();
     ASSERT_EQ(
