@@ -11,6 +11,22 @@
 namespace hvc {
 namespace {
 
+// Rows first, first + stride, ... of the image; returns the samples taken. Compiled twice, for
+// x86-64-v3 (AVX2, FMA) and for the baseline, the CPU picking at load time: the per-sample math
+// is scalar, and FMA and the wider encodings alone save a share of its instructions.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((flatten, target_clones("arch=x86-64-v3", "default")))
+#endif
+std::uint64_t
+render_rows(const RenderParams& rp, const RenderVolumes& volumes, int first, int stride,
+            unsigned char* rgb8, float* rgb) {
+  std::uint64_t samples = 0;
+  for (int y = first; y < rp.camera.height; y += stride)
+    for (int x = 0; x < rp.camera.width; ++x)
+      samples += static_cast<std::uint64_t>(render_pixel_into(rp, volumes, x, y, rgb8, rgb));
+  return samples;
+}
+
 class CpuBackend final : public Backend {
  public:
   BackendKind kind() const override { return BackendKind::kCpu; }
@@ -153,11 +169,8 @@ class CpuBackend final : public Backend {
     pool_.parallel_for(threads, [&](long long b, long long e) {
       std::uint64_t local = 0;
       for (long long p = b; p < e; ++p)
-        for (long long y = p; y < h; y += threads)
-          for (int x = 0; x < w; ++x) {
-            local += static_cast<std::uint64_t>(
-                render_pixel_into(rp, volumes, x, static_cast<int>(y), out.rgb8.data(), rgb));
-          }
+        local += render_rows(rp, volumes, static_cast<int>(p), static_cast<int>(threads),
+                             out.rgb8.data(), rgb);
       samples += local;
     });
     out.samples = samples.load();

@@ -14,9 +14,11 @@ namespace hvc {
 HVC_HD inline float step_opacity(float extinction, float step) {
   const float x = extinction * step;
   if (!(x > 0.0f)) return 0.0f;  // zero, negative or NaN: transparent
-  // -expm1 keeps precision for tiny steps, where 1 - exp(-x) would round to zero.
-  const float a = -std::expm1(-x);
-  return a < 1.0f ? a : 1.0f;
+  // Small x: the series of 1 - exp(-x) to x^4 (relative error below x^4 / 120, 1.3e-7 at the
+  // switch), where 1 - exp(-x) would cancel to zero. Above it 1 - exp(-x) loses at most 1e-6
+  // relatively, and exp costs a third of expm1 in the renderer's innermost loop.
+  if (x < 0.0625f) return x * (1.0f - x * (0.5f - x * (1.0f / 6.0f - x * (1.0f / 24.0f))));
+  return 1.0f - std::exp(-x);
 }
 
 // The uncorrected opacity sigma * dt (clamped to [0, 1]): what a marcher without opacity

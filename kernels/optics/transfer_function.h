@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "kernels/hd.h"
+#include "kernels/math/sin_pi.h"
 
 namespace hvc {
 
@@ -48,18 +49,36 @@ HVC_HD inline float tf_support_inside(const TransferFunctionParams& tf) {
   return tf.shell_thickness;
 }
 
+// The highlight's constants, derived once per ray: the fade as a power of two, so that a sample
+// pays one exp2 and no pow.
+struct HighlightShape {
+  float log2_fade = 0.0f;      // log2(o_0)
+  float band_count = 0.0f;     // f
+  float inverse_shell = 1.0f;  // 1 / shell thickness
+  HighlightFormula formula = HighlightFormula::kBanded;
+};
+
+HVC_HD inline HighlightShape highlight_shape(const TransferFunctionParams& tf) {
+  return {std::log2(tf.highlight_base), tf.band_count, 1.0f / tf.shell_thickness,
+          tf.highlight_formula};
+}
+
 // The highlight coefficient o_h in [0, 1] at SDF value d: u = depth into the shell over its
 // thickness, d/d_max of the paper. Zero outside the surface and beyond the shell.
-HVC_HD inline float highlight_coefficient(const TransferFunctionParams& tf, float sdf) {
-  if (!(sdf < 0.0f) || tf.band_count <= 0.0f) return 0.0f;
-  const float u = -sdf / tf.shell_thickness;
+HVC_HD inline float highlight_coefficient(const HighlightShape& shape, float sdf) {
+  if (!(sdf < 0.0f) || shape.band_count <= 0.0f) return 0.0f;
+  const float u = -sdf * shape.inverse_shell;
   if (u >= 1.0f) return 0.0f;
-  const float fade = std::pow(tf.highlight_base, u);
-  const float phase = u * 3.14159265f * tf.band_count;
-  const float wave = tf.highlight_formula == HighlightFormula::kBanded ? std::fabs(std::sin(phase))
-                                                                       : std::fabs(phase);
+  const float fade = std::exp2(u * shape.log2_fade);  // o_0^u
+  const float bands = u * shape.band_count;           // the phase over pi
+  const float wave =
+      shape.formula == HighlightFormula::kBanded ? abs_sin_pi(bands) : bands * 3.14159265f;
   const float o = fade * wave;
   return o < 1.0f ? o : 1.0f;
+}
+
+HVC_HD inline float highlight_coefficient(const TransferFunctionParams& tf, float sdf) {
+  return highlight_coefficient(highlight_shape(tf), sdf);
 }
 
 }  // namespace hvc

@@ -157,6 +157,7 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
   const float band_out = tf_support_outside(rp.tf) + rp.march.skip_margin;
   const float band_in = tf_support_inside(rp.tf) + rp.march.skip_margin;
   const float step = rp.march.step;
+  const HighlightShape highlight = highlight_shape(rp.tf);
   // The march runs in the geometry grid's index space (shared by the colour and gradient
   // volumes): one transform per ray instead of one per sample and volume.
   const Vec3f u_origin = v.geometry.geometry.index_from_world(ray.origin);
@@ -176,7 +177,7 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
     }
     const float segment = t_end - t < step ? t_end - t : step;
     float sigma = tf_extinction(rp.tf, d);
-    const float h = rp.effects.highlight ? highlight_coefficient(rp.tf, d) : 0.0f;
+    const float h = rp.effects.highlight ? highlight_coefficient(highlight, d) : 0.0f;
     if (h > rp.tf.highlight_threshold) sigma += rp.tf.surface_extinction * rp.tf.highlight_gain * h;
     const float alpha = rp.march.opacity_correction ? step_opacity(sigma, segment)
                                                     : step_opacity_linear(sigma, segment);

@@ -58,9 +58,9 @@ struct VolumeView {
     float w[3];
     for (int a = 0; a < 3; ++a) {
       const float hi = float(dims[a] - 1);
-      const float c = fminf(fmaxf(u[a], 0.0f), hi);
-      const float f = floorf(c);
-      i0[a] = int(f);
+      // Clamped like sample_trilinear: NaN lands on 0, and no libm call is needed.
+      const float c = u[a] > 0.0f ? (u[a] < hi ? u[a] : hi) : 0.0f;
+      i0[a] = int(c);  // c >= 0: truncation is floor
       i1[a] = i0[a] + 1 < dims[a] ? i0[a] + 1 : i0[a];
       if (i1[a] == i0[a] && i0[a] > 0) --i0[a];  // the last cell's slope at the upper border
       w[a] = c - float(i0[a]);

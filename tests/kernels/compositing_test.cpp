@@ -21,8 +21,19 @@ TEST(StepOpacity, StaysInZeroOneForStepsFromTenThousandthToTenVoxels) {
 }
 
 TEST(StepOpacity, KeepsPrecisionForTinySteps) {
-  // 1 - exp(-x) rounds to 0 in float for x = 1e-9; -expm1 does not.
+  // 1 - exp(-x) rounds to 0 in float for x = 1e-9; the series does not.
   EXPECT_NEAR(step_opacity(1e-3f, 1e-6f), 1e-9f, 1e-12f);
+}
+
+TEST(StepOpacity, EqualsOneMinusExpWithinTwoMillionthsRelativelyFromTinyToOpaqueSteps) {
+  // Both sides of the switch from the series to exp, and the switch itself.
+  for (double x = 1e-9; x < 40.0; x *= 1.01) {
+    const double exact = -std::expm1(-x);
+    const float a = step_opacity(static_cast<float>(x), 1.0f);
+    EXPECT_NEAR(a, exact, 2e-6 * exact) << "x = " << x;
+  }
+  EXPECT_NEAR(step_opacity(0.0625f, 1.0f), -std::expm1(-0.0625), 1e-7);
+  EXPECT_NEAR(step_opacity(std::nextafter(0.0625f, 0.0f), 1.0f), -std::expm1(-0.0625), 1e-7);
 }
 
 TEST(StepOpacity, ZeroNegativeAndNanExtinctionAreTransparent) {

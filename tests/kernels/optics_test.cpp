@@ -59,6 +59,19 @@ TEST(Highlight, ZeroOutsideTheSurfaceBeyondTheShellAndWithoutBands) {
   EXPECT_EQ(highlight_coefficient(tf, -0.3f), 0.0f);
 }
 
+TEST(Highlight, EqualsTheFadedSineBandsOfItsDefinition) {
+  // o_0^u |sin(u pi f)|, evaluated without pow or sin per sample.
+  TransferFunctionParams tf;
+  tf.band_count = 4;
+  tf.shell_thickness = 0.8f;
+  for (int i = 1; i < 1000; ++i) {
+    const float u = float(i) / 1000.0f;
+    const float expected =
+        std::pow(tf.highlight_base, u) * std::fabs(std::sin(u * 3.14159265f * 4));
+    EXPECT_NEAR(highlight_coefficient(tf, -u * tf.shell_thickness), expected, 1e-6f) << u;
+  }
+}
+
 TEST(Highlight, PrintedFormulaIsSelectableAndBounded) {
   TransferFunctionParams tf;
   tf.band_count = 4;
