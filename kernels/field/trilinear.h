@@ -1,7 +1,13 @@
 // Trilinear reconstruction of a voxel grid at a continuous index-space position.
+//
+// A lookup is split in two: the cell holding the position with its weights (trilinear_cell),
+// then reads of a volume in that cell (its value, or the exact derivative of the interpolant).
+// The renderer's geometry, colour and gradient volumes share one grid, so a sample finds its
+// cell once and reads all of them there.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 
 #include "kernels/field/grid_index.h"
 #include "kernels/hd.h"
@@ -9,36 +15,77 @@
 
 namespace hvc {
 
-// Samples data (x fastest, see grid_index.h) at index-space position u, clamped to the grid:
-// outside positions take the border value, so reads at or past the border stay finite.
-// A NaN coordinate is clamped to the lower border (fmax drops NaN) rather than read wild.
-template <typename Value, typename T>
-HVC_HD inline T sample_trilinear(const Value* data, GridDims d, Vec3<T> u) {
-  // Clamp with comparisons written so that NaN lands on 0 (and no libm call is needed).
-  std::size_t base = 0;
-  std::size_t step[3];
-  T w[3];
+template <typename T>
+struct TrilinearCellT {
+  std::size_t base = 0;      // offset of the cell's lower corner
+  std::size_t step[3] = {};  // offsets to its upper corner along x, y, z (0 on one-point axes)
+  T weight[3] = {T(0), T(0), T(0)};  // the position within the cell, each in [0, 1]
+};
+using TrilinearCell = TrilinearCellT<float>;
+
+// The cell of grid d (x fastest, see grid_index.h) holding index-space position u, clamped to
+// the grid: outside positions take the border value, so reads at or past the border stay
+// finite. A NaN coordinate is clamped to the lower border (the comparisons are written so NaN
+// lands on 0, and no libm call is needed). The upper border lies in the last cell at weight 1,
+// so the derivative there is the last cell's slope.
+template <typename T>
+HVC_HD inline TrilinearCellT<T> trilinear_cell(GridDims d, Vec3<T> u) {
+  TrilinearCellT<T> c;
   std::size_t stride = 1;
   for (int a = 0; a < 3; ++a) {
     const int n = d[a];
     const T hi = static_cast<T>(n - 1);
-    const T c = u[a] > T(0) ? (u[a] < hi ? u[a] : hi) : T(0);
-    const int i0 = static_cast<int>(c);  // c >= 0: truncation is floor
-    w[a] = c - static_cast<T>(i0);
-    base += static_cast<std::size_t>(i0) * stride;
-    step[a] = i0 + 1 < n ? stride : 0;  // the upper border reuses its own value
+    const T x = u[a] > T(0) ? (u[a] < hi ? u[a] : hi) : T(0);
+    int i0 = static_cast<int>(x);  // x >= 0: truncation is floor
+    if (i0 > n - 2) i0 = n > 1 ? n - 2 : 0;
+    c.weight[a] = x - static_cast<T>(i0);
+    c.base += static_cast<std::size_t>(i0) * stride;
+    c.step[a] = n > 1 ? stride : 0;
     stride *= static_cast<std::size_t>(n);
   }
-  const Value* p = data + base;
-  const std::size_t sx = step[0], sy = step[1], sz = step[2];
+  return c;
+}
+
+// The interpolated value of data in cell c.
+template <typename Value, typename T>
+HVC_HD inline T trilinear_value(const Value* data, const TrilinearCellT<T>& c) {
+  const Value* p = data + c.base;
+  const std::size_t sx = c.step[0], sy = c.step[1], sz = c.step[2];
   auto at = [&](std::size_t off) { return static_cast<T>(p[off]); };
-  const T c00 = at(0) + (at(sx) - at(0)) * w[0];
-  const T c10 = at(sy) + (at(sy + sx) - at(sy)) * w[0];
-  const T c01 = at(sz) + (at(sz + sx) - at(sz)) * w[0];
-  const T c11 = at(sz + sy) + (at(sz + sy + sx) - at(sz + sy)) * w[0];
-  const T c0 = c00 + (c10 - c00) * w[1];
-  const T c1 = c01 + (c11 - c01) * w[1];
-  return c0 + (c1 - c0) * w[2];
+  const T wx = c.weight[0];
+  const T c00 = at(0) + (at(sx) - at(0)) * wx;
+  const T c10 = at(sy) + (at(sy + sx) - at(sy)) * wx;
+  const T c01 = at(sz) + (at(sz + sx) - at(sz)) * wx;
+  const T c11 = at(sz + sy) + (at(sz + sy + sx) - at(sz + sy)) * wx;
+  const T c0 = c00 + (c10 - c00) * c.weight[1];
+  const T c1 = c01 + (c11 - c01) * c.weight[1];
+  return c0 + (c1 - c0) * c.weight[2];
+}
+
+// The exact derivative of the trilinear interpolant in cell c, per unit of index space (zero
+// along one-point axes).
+template <typename Value, typename T>
+HVC_HD inline Vec3<T> trilinear_derivative(const Value* data, const TrilinearCellT<T>& c) {
+  const Value* p = data + c.base;
+  const std::size_t sx = c.step[0], sy = c.step[1], sz = c.step[2];
+  T v[2][2][2];  // [z][y][x]
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) v[k][j][i] = static_cast<T>(p[i * sx + j * sy + k * sz]);
+  auto mix = [](T a, T b, T t) { return a + (b - a) * t; };
+  const T wx = c.weight[0], wy = c.weight[1], wz = c.weight[2];
+  return {mix(mix(v[0][0][1] - v[0][0][0], v[0][1][1] - v[0][1][0], wy),
+              mix(v[1][0][1] - v[1][0][0], v[1][1][1] - v[1][1][0], wy), wz),
+          mix(mix(v[0][1][0] - v[0][0][0], v[0][1][1] - v[0][0][1], wx),
+              mix(v[1][1][0] - v[1][0][0], v[1][1][1] - v[1][0][1], wx), wz),
+          mix(mix(v[1][0][0] - v[0][0][0], v[1][0][1] - v[0][0][1], wx),
+              mix(v[1][1][0] - v[0][1][0], v[1][1][1] - v[0][1][1], wx), wy)};
+}
+
+// Samples data at index-space position u (see trilinear_cell for the clamping).
+template <typename Value, typename T>
+HVC_HD inline T sample_trilinear(const Value* data, GridDims d, Vec3<T> u) {
+  return trilinear_value(data, trilinear_cell(d, u));
 }
 
 }  // namespace hvc

@@ -96,13 +96,15 @@ HVC_HD inline float light_at(const RenderParams& rp, const RenderVolumes& v, Vec
   return v.lighting.sample(p) * rp.light_intensity;
 }
 
-// Colour emitted by the volume sample at world position p (index-space u on the geometry's
-// grid, which the colour and gradient volumes share) with SDF value d.
+// Colour emitted by the volume sample at world position p with SDF value d: index-space u on
+// the geometry's grid, which the colour and gradient volumes share, and its cell there.
 HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVolumes& v,
-                                         const Ray& ray, float t, Vec3f p, Vec3f u, float d,
-                                         float highlight, int& samples) {
+                                         const Ray& ray, float t, Vec3f p, Vec3f u,
+                                         const TrilinearCell& cell, float d, float highlight,
+                                         int& samples) {
   ++samples;
-  const Vec3f base = diverging_colour(v.colour.sample_index(u), rp.tf.colour_min, rp.tf.colour_max);
+  const Vec3f base =
+      diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
   const float light = light_at(rp, v, p, samples);
   if (!rp.effects.shading) {
     const float k = rp.shading.ambient;
@@ -111,11 +113,14 @@ HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVol
   Vec3f g;
   if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
     samples += 3;
-    g = {v.gradient[0].sample_index(u), v.gradient[1].sample_index(u),
-         v.gradient[2].sample_index(u)};
+    g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
+         v.gradient[2].sample_cell(cell)};
+  } else if (rp.gradient == GradientMethod::kTrilinearAnalytic) {
+    samples += 1;
+    g = v.geometry.gradient_in_cell(cell);
   } else {
-    samples += rp.gradient == GradientMethod::kCentralDifference ? 6 : 1;
-    g = v.geometry.gradient_at_index(u, rp.gradient);
+    samples += 6;
+    g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
   }
   const Vec3f n = safe_normal(g, -ray.direction);
   const SurfaceCoefficients k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
@@ -166,7 +171,8 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
   float t = span.t_enter;
   while (t < t_end) {
     const Vec3f u = u_origin + u_direction * t;
-    const float d = v.geometry.sample_index(u);
+    const TrilinearCell cell = v.geometry.cell(u);
+    const float d = v.geometry.sample_cell(cell);
     ++out.samples;
     if (rp.march.skip_empty) {
       const float clear = d > band_out ? d - band_out : (-d > band_in ? -d - band_in : 0.0f);
@@ -183,7 +189,7 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
                                                     : step_opacity_linear(sigma, segment);
     if (alpha > 0.0f) {
       const Vec3f p = ray.origin + ray.direction * t;
-      acc.add(volume_sample_colour(rp, v, ray, t, p, u, d, h, out.samples), alpha);
+      acc.add(volume_sample_colour(rp, v, ray, t, p, u, cell, d, h, out.samples), alpha);
       if (acc.opaque(rp.march.termination)) break;
     }
     t += step;
