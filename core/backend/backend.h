@@ -120,14 +120,16 @@ class Backend {
 };
 
 // The kernels' view of a frame's volumes; data_of(volume) gives the pointer the backend reads
-// (host memory, or the volume's device copy).
-template <typename DataOf>
-RenderVolumes make_render_volumes(const RenderFrame& f, DataOf&& data_of, const AtomPaint* atoms) {
-  auto view = [&](const std::shared_ptr<const NodeVolume>& v) -> VolumeView {
+// (host memory, or the volume's device copy) and texture_of(volume) the texture object over it
+// where the backend filters in hardware (0 where not).
+template <typename Volumes = RenderVolumes, typename DataOf, typename TextureOf>
+Volumes make_render_volumes(const RenderFrame& f, DataOf&& data_of, TextureOf&& texture_of,
+                            const AtomPaint* atoms) {
+  auto view = [&](const std::shared_ptr<const NodeVolume>& v) -> typename Volumes::View {
     if (!v) return {};
-    return {data_of(*v), v->layout.dims, v->layout.geometry};
+    return {data_of(*v), v->layout.dims, v->layout.geometry, texture_of(*v)};
   };
-  RenderVolumes r;
+  Volumes r;
   r.geometry = view(f.geometry);
   r.colour = view(f.colour);
   r.overlay = view(f.overlay);
@@ -169,6 +171,9 @@ struct BackendOptions {
   // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
   // instead of a launch per slice; off only to measure what the graph saves.
   bool cuda_graphs = true;
+  // Node volumes read through 3D textures with hardware trilinear filtering (8-bit weights)
+  // instead of the software filter over global memory; see kernels/cuda/texture_filter.cuh.
+  bool cuda_textures = false;
 };
 
 // kCpu: always. kCuda: an error when CUDA was not built or no device exists (never a silent

@@ -150,7 +150,8 @@ class CpuBackend final : public Backend {
     HVC_RETURN_IF_ERROR(check_output_formats(formats));
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
     const RenderVolumes volumes = make_render_volumes(
-        frame, [](const NodeVolume& v) { return v.values.data(); }, frame.atoms.data());
+        frame, [](const NodeVolume& v) { return v.values.data(); },
+        [](const NodeVolume&) { return 0ull; }, frame.atoms.data());
     const RenderParams& rp = frame.params;
     const int w = rp.camera.width, h = rp.camera.height;
     out.width = w;

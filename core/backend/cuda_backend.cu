@@ -65,48 +65,95 @@ struct KernelTimer {
   }
 };
 
+// A node volume on the device: its values in global memory, and where textures are on, the same
+// values in a 3D array behind a texture object.
+struct DeviceVolume {
+  const float* data = nullptr;
+  unsigned long long texture = 0;
+};
+
 // Device copies of node volumes, kept while the host volume lives: node volumes are immutable
 // and shared by pointer, so a volume uploaded once serves every frame until the evaluator drops
 // it (a new time, an eviction). Expired entries are freed at the next lookup.
 class DeviceVolumeCache {
  public:
+  explicit DeviceVolumeCache(bool textures) : textures_(textures) {}
   ~DeviceVolumeCache() {
-    for (auto& [key, e] : entries_) cudaFree(e.data);
+    for (auto& [key, e] : entries_) release(e);
   }
-  StatusOr<const float*> device_copy(const std::shared_ptr<const NodeVolume>& volume) {
+  StatusOr<DeviceVolume> device_copy(const std::shared_ptr<const NodeVolume>& volume) {
     purge_expired();
     auto it = entries_.find(volume.get());
-    if (it != entries_.end()) return static_cast<const float*>(it->second.data);
-    Entry e{volume, nullptr};
-    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume->bytes()));
-    // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copy
-    // from their own non-blocking streams, so wait for it here (once per volume).
-    cudaError_t copied =
-        cudaMemcpy(e.data, volume->values.data(), volume->bytes(), cudaMemcpyHostToDevice);
-    if (copied == cudaSuccess) copied = cudaStreamSynchronize(nullptr);
-    if (copied != cudaSuccess) {
-      cudaFree(e.data);
-      HVC_CUDA_RETURN_IF_ERROR(copied);
+    if (it != entries_.end()) return it->second.view;
+    Entry e{volume, nullptr, nullptr, 0, {}};
+    const Status made = upload(*volume, e);
+    if (!made.ok()) {
+      release(e);
+      return made;
     }
+    e.view = {e.data, static_cast<unsigned long long>(e.texture)};
     entries_[volume.get()] = e;
-    return static_cast<const float*>(e.data);
+    return e.view;
   }
 
  private:
   struct Entry {
     std::weak_ptr<const NodeVolume> owner;
     float* data;
+    cudaArray_t array;
+    cudaTextureObject_t texture;
+    DeviceVolume view;
   };
+  Status upload(const NodeVolume& volume, Entry& e) {
+    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume.bytes()));
+    // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copy
+    // from their own non-blocking streams, so wait for it here (once per volume).
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMemcpy(e.data, volume.values.data(), volume.bytes(), cudaMemcpyHostToDevice));
+    if (textures_) HVC_RETURN_IF_ERROR(make_texture(volume, e));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(nullptr));
+    return ok_status();
+  }
+  static Status make_texture(const NodeVolume& volume, Entry& e) {
+    const GridDims d = volume.layout.dims;
+    const cudaExtent extent = make_cudaExtent(d.nx, d.ny, d.nz);
+    const cudaChannelFormatDesc format = cudaCreateChannelDesc<float>();
+    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc3DArray(&e.array, &format, extent));
+    cudaMemcpy3DParms copy{};
+    copy.srcPtr = make_cudaPitchedPtr(const_cast<float*>(volume.values.data()),
+                                      d.nx * sizeof(float), d.nx, d.ny);
+    copy.dstArray = e.array;
+    copy.extent = extent;
+    copy.kind = cudaMemcpyHostToDevice;
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemcpy3D(&copy));
+    cudaResourceDesc resource{};
+    resource.resType = cudaResourceTypeArray;
+    resource.res.array.array = e.array;
+    cudaTextureDesc sampling{};
+    for (int a = 0; a < 3; ++a) sampling.addressMode[a] = cudaAddressModeClamp;
+    sampling.filterMode = cudaFilterModeLinear;
+    sampling.readMode = cudaReadModeElementType;
+    sampling.normalizedCoords = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaCreateTextureObject(&e.texture, &resource, &sampling, nullptr));
+    return ok_status();
+  }
+  static void release(Entry& e) {
+    if (e.texture != 0) cudaDestroyTextureObject(e.texture);
+    if (e.array != nullptr) cudaFreeArray(e.array);
+    if (e.data != nullptr) cudaFree(e.data);
+    e = Entry{};
+  }
   void purge_expired() {
     for (auto it = entries_.begin(); it != entries_.end();) {
       if (it->second.owner.expired()) {
-        cudaFree(it->second.data);
+        release(it->second);
         it = entries_.erase(it);
       } else {
         ++it;
       }
     }
   }
+  bool textures_;
   std::map<const NodeVolume*, Entry> entries_;
 };
 
@@ -220,11 +267,13 @@ dim3 voxel_blocks(GridDims d, dim3 block) {
 
 class CudaBackend final : public Backend {
  public:
-  CudaBackend(cudaDeviceProp prop, BackendOptions options) : prop_(prop), options_(options) {}
+  CudaBackend(cudaDeviceProp prop, BackendOptions options)
+      : prop_(prop), options_(options), volumes_(options.cuda_textures) {}
   BackendKind kind() const override { return BackendKind::kCuda; }
   std::string describe() const override {
     return std::string("cuda (") + prop_.name + ", sm_" + std::to_string(prop_.major) +
-           std::to_string(prop_.minor) + ")";
+           std::to_string(prop_.minor) +
+           (options_.cuda_textures ? ", hardware-filtered textures" : "") + ")";
   }
 
   Status sample_points(const std::vector<float>& volume, GridDims dims,
@@ -390,7 +439,7 @@ class CudaBackend final : public Backend {
                 RenderOutput& out) override {
     HVC_RETURN_IF_ERROR(check_output_formats(formats));
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
-    std::map<const NodeVolume*, const float*> device;
+    std::map<const NodeVolume*, DeviceVolume> device;
     {
       std::lock_guard<std::mutex> lock(volumes_mutex_);
       for (const auto* v : {&frame.geometry, &frame.colour, &frame.overlay, &frame.lighting,
@@ -428,7 +477,7 @@ class CudaBackend final : public Backend {
 
   // The ray cast, the optional YUV conversion and the copies back, all on the slot's stream.
   Status render_on(RenderSlot& slot, const RenderFrame& frame,
-                   const std::map<const NodeVolume*, const float*>& device,
+                   const std::map<const NodeVolume*, DeviceVolume>& device,
                    const OutputFormats& formats, RenderOutput& out) {
     cudaStream_t st = slot.stream;
     HVC_RETURN_IF_ERROR(slot.atoms.reserve(std::max<std::size_t>(frame.atoms.size(), 1)));
@@ -437,8 +486,6 @@ class CudaBackend final : public Backend {
                                                frame.atoms.size() * sizeof(AtomPaint),
                                                cudaMemcpyHostToDevice, st));
     }
-    const RenderVolumes volumes = make_render_volumes(
-        frame, [&](const NodeVolume& v) { return device.at(&v); }, slot.atoms.ptr);
     const RenderParams& rp = frame.params;
     const int w = rp.camera.width, h = rp.camera.height;
     const std::size_t channels = static_cast<std::size_t>(w) * h * 3;
@@ -452,8 +499,18 @@ class CudaBackend final : public Backend {
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(slot.begin, st));
     const dim3 block(16, 8);
     const dim3 grid((w + block.x - 1) / block.x, (h + block.y - 1) / block.y);
-    cuda::render_kernel<<<grid, block, 0, st>>>(
-        rp, volumes, slot.rgb8.ptr, formats.rgb_float ? slot.rgb.ptr : nullptr, slot.samples.ptr);
+    auto launch = [&](auto volumes) {
+      cuda::render_kernel<<<grid, block, 0, st>>>(
+          rp, volumes, slot.rgb8.ptr, formats.rgb_float ? slot.rgb.ptr : nullptr, slot.samples.ptr);
+    };
+    auto data_of = [&](const NodeVolume& v) { return device.at(&v).data; };
+    auto texture_of = [&](const NodeVolume& v) { return device.at(&v).texture; };
+    if (options_.cuda_textures) {
+      launch(make_render_volumes<cuda::TextureRenderVolumes>(frame, data_of, texture_of,
+                                                             slot.atoms.ptr));
+    } else {
+      launch(make_render_volumes(frame, data_of, texture_of, slot.atoms.ptr));
+    }
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(slot.end, st));
     if (formats.yuv420) {

@@ -247,6 +247,23 @@ int bench_render(int argc, char** argv) {
   const double b = skipping.kernel.median > 0 ? skipping.kernel.median : skipping.wall.median;
   std::printf("speed-up of SDF skipping: %.2fx at RMSE %.5f vs %.5f (step %.3g voxel)\n", a / b,
               skipping.rmse, plain.rmse, q.step_voxels);
+  if (gpu) {
+    // The same frames read through hardware-filtered 3D textures: what the texture unit's
+    // 8-bit weights cost in error, and what they save in time, against the software filter.
+    BackendOptions textured;
+    textured.cuda_textures = true;
+    auto tex_backend = make_backend(BackendKind::kCuda, textured);
+    exit_on_error(tex_backend.status(), "textured backend");
+    SceneRenderer tex_renderer(shared, **tex_backend);
+    q.skip_empty = true;
+    r.settings = q;
+    const Measured tex = measure(tex_renderer, r, reference->pixels.rgb, o.repeat);
+    print("SDF skipping, textures", tex, pixels);
+    const double c = tex.kernel.median > 0 ? tex.kernel.median : tex.wall.median;
+    std::printf(
+        "hardware-filtered textures: %.2fx the software filter's time at RMSE %.5f vs %.5f\n",
+        c / b, tex.rmse, skipping.rmse);
+  }
   return 0;
 }
 

@@ -2,12 +2,16 @@
 // rays (which read neighbouring voxels) share a warp.
 #pragma once
 
+#include "kernels/cuda/texture_filter.cuh"
 #include "kernels/render/ray_march.h"
 
 namespace hvc::cuda {
 
-__global__ void render_kernel(RenderParams rp, RenderVolumes volumes, unsigned char* rgb8,
-                              float* rgb, unsigned long long* samples) {
+// Volumes: RenderVolumes (software filter over global memory) or TextureRenderVolumes
+// (texture_filter.cuh).
+template <typename Volumes>
+__global__ void render_kernel(RenderParams rp, Volumes volumes, unsigned char* rgb8, float* rgb,
+                              unsigned long long* samples) {
   const int x = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
   const int y = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
   unsigned long long taken = 0;

@@ -58,15 +58,19 @@ struct RenderParams {
   Vec3f background{0.06f, 0.06f, 0.08f};
 };
 
-struct RenderVolumes {
-  VolumeView geometry;     // SDF of the molecule's surface (required)
-  VolumeView colour;       // colour field, ESP (required)
-  VolumeView overlay;      // balls-and-sticks SDF (optional)
-  VolumeView lighting;     // transmittance toward the light (optional)
-  VolumeView gradient[3];  // world-space gradient of the geometry SDF per voxel (optional)
+// The frame's volumes, all read through one filter (View is a VolumeViewT).
+template <typename ViewT>
+struct RenderVolumesT {
+  using View = ViewT;
+  View geometry;     // SDF of the molecule's surface (required)
+  View colour;       // colour field, ESP (required)
+  View overlay;      // balls-and-sticks SDF (optional)
+  View lighting;     // transmittance toward the light (optional)
+  View gradient[3];  // world-space gradient of the geometry SDF per voxel (optional)
   const AtomPaint* atoms = nullptr;
   int atom_count = 0;
 };
+using RenderVolumes = RenderVolumesT<VolumeView>;
 
 struct PixelResult {
   Vec3f colour{0, 0, 0};
@@ -74,7 +78,8 @@ struct PixelResult {
   int samples = 0;     // trilinear samples taken
 };
 
-HVC_HD inline Vec3f nearest_atom_colour(const RenderVolumes& v, Vec3f p) {
+template <typename Volumes>
+HVC_HD inline Vec3f nearest_atom_colour(const Volumes& v, Vec3f p) {
   Vec3f c{0.7f, 0.7f, 0.7f};
   float best = INFINITY;
   for (int i = 0; i < v.atom_count; ++i) {
@@ -89,8 +94,8 @@ HVC_HD inline Vec3f nearest_atom_colour(const RenderVolumes& v, Vec3f p) {
 }
 
 // The light reaching p: the lighting volume's transmittance under single scattering, else all.
-HVC_HD inline float light_at(const RenderParams& rp, const RenderVolumes& v, Vec3f p,
-                             int& samples) {
+template <typename Volumes>
+HVC_HD inline float light_at(const RenderParams& rp, const Volumes& v, Vec3f p, int& samples) {
   if (!rp.effects.single_scattering || !v.lighting.present()) return rp.light_intensity;
   ++samples;
   return v.lighting.sample(p) * rp.light_intensity;
@@ -98,10 +103,11 @@ HVC_HD inline float light_at(const RenderParams& rp, const RenderVolumes& v, Vec
 
 // Colour emitted by the volume sample at world position p with SDF value d: index-space u on
 // the geometry's grid, which the colour and gradient volumes share, and its cell there.
-HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVolumes& v,
-                                         const Ray& ray, float t, Vec3f p, Vec3f u,
-                                         const TrilinearCell& cell, float d, float highlight,
-                                         int& samples) {
+template <typename Volumes>
+HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const Volumes& v, const Ray& ray,
+                                         float t, Vec3f p, Vec3f u,
+                                         const typename Volumes::View::Cell& cell, float d,
+                                         float highlight, int& samples) {
   ++samples;
   const Vec3f base =
       diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
@@ -129,8 +135,9 @@ HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const RenderVol
                      depth_cue(rp.shading, t));
 }
 
-HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const RenderVolumes& v,
-                                           const Ray& ray, float t, int& samples) {
+template <typename Volumes>
+HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes& v, const Ray& ray,
+                                           float t, int& samples) {
   const Vec3f p = ray.origin + ray.direction * t;
   const Vec3f base = nearest_atom_colour(v, p);
   // The overlay has no stored gradient: precomputed falls back to central differences.
@@ -144,8 +151,8 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const RenderV
                      light_at(rp, v, p, samples), depth_cue(rp.shading, t));
 }
 
-HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes& v,
-                                     const Ray& ray) {
+template <typename Volumes>
+HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
   PixelResult out;
   const RaySpan span = ray_grid_span(v.geometry.geometry, v.geometry.dims, ray, 0.0f);
   if (!span.hit()) {
@@ -171,7 +178,7 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
   float t = span.t_enter;
   while (t < t_end) {
     const Vec3f u = u_origin + u_direction * t;
-    const TrilinearCell cell = v.geometry.cell(u);
+    const auto cell = v.geometry.cell(u);
     const float d = v.geometry.sample_cell(cell);
     ++out.samples;
     if (rp.march.skip_empty) {
@@ -203,8 +210,8 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const RenderVolumes
   return out;
 }
 
-HVC_HD inline PixelResult render_pixel(const RenderParams& rp, const RenderVolumes& v, int x,
-                                       int y) {
+template <typename Volumes>
+HVC_HD inline PixelResult render_pixel(const RenderParams& rp, const Volumes& v, int x, int y) {
   return render_ray(rp, v, camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f));
 }
 
@@ -217,7 +224,8 @@ HVC_HD inline unsigned char to_unorm8(float c) {
 
 // Renders pixel (x, y) into the output images (rgb8 always, rgb float where not null); returns
 // the trilinear samples it took. Both backends call exactly this per pixel.
-HVC_HD inline int render_pixel_into(const RenderParams& rp, const RenderVolumes& v, int x, int y,
+template <typename Volumes>
+HVC_HD inline int render_pixel_into(const RenderParams& rp, const Volumes& v, int x, int y,
                                     unsigned char* rgb8, float* rgb) {
   const PixelResult r = render_pixel(rp, v, x, y);
   const long long i = (static_cast<long long>(y) * rp.camera.width + x) * 3;

@@ -16,8 +16,9 @@ struct SurfaceHit {
   int samples = 0;  // trilinear samples taken
 };
 
-HVC_HD inline SurfaceHit sphere_trace(const VolumeView& sdf, const Ray& ray, float t_begin,
-                                      float t_end, float epsilon) {
+template <typename View>
+HVC_HD inline SurfaceHit sphere_trace(const View& sdf, const Ray& ray, float t_begin, float t_end,
+                                      float epsilon) {
   SurfaceHit r;
   float t = t_begin;
   bool leaving = true;  // until the first non-negative distance

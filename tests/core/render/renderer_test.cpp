@@ -184,6 +184,31 @@ TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
   EXPECT_EQ(cases, 36);
 }
 
+TEST(Renderer, CudaTexturesMatchTheCpuReferenceWithinTheirFilterPrecision) {
+  if (cuda_device_count() == 0)
+    GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
+  BackendOptions textured;
+  textured.cuda_textures = true;
+  auto tex = make_backend(BackendKind::kCuda, textured);
+  ASSERT_TRUE(tex.ok()) << tex.status().message();
+  auto cpu_backend = make_cpu_backend();
+  SceneRenderer cpu(builtin_scene(), *cpu_backend);
+  SceneRenderer cuda(builtin_scene(), **tex);
+  for (double time : {0.0, 0.6})
+    for (double az : {30.0, 160.0}) {
+      RenderRequest r = framed_request(*builtin_scene(), 80, 60, az, 15);
+      r.time = time;
+      auto a = cpu.render(r);
+      auto b = cuda.render(r);
+      ASSERT_TRUE(a.ok() && b.ok());
+      // The texture unit's 8-bit weights move a value by up to 1/512 of its neighbours' step:
+      // within 4/255 on 99% of the pixels, RMSE under 1/255.
+      const auto d = compare_float(a->pixels.rgb, b->pixels.rgb, 4.0 / 255.0);
+      EXPECT_LT(d.share_over, 0.01) << "t=" << time << " az=" << az << " max " << d.max;
+      EXPECT_LT(d.rmse, 1.0 / 255.0) << "t=" << time << " az=" << az;
+    }
+}
+
 TEST(Renderer, RefusesBadRequestsNamingTheField) {
   auto cpu = make_cpu_backend();
   SceneRenderer renderer(builtin_scene(), *cpu);
