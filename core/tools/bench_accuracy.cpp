@@ -499,6 +499,19 @@ int bench_accuracy(int argc, char** argv) {
       c, "grid resolution", "0.5 bohr (every 2nd point)", [](hvcast::v1::Scene&) {},
       coarser_series(*c.scene->series, 2));
   storage_precision(c);
+  if (gpu) {
+    // The interactive preset read through hardware-filtered 3D textures; the software filter's
+    // row is "ray-march step 0.75 voxel".
+    BackendOptions textured;
+    textured.cuda_textures = true;
+    auto tex_backend = make_backend(BackendKind::kCuda, textured);
+    exit_on_error(tex_backend.status(), "textured backend");
+    SceneRenderer renderer(c.scene, **tex_backend);
+    RenderRequest r = c.base;
+    r.settings = quality_settings(QualityPreset::kInteractive);
+    c.rows.push_back(
+        measure(c, renderer, r, "volume filtering", "hardware textures (8-bit weights)"));
+  }
   for (QualityPreset p :
        {QualityPreset::kDraft, QualityPreset::kInteractive, QualityPreset::kFinal}) {
     SceneRenderer renderer(c.scene, *c.backend);
