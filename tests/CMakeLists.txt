@@ -39,6 +39,7 @@ add_executable(hvcast_core_tests
   kernels/optics_test.cpp
   kernels/sphere_trace_test.cpp
   kernels/sin_pi_test.cpp
+  kernels/distance_transform_1d_test.cpp
 )
 set_source_files_properties(kernels/fast_math_test.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(hvcast_core_tests PRIVATE hvcast::core hvcast::oggopus GTest::gtest_main ZLIB::ZLIB

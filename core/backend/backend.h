@@ -174,6 +174,9 @@ struct BackendOptions {
   // Node volumes read through 3D textures with hardware trilinear filtering (8-bit weights)
   // instead of the software filter over global memory; see kernels/cuda/texture_filter.cuh.
   bool cuda_textures = false;
+  // The distance transform's x pass as a block per line over the line's seeds (coalesced)
+  // instead of the scan's thread per line (which strides by a row); off only to measure it.
+  bool cuda_edt_block_lines = true;
 };
 
 // kCpu: always. kCuda: an error when CUDA was not built or no device exists (never a silent

@@ -336,6 +336,14 @@ class CudaBackend final : public Backend {
       const int src = axis % 2, dst = 1 - src;
       const long long lines = edt_line_count(axis, d);
       const float spacing = length(layout.geometry.axes.col(axis));
+      // A line's seeds fit the default 48 KB of shared memory up to 6144 points.
+      const std::size_t shared = static_cast<std::size_t>(d.nx) * (sizeof(float) + sizeof(int));
+      if (axis == 0 && options_.cuda_edt_block_lines && shared <= 48 * 1024) {
+        const int threads = std::min(256, (d.nx + 31) / 32 * 32);
+        cuda::edt_x_pass_kernel<<<static_cast<unsigned>(lines), threads, shared>>>(
+            d, spacing, d2[src], feat[src], d2[dst], feat[dst]);
+        continue;
+      }
       cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128>>>(
           axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], v_scratch.ptr, z_scratch.ptr);
     }

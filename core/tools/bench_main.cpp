@@ -60,7 +60,8 @@ void print_row(const char* what, const std::pair<Timing, Timing>& t, const std::
 }
 
 // `loop` (CUDA only): the same backend launching the light sweep slice by slice instead of as a
-// CUDA graph, measured in the same run as the baseline.
+// CUDA graph and running the distance transform's x pass as a thread per line, measured in the
+// same run as the baseline.
 int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
   const float h = 8.0f / static_cast<float>(n);
   const hvc::Grid g = *hvc::Grid::create({n, n, n}, {-4, -4, -4}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
@@ -101,6 +102,17 @@ int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
                   "near-surface error mean %.4f max %.4f voxel (largest overestimate %.4f)",
                   sum / count, worst, over);
     print_row(subvoxel ? "EDT, sub-voxel seeds" : "EDT, binary mask (voxel seeds)", t, extra);
+    if (loop != nullptr && subvoxel) {
+      std::vector<float> baseline;
+      const auto tb =
+          time_runs(repeat, *loop, [&] { return loop->signed_distance(l, field, s, baseline); });
+      double differs = 0;
+      for (std::size_t i = 0; i < sdf.size(); ++i)
+        differs = std::max(differs, double(std::fabs(sdf[i] - baseline[i])));
+      std::snprintf(extra, sizeof extra,
+                    "x pass a thread per line (baseline); largest difference %.3g bohr", differs);
+      print_row("EDT, sub-voxel seeds", tb, extra);
+    }
   }
   std::printf("== lighting volume, %d^3\n", n);
   std::vector<float> sigma(l.dims.count());
@@ -192,7 +204,8 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<hvc::Backend> loop;
   if ((*backend)->kind() == hvc::BackendKind::kCuda) {
-    auto b = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_graphs = false});
+    auto b = hvc::make_backend(hvc::BackendKind::kCuda,
+                               {.cuda_graphs = false, .cuda_edt_block_lines = false});
     if (b.ok()) loop = std::move(b).value();
   }
   return bench_sdf(**backend, loop.get(), size, repeat);

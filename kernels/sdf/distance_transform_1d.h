@@ -6,6 +6,7 @@
 // backend runs it per line on threads, the CUDA backend a thread per line.
 #pragma once
 
+#include "kernels/field/grid_index.h"
 #include "kernels/hd.h"
 
 namespace hvc {
@@ -64,6 +65,28 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
     out[q * stride] = in[p * stride] + dx * dx;
     feat_out[q * stride] = feat_in[p * stride];
   }
+}
+
+// The same lower envelope at one sample q by a direct minimum over the line's m seeds (value
+// f[i] at sample where[i], in any order): equal to the scan's output there, ties going to the
+// lowest sample as in the scan. Independent per sample, so a CUDA block can fill a line with
+// one thread per sample, reading and writing it coalesced; the cost is m per sample, and a line
+// crossing a surface holds a few seeds. Returns the sample chosen, or -1 where m = 0.
+HVC_HD inline int nearest_seed_on_line(const float* f, const int* where, int m, int q,
+                                       float spacing, float& d2) {
+  int best = -1;
+  d2 = -1.0f;
+  const float xq = static_cast<float>(q) * spacing;
+  for (int i = 0; i < m; ++i) {
+    const int p = where[i];
+    const float dx = xq - static_cast<float>(p) * spacing;
+    const float e = f[i] + dx * dx;
+    if (best < 0 || e < d2 || (e == d2 && p < best)) {
+      best = p;
+      d2 = e;
+    }
+  }
+  return best;
 }
 
 }  // namespace hvc
