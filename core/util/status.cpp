@@ -1,5 +1,8 @@
 #include "core/util/status.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace hvc {
 
 const char* status_code_name(StatusCode code) {
@@ -36,6 +39,12 @@ std::string Status::to_string() const {
 Status Status::with_context(const std::string& context) const {
   if (ok()) return *this;
   return Status(code_, context + ": " + message_);
+}
+
+void die_on_value_of_error(const Status& status) {
+  std::fprintf(stderr, "hvcast: the value of a StatusOr holding an error was read: %s\n",
+               status.to_string().c_str());
+  std::abort();
 }
 
 }  // namespace hvc

@@ -63,6 +63,10 @@ inline Status permission_denied(std::string m) {
   return {StatusCode::kPermissionDenied, std::move(m)};
 }
 
+// Reading the value of a StatusOr that holds an error is a bug in the caller: it stops the
+// process with the error's message instead of reading an empty optional.
+[[noreturn]] void die_on_value_of_error(const Status& status);
+
 template <typename T>
 class [[nodiscard]] StatusOr {
  public:
@@ -73,15 +77,24 @@ class [[nodiscard]] StatusOr {
 
   bool ok() const { return status_.ok(); }
   const Status& status() const { return status_; }
-  T& value() & { return *value_; }
-  const T& value() const& { return *value_; }
-  T&& value() && { return std::move(*value_); }
-  T* operator->() { return &*value_; }
-  const T* operator->() const { return &*value_; }
-  T& operator*() & { return *value_; }
-  const T& operator*() const& { return *value_; }
+  T& value() & { return checked(); }
+  const T& value() const& { return checked(); }
+  T&& value() && { return std::move(checked()); }
+  T* operator->() { return &checked(); }
+  const T* operator->() const { return &checked(); }
+  T& operator*() & { return checked(); }
+  const T& operator*() const& { return checked(); }
 
  private:
+  T& checked() {
+    if (!value_) die_on_value_of_error(status_);
+    return *value_;
+  }
+  const T& checked() const {
+    if (!value_) die_on_value_of_error(status_);
+    return *value_;
+  }
+
   Status status_;
   std::optional<T> value_;
 };

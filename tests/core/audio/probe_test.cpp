@@ -90,8 +90,10 @@ TEST(Probe, BuiltInNcBondPitchFallsWhereTheBondLengthensAlongThePath) {
   EXPECT_EQ((*atoms0)[static_cast<std::size_t>(nc->atom_a)].z, 7);
   EXPECT_EQ((*atoms0)[static_cast<std::size_t>(nc->atom_b)].z, 6);
   std::vector<std::pair<double, double>> length_pitch;
-  for (double t = 0.0; t <= 1.0 + 1e-9; t += 0.05) {
-    auto atoms = scene->series->atoms_at(t);
+  for (int step = 0; step <= 20; ++step) {
+    // Integer steps: summing 0.05 twenty times passes 1.0, outside the series' time range.
+    auto atoms = scene->series->atoms_at(step / 20.0);
+    ASSERT_TRUE(atoms.ok()) << atoms.status().message();
     auto m = measure_probe(*nc, *atoms, scene->atom_radius_scale);
     ASSERT_TRUE(m.ok());
     length_pitch.emplace_back(m->length_bohr, *pitch_for_length(scene->sound, m->length_bohr));

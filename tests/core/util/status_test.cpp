@@ -29,5 +29,10 @@ TEST(StatusOr, PropagatesTheFirstErrorThroughAssignOrReturn) {
   EXPECT_EQ(quarter(5).status().code(), StatusCode::kInvalidArgument);
 }
 
+TEST(StatusOrDeathTest, ReadingTheValueOfAnErrorStopsWithItsMessage) {
+  // Not a read of an empty optional (undefined behaviour): a stop that names the error.
+  EXPECT_DEATH((void)*quarter(6), "holding an error was read: INVALID_ARGUMENT: odd: 3");
+}
+
 }  // namespace
 }  // namespace hvc
