@@ -84,16 +84,15 @@ class DeviceVolumeCache {
   StatusOr<DeviceVolume> device_copy(const std::shared_ptr<const NodeVolume>& volume) {
     purge_expired();
     auto it = entries_.find(volume.get());
-    if (it != entries_.end()) return it->second.view;
-    Entry e{volume, nullptr, nullptr, 0, {}};
+    if (it != entries_.end()) return it->second.view();
+    Entry e{volume, nullptr, nullptr, 0};
     const Status made = upload(*volume, e);
     if (!made.ok()) {
       release(e);
       return made;
     }
-    e.view = {e.data, static_cast<unsigned long long>(e.texture)};
     entries_[volume.get()] = e;
-    return e.view;
+    return e.view();
   }
 
  private:
@@ -102,15 +101,15 @@ class DeviceVolumeCache {
     float* data;
     cudaArray_t array;
     cudaTextureObject_t texture;
-    DeviceVolume view;
+    DeviceVolume view() const { return {data, static_cast<unsigned long long>(texture)}; }
   };
   Status upload(const NodeVolume& volume, Entry& e) {
     HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume.bytes()));
-    // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copy
-    // from their own non-blocking streams, so wait for it here (once per volume).
     HVC_CUDA_RETURN_IF_ERROR(
         cudaMemcpy(e.data, volume.values.data(), volume.bytes(), cudaMemcpyHostToDevice));
     if (textures_) HVC_RETURN_IF_ERROR(make_texture(volume, e));
+    // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copies
+    // from their own non-blocking streams, so wait for them here (once per volume).
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(nullptr));
     return ok_status();
   }

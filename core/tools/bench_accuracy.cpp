@@ -502,11 +502,8 @@ int bench_accuracy(int argc, char** argv) {
   if (gpu) {
     // The interactive preset read through hardware-filtered 3D textures; the software filter's
     // row is "ray-march step 0.75 voxel".
-    BackendOptions textured;
-    textured.cuda_textures = true;
-    auto tex_backend = make_backend(BackendKind::kCuda, textured);
-    exit_on_error(tex_backend.status(), "textured backend");
-    SceneRenderer renderer(c.scene, **tex_backend);
+    const auto tex_backend = make_textured_cuda_backend();
+    SceneRenderer renderer(c.scene, *tex_backend);
     RenderRequest r = c.base;
     r.settings = quality_settings(QualityPreset::kInteractive);
     c.rows.push_back(

@@ -250,11 +250,8 @@ int bench_render(int argc, char** argv) {
   if (gpu) {
     // The same frames read through hardware-filtered 3D textures: what the texture unit's
     // 8-bit weights cost in error, and what they save in time, against the software filter.
-    BackendOptions textured;
-    textured.cuda_textures = true;
-    auto tex_backend = make_backend(BackendKind::kCuda, textured);
-    exit_on_error(tex_backend.status(), "textured backend");
-    SceneRenderer tex_renderer(shared, **tex_backend);
+    const auto tex_backend = make_textured_cuda_backend();
+    SceneRenderer tex_renderer(shared, *tex_backend);
     q.skip_empty = true;
     r.settings = q;
     const Measured tex = measure(tex_renderer, r, reference->pixels.rgb, o.repeat);

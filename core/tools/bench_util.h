@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <memory>
 #include <vector>
 
+#include "core/backend/backend.h"
 #include "core/util/status.h"
 
 namespace hvc::bench {
@@ -33,6 +35,16 @@ inline void exit_on_error(const Status& s, const char* what) {
   if (s.ok()) return;
   std::fprintf(stderr, "hvcast-bench: %s: %s\n", what, s.to_string().c_str());
   std::exit(1);
+}
+
+// The CUDA backend reading node volumes through hardware-filtered 3D textures: measured beside
+// the default software filter by the render and accuracy benchmarks.
+inline std::unique_ptr<Backend> make_textured_cuda_backend() {
+  BackendOptions textured;
+  textured.cuda_textures = true;
+  auto backend = make_backend(BackendKind::kCuda, textured);
+  exit_on_error(backend.status(), "textured CUDA backend");
+  return std::move(backend).value();
 }
 
 }  // namespace hvc::bench
