@@ -27,6 +27,7 @@ add_library(hvcast_core STATIC
   render/quality.cpp
   render/renderer.cpp
   render/gradient_volume.cpp
+  render/value_bricks.cpp
   image/image_io.cpp
   audio/probe.cpp
   audio/string_voice.cpp

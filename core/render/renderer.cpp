@@ -76,7 +76,7 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
     frame.lighting = evaluated.volumes.at(scene.lighting);
   }
   if (q.gradient == GradientMethod::kPrecomputed && p.effects.shading) {  // normals are for shading
-    const auto g = gradient_of(frame.geometry);
+    const StoredGradient g = gradients_.get(frame.geometry, precompute_gradient);
     for (int a = 0; a < 3; ++a) frame.gradient[a] = g[static_cast<std::size_t>(a)];
   }
   const VolumeLayout& layout = frame.geometry->layout;
@@ -88,6 +88,7 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   p.march.trace_epsilon = q.trace_epsilon_voxels * voxel;
   p.gradient = q.gradient;
   p.march.opacity_correction = q.opacity_correction;
+  bound_active_boxes(frame);
   p.shading.depth_scale = grid_diagonal(layout);
   const Vec3f light = request.light_direction ? *request.light_direction : scene.light_direction();
   p.to_light = light * (-1.0f / length(light));
@@ -101,17 +102,22 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   return frame;
 }
 
-std::array<std::shared_ptr<const NodeVolume>, 3> SceneRenderer::gradient_of(
-    const std::shared_ptr<const NodeVolume>& sdf) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  gradients_.erase(std::remove_if(gradients_.begin(), gradients_.end(),
-                                  [](const StoredGradient& g) { return g.source.expired(); }),
-                   gradients_.end());
-  for (const StoredGradient& g : gradients_) {
-    if (g.source.lock() == sdf) return g.gradient;
+void SceneRenderer::bound_active_boxes(RenderFrame& frame) {
+  MarchParams& m = frame.params.march;
+  auto bricks_of = [&](const std::shared_ptr<const NodeVolume>& v) {
+    return bricks_.get(v, [](const NodeVolume& n) {
+      return std::make_shared<const BrickRanges>(summarise_bricks(n));
+    });
+  };
+  if (m.skip_empty) {
+    const TransferFunctionParams& tf = frame.params.tf;
+    m.band_box =
+        index_box_where(*bricks_of(frame.geometry), -(tf_support_inside(tf) + m.skip_margin),
+                        tf_support_outside(tf) + m.skip_margin);
   }
-  gradients_.push_back({sdf, precompute_gradient(*sdf)});
-  return gradients_.back().gradient;
+  if (frame.overlay) {
+    m.overlay_box = index_box_where(*bricks_of(frame.overlay), -INFINITY, m.trace_epsilon);
+  }
 }
 
 StatusOr<RenderedImage> SceneRenderer::render(const RenderRequest& request) {

@@ -12,7 +12,9 @@
 
 #include "core/backend/backend.h"
 #include "core/render/camera.h"
+#include "core/render/per_volume_cache.h"
 #include "core/render/quality.h"
+#include "core/render/value_bricks.h"
 #include "core/scene/evaluator.h"
 
 namespace hvc {
@@ -53,18 +55,17 @@ class SceneRenderer {
   Backend& backend() { return backend_; }
 
  private:
-  // The stored gradient of a geometry volume, kept while that volume lives.
-  std::array<std::shared_ptr<const NodeVolume>, 3> gradient_of(
-      const std::shared_ptr<const NodeVolume>& sdf);
+  // Narrows the frame's band and overlay boxes to where its volumes can show anything.
+  void bound_active_boxes(RenderFrame& frame);
+  using StoredGradient = std::array<std::shared_ptr<const NodeVolume>, 3>;
 
   Backend& backend_;
   mutable std::mutex mutex_;  // the evaluator's cache is not thread-safe
   SceneEvaluator evaluator_;
-  struct StoredGradient {
-    std::weak_ptr<const NodeVolume> source;
-    std::array<std::shared_ptr<const NodeVolume>, 3> gradient;
-  };
-  std::vector<StoredGradient> gradients_;  // guarded by mutex_
+  // Kept while their volumes live: the geometry's stored gradient, and the brick value ranges
+  // that bound the band and the overlay's surface (MarchParams::band_box, overlay_box).
+  PerVolumeCache<StoredGradient> gradients_;
+  PerVolumeCache<std::shared_ptr<const BrickRanges>> bricks_;
 };
 
 // The smallest voxel spacing of a grid, bohr: what "a step of one voxel" means.

@@ -32,6 +32,13 @@ struct MarchParams {
   float skip_margin = 0.125f;      // bohr added to the TF support (covers the SDF overestimate)
   float trace_epsilon = 0.01f;     // bohr: overlay hits within this of the surface
   bool opacity_correction = true;  // alpha = 1 - exp(-sigma dt); false: sigma dt (for comparison)
+  // Where the volumes can show anything, in the geometry grid's index space: the transfer
+  // function's band widened by the margin (marched only under skip_empty, since it is empty-space
+  // skipping too), and where the overlay lies within trace_epsilon of its surface (traced). Rays
+  // missing a box skip that part at no sample. Unbounded unless the frame bounds them
+  // (SceneRenderer, from brick value ranges: core/render/value_bricks.h).
+  IndexBox band_box;
+  IndexBox overlay_box;
 };
 
 struct RenderEffects {
@@ -154,28 +161,34 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
 template <typename Volumes>
 HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
   PixelResult out;
-  const RaySpan span = ray_grid_span(v.geometry.geometry, v.geometry.dims, ray, 0.0f);
+  // The march runs in the geometry grid's index space (shared by the colour and gradient
+  // volumes): one transform per ray instead of one per sample and volume.
+  const Vec3f u_origin = v.geometry.geometry.index_from_world(ray.origin);
+  const Vec3f u_direction = v.geometry.geometry.inverse_axes * ray.direction;
+  const RaySpan span =
+      ray_index_box_span(u_origin, u_direction, grid_index_box(v.geometry.dims), 0.0f);
   if (!span.hit()) {
     out.colour = rp.background;
     return out;
   }
-  float t_end = span.t_exit;
+  const RaySpan band =
+      rp.march.skip_empty ? clip_span(span, u_origin, u_direction, rp.march.band_box) : span;
+  float t = band.t_enter;
+  float t_end = band.hit() ? band.t_exit : band.t_enter;
   SurfaceHit surface;
   if (rp.effects.overlay && v.overlay.present()) {
-    surface = sphere_trace(v.overlay, ray, span.t_enter, span.t_exit, rp.march.trace_epsilon);
-    out.samples += surface.samples;
-    if (surface.hit) t_end = surface.t;
+    const RaySpan near = clip_span(span, u_origin, u_direction, rp.march.overlay_box);
+    if (near.hit()) {
+      surface = sphere_trace(v.overlay, ray, near.t_enter, near.t_exit, rp.march.trace_epsilon);
+      out.samples += surface.samples;
+      if (surface.hit && surface.t < t_end) t_end = surface.t;
+    }
   }
   const float band_out = tf_support_outside(rp.tf) + rp.march.skip_margin;
   const float band_in = tf_support_inside(rp.tf) + rp.march.skip_margin;
   const float step = rp.march.step;
   const HighlightShape highlight = highlight_shape(rp.tf);
-  // The march runs in the geometry grid's index space (shared by the colour and gradient
-  // volumes): one transform per ray instead of one per sample and volume.
-  const Vec3f u_origin = v.geometry.geometry.index_from_world(ray.origin);
-  const Vec3f u_direction = v.geometry.geometry.inverse_axes * ray.direction;
   Accumulator acc;
-  float t = span.t_enter;
   while (t < t_end) {
     const Vec3f u = u_origin + u_direction * t;
     const auto cell = v.geometry.cell(u);

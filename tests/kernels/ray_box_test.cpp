@@ -100,5 +100,44 @@ TEST(RayBox, RandomRaysAgreeWithPointMembershipOnANonOrthogonalGrid) {
   EXPECT_GT(hits, 100);
 }
 
+// Sub-boxes of the grid: the renderer's band and overlay boxes (MarchParams).
+TEST(RayBox, ClippingToASubBoxKeepsThePartOfTheSpanInsideIt) {
+  const Vec3f o{-2, 1.5f, 1}, d{1, 0, 0};
+  const RaySpan grid = ray_index_box_span(o, d, grid_index_box(kDims), 0.0f);
+  const RaySpan s = clip_span(grid, o, d, IndexBox{{1, 1, 0}, {2, 2, 2}});
+  ASSERT_TRUE(s.hit());
+  EXPECT_FLOAT_EQ(s.t_enter, 3.0f);
+  EXPECT_FLOAT_EQ(s.t_exit, 4.0f);
+  // A box reaching past the grid is cut to the grid's span.
+  const RaySpan wide = clip_span(grid, o, d, IndexBox{{-5, -5, -5}, {9, 9, 9}});
+  EXPECT_FLOAT_EQ(wide.t_enter, grid.t_enter);
+  EXPECT_FLOAT_EQ(wide.t_exit, grid.t_exit);
+}
+
+TEST(RayBox, UnboundedBoxKeepsTheSpanAndEmptyBoxIsNeverHit) {
+  const Vec3f o{-2, 1.5f, 0}, d{0.8f, 0.0f, 0.6f};
+  const RaySpan grid = ray_index_box_span(o, d, grid_index_box(kDims), 0.0f);
+  ASSERT_TRUE(grid.hit());
+  const RaySpan all = clip_span(grid, o, d, IndexBox{});
+  EXPECT_FLOAT_EQ(all.t_enter, grid.t_enter);
+  EXPECT_FLOAT_EQ(all.t_exit, grid.t_exit);
+  const IndexBox empty{{1, 1, 1}, {0, 0, 0}};
+  EXPECT_TRUE(empty.empty());
+  EXPECT_FALSE(clip_span(grid, o, d, empty).hit());
+  // Empty on one axis only, with the ray's zero component on another.
+  const IndexBox empty_in_y{{0, 2, 0}, {4, 1, 2}};
+  EXPECT_FALSE(clip_span(grid, o, d, empty_in_y).hit());
+}
+
+TEST(RayBox, BoxBesideTheRayIsMissedEvenInsideTheGridSpan) {
+  const Vec3f o{-2, 1.5f, 1}, d{1, 0, 0};
+  const RaySpan grid = ray_index_box_span(o, d, grid_index_box(kDims), 0.0f);
+  const IndexBox above{{0, 2, 0}, {4, 3, 2}};
+  EXPECT_FALSE(clip_span(grid, o, d, above).hit());
+  // Behind the span's start (t_enter is the lower bound).
+  const IndexBox behind{{0, 0, 0}, {2, 3, 2}};
+  EXPECT_FALSE(clip_span(RaySpan{5.5f, 6.0f}, o, d, behind).hit());
+}
+
 }  // namespace
 }  // namespace hvc

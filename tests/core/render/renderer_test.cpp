@@ -16,8 +16,10 @@ namespace hvc {
 namespace {
 
 using testing::builtin_scene;
+using testing::builtin_variant;
 using testing::compare_float;
 using testing::framed_request;
+using testing::ImageDifference;
 
 struct GoldenCase {
   const char* name;
@@ -138,6 +140,64 @@ TEST(Renderer, SkippingEmptySpaceKeepsTheErrorOfPlainMarchingWithFewerSamples) {
     EXPECT_LT(e_skip, 1.15 * e_plain + 1e-4) << quality_name(preset);
     EXPECT_LT(skipping->pixels.samples, plain->pixels.samples * 0.8) << quality_name(preset);
   }
+}
+
+TEST(Renderer, BandAndOverlayBoxesSaveSamplesAtTheSameError) {
+  auto cpu = make_cpu_backend();
+  SceneRenderer renderer(builtin_scene(), *cpu);
+  RenderRequest r = framed_request(*builtin_scene(), 96, 72);
+  r.time = 0.5;
+  for (double az : {0.0, 70.0, 200.0}) {
+    r.camera = orbit(r.camera, az, 15);
+    RenderRequest fine = r;
+    fine.quality = QualityPreset::kReference;
+    auto reference = renderer.render(fine);
+    auto frame = renderer.prepare(r);
+    ASSERT_TRUE(reference.ok() && frame.ok());
+    const MarchParams& m = frame->params.march;
+    ASSERT_FALSE(m.band_box.empty());
+    ASSERT_FALSE(m.overlay_box.empty());
+    // Narrower than the grid: the molecule does not fill its box.
+    const GridDims d = frame->geometry->layout.dims;
+    EXPECT_GT(m.overlay_box.lo.x + m.overlay_box.lo.y + m.overlay_box.lo.z, 0.0f);
+    EXPECT_LT(m.overlay_box.hi.x, float(d.nx - 1));
+    RenderOutput bounded, overlay_unbounded, unbounded;
+    ASSERT_TRUE(cpu->render(*frame, r.outputs, bounded).ok());
+    frame->params.march.overlay_box = IndexBox{};
+    ASSERT_TRUE(cpu->render(*frame, r.outputs, overlay_unbounded).ok());
+    frame->params.march.band_box = IndexBox{};
+    ASSERT_TRUE(cpu->render(*frame, r.outputs, unbounded).ok());
+    // The overlay box is exact: tracing from it finds the same hits (within trace epsilon).
+    const ImageDifference overlay = compare_float(bounded.rgb, overlay_unbounded.rgb, 2.0 / 255);
+    EXPECT_LT(overlay.share_over, 0.002) << "azimuth " << az;
+    // The band box starts the march at the box, which moves the sample lattice along the ray:
+    // the image changes by up to the step's own error, and that error stays the same.
+    const double e_bounded = compare_float(bounded.rgb, reference->pixels.rgb, 1.0).rmse;
+    const double e_unbounded = compare_float(unbounded.rgb, reference->pixels.rgb, 1.0).rmse;
+    EXPECT_LT(e_bounded, 1.1 * e_unbounded + 1e-4) << "azimuth " << az;
+    EXPECT_LT(bounded.samples, unbounded.samples * 0.95) << "azimuth " << az;
+  }
+}
+
+TEST(Renderer, SceneWithNoSurfaceMarchesNoBandAtAll) {
+  // An isovalue above every density: the geometry SDF is +diagonal everywhere.
+  auto scene = builtin_variant([](hvcast::v1::Scene& spec) {
+    for (auto& n : *spec.mutable_nodes())
+      if (n.has_distance_transform()) n.mutable_distance_transform()->set_isovalue(1e6);
+  });
+  auto cpu = make_cpu_backend();
+  SceneRenderer renderer(scene, *cpu);
+  RenderRequest r = framed_request(*scene, 32, 24);
+  hvcast::v1::Effects fx = scene->spec.effects();
+  fx.set_balls_and_sticks(false);
+  r.effects = fx;
+  auto frame = renderer.prepare(r);
+  ASSERT_TRUE(frame.ok());
+  EXPECT_TRUE(frame->params.march.band_box.empty());
+  auto img = renderer.render(r);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img->pixels.samples, 0u);  // every ray misses the (empty) band
+  for (float c : img->pixels.rgb) ASSERT_TRUE(std::isfinite(c));
 }
 
 TEST(Renderer, MovingTheCameraReevaluatesNothing) {
