@@ -82,6 +82,16 @@ Status check_extinction_volume(const VolumeLayout& shape_layout, const std::vect
   return ok_status();
 }
 
+bool same_layout(const VolumeLayout& a, const VolumeLayout& b) {
+  if (!(a.dims == b.dims)) return false;
+  for (int r = 0; r < 3; ++r) {
+    if (a.geometry.origin[r] != b.geometry.origin[r]) return false;
+    for (int c = 0; c < 3; ++c)
+      if (a.geometry.axes.m[r][c] != b.geometry.axes.m[r][c]) return false;
+  }
+  return true;
+}
+
 Status check_render_frame(const RenderFrame& frame) {
   const RenderParams& p = frame.params;
   if (!frame.geometry || !frame.colour) {
@@ -89,18 +99,10 @@ Status check_render_frame(const RenderFrame& frame) {
   }
   HVC_RETURN_IF_ERROR(check_volume(frame.geometry->layout, frame.geometry->values, "geometry"));
   HVC_RETURN_IF_ERROR(check_volume(frame.colour->layout, frame.colour->values, "colour"));
-  // The same dimensions and geometry: the kernels index these volumes with the geometry's
-  // index-space position (one transform per sample for all of them).
+  // The kernels index these volumes with the geometry's index-space position (one transform
+  // per sample for all of them).
   auto same_grid = [&](const NodeVolume& v) {
-    const VolumeLayout& g = frame.geometry->layout;
-    const GridDims a = v.layout.dims, b = g.dims;
-    if (a.nx != b.nx || a.ny != b.ny || a.nz != b.nz) return false;
-    for (int r = 0; r < 3; ++r) {
-      if (v.layout.geometry.origin[r] != g.geometry.origin[r]) return false;
-      for (int c = 0; c < 3; ++c)
-        if (v.layout.geometry.axes.m[r][c] != g.geometry.axes.m[r][c]) return false;
-    }
-    return true;
+    return same_layout(v.layout, frame.geometry->layout);
   };
   if (!same_grid(*frame.colour))
     return invalid_argument("render: colour volume is on another grid");

@@ -30,6 +30,9 @@ struct VolumeLayout {
   GridGeometryT<float> geometry;
 };
 
+// The same dimensions and geometry (exactly: volumes made on one layout).
+bool same_layout(const VolumeLayout& a, const VolumeLayout& b);
+
 // A node's evaluated volume on its grid (float, x fastest). Immutable once made and shared by
 // pointer, so a backend may keep a device copy for as long as the volume lives.
 struct NodeVolume {
@@ -134,6 +137,8 @@ Volumes make_render_volumes(const RenderFrame& f, DataOf&& data_of, TextureOf&& 
   r.colour = view(f.colour);
   r.overlay = view(f.overlay);
   r.lighting = view(f.lighting);
+  r.lighting_on_geometry_grid =
+      f.lighting && f.geometry && same_layout(f.lighting->layout, f.geometry->layout);
   for (int a = 0; a < 3; ++a) r.gradient[a] = view(f.gradient[a]);
   r.atoms = atoms;
   r.atom_count = static_cast<int>(f.atoms.size());

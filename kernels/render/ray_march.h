@@ -74,6 +74,7 @@ struct RenderVolumesT {
   View overlay;      // balls-and-sticks SDF (optional)
   View lighting;     // transmittance toward the light (optional)
   View gradient[3];  // world-space gradient of the geometry SDF per voxel (optional)
+  bool lighting_on_geometry_grid = false;  // then read in the march sample's cell
   const AtomPaint* atoms = nullptr;
   int atom_count = 0;
 };
@@ -101,11 +102,16 @@ HVC_HD inline Vec3f nearest_atom_colour(const Volumes& v, Vec3f p) {
 }
 
 // The light reaching p: the lighting volume's transmittance under single scattering, else all.
+// `cell` is p's cell on the geometry grid where the caller has it (march samples), else null.
 template <typename Volumes>
-HVC_HD inline float light_at(const RenderParams& rp, const Volumes& v, Vec3f p, int& samples) {
+HVC_HD inline float light_at(const RenderParams& rp, const Volumes& v, Vec3f p,
+                             const typename Volumes::View::Cell* cell, int& samples) {
   if (!rp.effects.single_scattering || !v.lighting.present()) return rp.light_intensity;
   ++samples;
-  return v.lighting.sample(p) * rp.light_intensity;
+  const float transmittance = cell != nullptr && v.lighting_on_geometry_grid
+                                  ? v.lighting.sample_cell(*cell)
+                                  : v.lighting.sample(p);
+  return transmittance * rp.light_intensity;
 }
 
 // Colour emitted by the volume sample at world position p with SDF value d: index-space u on
@@ -118,7 +124,7 @@ HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const Volumes& 
   ++samples;
   const Vec3f base =
       diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
-  const float light = light_at(rp, v, p, samples);
+  const float light = light_at(rp, v, p, &cell, samples);
   if (!rp.effects.shading) {
     const float k = rp.shading.ambient;
     return base * (k + (1.0f - k) * light);
@@ -155,7 +161,7 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
   const Vec3f n = safe_normal(v.overlay.gradient(p, m), -ray.direction);
   const SurfaceCoefficients k{rp.shading.ambient, rp.shading.diffuse, rp.shading.specular};
   return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction,
-                     light_at(rp, v, p, samples), depth_cue(rp.shading, t));
+                     light_at(rp, v, p, nullptr, samples), depth_cue(rp.shading, t));
 }
 
 template <typename Volumes>
