@@ -36,6 +36,7 @@ add_executable(hvcast_core_tests
   kernels/grid_index_test.cpp
   kernels/trilinear_test.cpp
   kernels/ray_box_test.cpp
+  kernels/ray_march_test.cpp
   kernels/compositing_test.cpp
   kernels/optics_test.cpp
   kernels/sphere_trace_test.cpp
