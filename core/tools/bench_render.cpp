@@ -10,6 +10,7 @@
 
 #include "core/field/volume_layout.h"
 #include "core/render/renderer.h"
+#include "core/render/value_bricks.h"
 #include "core/series/field_series.h"
 #include "core/tools/bench_util.h"
 #include "core/util/cli_args.h"
@@ -247,6 +248,21 @@ int bench_render(int argc, char** argv) {
   const double b = skipping.kernel.median > 0 ? skipping.kernel.median : skipping.wall.median;
   std::printf("speed-up of SDF skipping: %.2fx at RMSE %.5f vs %.5f (step %.3g voxel)\n", a / b,
               skipping.rmse, plain.rmse, q.step_voxels);
+  {
+    // What the band and overlay boxes cost: their brick summary, made once per geometry volume
+    // (the renderer keeps it while the volume lives), and the per-frame box query.
+    auto frame = renderer.prepare(r);
+    exit_on_error(frame.status(), "prepare");
+    const double b0 = now_ms();
+    const BrickRanges bricks = summarise_bricks(*frame->geometry);
+    const double b1 = now_ms();
+    (void)index_box_where(bricks, -1.0f, 1.0f);
+    const double b2 = now_ms();
+    std::printf(
+        "band box: brick summary %.2f ms once per volume (%zu bricks of %d^3 cells), "
+        "query %.3f ms per frame\n",
+        b1 - b0, bricks.bricks.count(), bricks.size, b2 - b1);
+  }
   if (gpu) {
     // The same frames read through hardware-filtered 3D textures: what the texture unit's
     // 8-bit weights cost in error, and what they save in time, against the software filter.
