@@ -110,10 +110,8 @@ void SceneRenderer::bound_active_boxes(RenderFrame& frame) {
     });
   };
   if (m.skip_empty) {
-    const TransferFunctionParams& tf = frame.params.tf;
-    m.band_box =
-        index_box_where(*bricks_of(frame.geometry), -(tf_support_inside(tf) + m.skip_margin),
-                        tf_support_outside(tf) + m.skip_margin);
+    const SkipBand band = skip_band(frame.params.tf, m);
+    m.band_box = index_box_where(*bricks_of(frame.geometry), -band.inside, band.outside);
   }
   if (frame.overlay) {
     m.overlay_box = index_box_where(*bricks_of(frame.overlay), -INFINITY, m.trace_epsilon);

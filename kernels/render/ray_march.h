@@ -41,6 +41,16 @@ struct MarchParams {
   IndexBox overlay_box;
 };
 
+// The SDF range the march must sample (the transfer function's support widened by the skip
+// margin), as distances inside and outside the surface: one definition for the march's skip
+// test and the renderer's band box.
+struct SkipBand {
+  float inside, outside;  // bohr, both >= 0: the band is -inside <= d <= outside
+};
+HVC_HD inline SkipBand skip_band(const TransferFunctionParams& tf, const MarchParams& m) {
+  return {tf_support_inside(tf) + m.skip_margin, tf_support_outside(tf) + m.skip_margin};
+}
+
 struct RenderEffects {
   bool single_scattering = false;
   bool shading = true;
@@ -190,8 +200,7 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, c
       if (surface.hit && surface.t < t_end) t_end = surface.t;
     }
   }
-  const float band_out = tf_support_outside(rp.tf) + rp.march.skip_margin;
-  const float band_in = tf_support_inside(rp.tf) + rp.march.skip_margin;
+  const SkipBand skip = skip_band(rp.tf, rp.march);
   const float step = rp.march.step;
   const HighlightShape highlight = highlight_shape(rp.tf);
   Accumulator acc;
@@ -201,7 +210,8 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, c
     const float d = v.geometry.sample_cell(cell);
     ++out.samples;
     if (rp.march.skip_empty) {
-      const float clear = d > band_out ? d - band_out : (-d > band_in ? -d - band_in : 0.0f);
+      const float clear =
+          d > skip.outside ? d - skip.outside : (-d > skip.inside ? -d - skip.inside : 0.0f);
       if (clear > 0.0f) {
         t += clear > step ? clear : step;
         continue;
