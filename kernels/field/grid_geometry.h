@@ -15,6 +15,11 @@ struct GridGeometryT {
 
   HVC_HD constexpr Vec3<T> world_from_index(Vec3<T> ijk) const { return origin + axes * ijk; }
   HVC_HD constexpr Vec3<T> index_from_world(Vec3<T> p) const { return inverse_axes * (p - origin); }
+  // The same for a packet of positions (kernels/math/lanes.h).
+  template <typename F>
+  HVC_HD constexpr Vec3<F> index_from_world(Vec3<F> p) const {
+    return transform(inverse_axes, p - broadcast<F>(origin));
+  }
 };
 
 using GridGeometry = GridGeometryT<double>;

@@ -11,14 +11,17 @@
 
 #include "kernels/field/grid_index.h"
 #include "kernels/hd.h"
+#include "kernels/math/lanes.h"
 #include "kernels/math/vec3.h"
 
 namespace hvc {
 
 template <typename T>
 struct TrilinearCellT {
-  std::size_t base = 0;      // offset of the cell's lower corner
-  std::size_t step[3] = {};  // offsets to its upper corner along x, y, z (0 on one-point axes)
+  using Index = typename LaneTraits<T>::Index;
+  using Offset = typename LaneTraits<T>::Offset;
+  Index base{};         // offset of the cell's lower corner (per lane)
+  Offset step[3] = {};  // offsets to its upper corner along x, y, z (0 on one-point axes)
   T weight[3] = {T(0), T(0), T(0)};  // the position within the cell, each in [0, 1]
 };
 using TrilinearCell = TrilinearCellT<float>;
@@ -30,18 +33,19 @@ using TrilinearCell = TrilinearCellT<float>;
 // so the derivative there is the last cell's slope.
 template <typename T>
 HVC_HD inline TrilinearCellT<T> trilinear_cell(GridDims d, Vec3<T> u) {
+  using Offset = typename LaneTraits<T>::Offset;
   TrilinearCellT<T> c;
-  std::size_t stride = 1;
+  Offset stride = 1;
   for (int a = 0; a < 3; ++a) {
     const int n = d[a];
-    const T hi = static_cast<T>(n - 1);
-    const T x = u[a] > T(0) ? (u[a] < hi ? u[a] : hi) : T(0);
-    int i0 = static_cast<int>(x);  // x >= 0: truncation is floor
-    if (i0 > n - 2) i0 = n > 1 ? n - 2 : 0;
-    c.weight[a] = x - static_cast<T>(i0);
-    c.base += static_cast<std::size_t>(i0) * stride;
+    const T hi = lane_from_int(n - 1, T(0));
+    const T x = select(u[a] > T(0), select(u[a] < hi, u[a], hi), T(0));
+    // x >= 0: truncation is floor; the last cell holds the upper border.
+    const auto i0 = lane_min(lane_to_int(x), n > 1 ? n - 2 : 0);
+    c.weight[a] = x - lane_from_int(i0, T(0));
+    c.base = c.base + i0 * stride;
     c.step[a] = n > 1 ? stride : 0;
-    stride *= static_cast<std::size_t>(n);
+    stride *= static_cast<Offset>(n);
   }
   return c;
 }
@@ -49,9 +53,8 @@ HVC_HD inline TrilinearCellT<T> trilinear_cell(GridDims d, Vec3<T> u) {
 // The interpolated value of data in cell c.
 template <typename Value, typename T>
 HVC_HD inline T trilinear_value(const Value* data, const TrilinearCellT<T>& c) {
-  const Value* p = data + c.base;
-  const std::size_t sx = c.step[0], sy = c.step[1], sz = c.step[2];
-  auto at = [&](std::size_t off) { return static_cast<T>(p[off]); };
+  const auto sx = c.step[0], sy = c.step[1], sz = c.step[2];
+  auto at = [&](typename LaneTraits<T>::Offset off) { return lane_load(data, c.base + off, T(0)); };
   const T wx = c.weight[0];
   const T c00 = at(0) + (at(sx) - at(0)) * wx;
   const T c10 = at(sy) + (at(sy + sx) - at(sy)) * wx;
@@ -66,12 +69,12 @@ HVC_HD inline T trilinear_value(const Value* data, const TrilinearCellT<T>& c) {
 // along one-point axes).
 template <typename Value, typename T>
 HVC_HD inline Vec3<T> trilinear_derivative(const Value* data, const TrilinearCellT<T>& c) {
-  const Value* p = data + c.base;
-  const std::size_t sx = c.step[0], sy = c.step[1], sz = c.step[2];
+  const auto sx = c.step[0], sy = c.step[1], sz = c.step[2];
   T v[2][2][2];  // [z][y][x]
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) v[k][j][i] = static_cast<T>(p[i * sx + j * sy + k * sz]);
+      for (int i = 0; i < 2; ++i)
+        v[k][j][i] = lane_load(data, c.base + (i * sx + j * sy + k * sz), T(0));
   auto mix = [](T a, T b, T t) { return a + (b - a) * t; };
   const T wx = c.weight[0], wy = c.weight[1], wz = c.weight[2];
   return {mix(mix(v[0][0][1] - v[0][0][0], v[0][1][1] - v[0][1][0], wy),

@@ -7,17 +7,20 @@
 #include <cmath>
 
 #include "kernels/hd.h"
+#include "kernels/math/lanes.h"
 
 namespace hvc {
 
-HVC_HD inline float abs_sin_pi(float x) {
-  float r = std::fabs(x);
-  r -= std::floor(r);          // [0, 1): |sin(pi x)| has period 1
-  if (r > 0.5f) r = 1.0f - r;  // symmetric about 1/2
+// F: float, or a packet of lanes (kernels/math/lanes.h).
+template <typename F>
+HVC_HD inline F abs_sin_pi(F x) {
+  F r = lane_abs(x);
+  r = r - lane_floor(r);              // [0, 1): |sin(pi x)| has period 1
+  r = select(r > 0.5f, 1.0f - r, r);  // symmetric about 1/2
   // sin(pi r) by its Taylor series to r^11: the remainder at r = 1/2 is (pi/2)^13 / 13! < 6e-8.
-  const float p = 3.14159265f * r;
-  const float p2 = p * p;
-  const float s =
+  const F p = 3.14159265f * r;
+  const F p2 = p * p;
+  const F s =
       1.0f - p2 * (1.0f / 6.0f -
                    p2 * (1.0f / 120.0f - p2 * (1.0f / 5040.0f - p2 * (1.0f / 362880.0f -
                                                                       p2 * (1.0f / 39916800.0f)))));

@@ -59,6 +59,12 @@ HVC_HD constexpr Vec3<To> vec_cast(Vec3<From> a) {
   return {static_cast<To>(a.x), static_cast<To>(a.y), static_cast<To>(a.z)};
 }
 
+// A vector of one lane type as another: a scalar vector broadcast to a packet of lanes.
+template <typename To, typename From>
+HVC_HD constexpr Vec3<To> broadcast(Vec3<From> a) {
+  return {To(a.x), To(a.y), To(a.z)};
+}
+
 // Row-major 3x3 matrix; m[r][c].
 template <typename T>
 struct Mat3 {
@@ -83,6 +89,13 @@ HVC_HD constexpr Mat3<T> mat3_from_columns(Vec3<T> a, Vec3<T> b, Vec3<T> c) {
 template <typename T>
 HVC_HD constexpr Vec3<T> operator*(const Mat3<T>& a, Vec3<T> v) {
   return {dot(a.row(0), v), dot(a.row(1), v), dot(a.row(2), v)};
+}
+// A matrix of scalars times a vector of another lane type (a packet of positions).
+template <typename T, typename F>
+HVC_HD constexpr Vec3<F> transform(const Mat3<T>& a, Vec3<F> v) {
+  return {a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z,
+          a.m[1][0] * v.x + a.m[1][1] * v.y + a.m[1][2] * v.z,
+          a.m[2][0] * v.x + a.m[2][1] * v.y + a.m[2][2] * v.z};
 }
 template <typename T>
 HVC_HD constexpr T determinant(const Mat3<T>& a) {

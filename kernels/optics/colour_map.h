@@ -7,19 +7,24 @@
 #include <cmath>
 
 #include "kernels/hd.h"
+#include "kernels/math/lanes.h"
 #include "kernels/math/vec3.h"
 
 namespace hvc {
 
-HVC_HD inline Vec3f diverging_colour(float value, float value_min, float value_max) {
+// F: float, or a packet of lanes (kernels/math/lanes.h).
+template <typename F>
+HVC_HD inline Vec3<F> diverging_colour(F value, float value_min, float value_max) {
   const float mid = 0.5f * (value_min + value_max);
   const float half = 0.5f * (value_max - value_min);
-  float s = half > 0.0f ? (value - mid) / half : 0.0f;  // [-1, 1]
-  if (!(s == s)) s = 0.0f;
-  s = fminf(fmaxf(s, -1.0f), 1.0f);
-  const Vec3f white{0.92f, 0.92f, 0.92f};
-  const Vec3f red{0.80f, 0.10f, 0.08f}, blue{0.10f, 0.25f, 0.85f};
-  return s < 0.0f ? lerp(white, red, -s) : lerp(white, blue, s);
+  F s = half > 0.0f ? (value - mid) / half : F(0.0f);  // [-1, 1]
+  s = select(s == s, s, F(0.0f));
+  s = lane_min(lane_max(s, F(-1.0f)), F(1.0f));
+  const Vec3<F> white = broadcast<F>(Vec3f{0.92f, 0.92f, 0.92f});
+  const Vec3<F> red = broadcast<F>(Vec3f{0.80f, 0.10f, 0.08f});
+  const Vec3<F> blue = broadcast<F>(Vec3f{0.10f, 0.25f, 0.85f});
+  const auto negative = s < 0.0f;
+  return lerp(white, select(negative, red, blue), select(negative, -s, s));
 }
 
 }  // namespace hvc

@@ -7,43 +7,57 @@
 #include <cmath>
 
 #include "kernels/hd.h"
+#include "kernels/math/lanes.h"
 #include "kernels/math/vec3.h"
 
 namespace hvc {
 
-HVC_HD inline float step_opacity(float extinction, float step) {
-  const float x = extinction * step;
-  if (!(x > 0.0f)) return 0.0f;  // zero, negative or NaN: transparent
+// F: float, or a packet of lanes (kernels/math/lanes.h).
+template <typename F>
+HVC_HD inline F step_opacity(F extinction, F step) {
+  const F x = extinction * step;
+  const auto matter = x > 0.0f;  // zero, negative or NaN: transparent
   // Small x: the series of 1 - exp(-x) to x^4 (relative error below x^4 / 120, 1.3e-7 at the
   // switch), where 1 - exp(-x) would cancel to zero. Above it 1 - exp(-x) loses at most 1e-6
   // relatively, and exp costs a third of expm1 in the renderer's innermost loop.
-  if (x < 0.0625f) return x * (1.0f - x * (0.5f - x * (1.0f / 6.0f - x * (1.0f / 24.0f))));
-  return 1.0f - std::exp(-x);
+  const auto small = x < 0.0625f;
+  F alpha = x * (1.0f - x * (0.5f - x * (1.0f / 6.0f - x * (1.0f / 24.0f))));
+  if (any(matter & !small)) alpha = select(small, alpha, 1.0f - lane_exp(-x));
+  return select(matter, alpha, F(0.0f));
 }
 
 // The uncorrected opacity sigma * dt (clamped to [0, 1]): what a marcher without opacity
 // correction uses. Kept for the accuracy report, which shows what it costs in error.
-HVC_HD inline float step_opacity_linear(float extinction, float step) {
-  const float x = extinction * step;
-  if (!(x > 0.0f)) return 0.0f;
-  return x < 1.0f ? x : 1.0f;
+template <typename F>
+HVC_HD inline F step_opacity_linear(F extinction, F step) {
+  const F x = extinction * step;
+  return select(x > 0.0f, lane_min(x, F(1.0f)), F(0.0f));
 }
 
 // Accumulates in double: with steps of 1e-4 voxel a ray composites a million samples, and a
 // float transmittance multiplied by (1 - 2e-6) that often drifts by 3 % (each factor rounds by
 // up to 3e-8). Four FP64 operations a sample cost nothing next to the trilinear fetches.
-struct Accumulator {
-  Vec3<double> colour_sum{0, 0, 0};
-  double transmittance = 1.0;
+// F: float, or a packet of lanes accumulated in as many double lanes.
+template <typename F>
+struct AccumulatorT {
+  using Wide = lane_wide_t<F>;
+  Vec3<Wide> colour_sum{Wide(0.0), Wide(0.0), Wide(0.0)};
+  Wide transmittance = Wide(1.0);
 
   // Adds a sample of opacity alpha emitting `c` (premultiplied by nothing: c is the colour).
-  HVC_HD void add(Vec3f c, float alpha) {
-    const double w = transmittance * double(alpha);
-    colour_sum = colour_sum + vec_cast<double>(c) * w;
-    transmittance *= 1.0 - double(alpha);
+  // A lane with alpha 0 is left as it was.
+  HVC_HD void add(Vec3<F> c, F alpha) {
+    const Wide a = lane_widen(alpha);
+    const Wide w = transmittance * a;
+    colour_sum =
+        colour_sum + Vec3<Wide>{lane_widen(c.x) * w, lane_widen(c.y) * w, lane_widen(c.z) * w};
+    transmittance = transmittance * (1.0 - a);
   }
-  HVC_HD bool opaque(float termination) const { return transmittance <= double(termination); }
-  HVC_HD Vec3f colour() const { return vec_cast<float>(colour_sum); }
+  HVC_HD auto opaque(float termination) const { return transmittance <= double(termination); }
+  HVC_HD Vec3<F> colour() const {
+    return {lane_narrow(colour_sum.x), lane_narrow(colour_sum.y), lane_narrow(colour_sum.z)};
+  }
 };
+using Accumulator = AccumulatorT<float>;
 
 }  // namespace hvc

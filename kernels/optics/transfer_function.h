@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "kernels/hd.h"
+#include "kernels/math/lanes.h"
 #include "kernels/math/sin_pi.h"
 
 namespace hvc {
@@ -32,14 +33,15 @@ struct TransferFunctionParams {
   HighlightFormula highlight_formula = HighlightFormula::kBanded;
 };
 
-HVC_HD inline float tf_extinction(const TransferFunctionParams& tf, float sdf) {
-  if (!(sdf == sdf)) return 0.0f;  // NaN carries no matter
-  if (sdf <= 0.0f) {
-    const float w = 1.0f + sdf / tf.shell_thickness;  // 1 at the surface, 0 at the shell's floor
-    return w > 0.0f ? tf.surface_extinction * w * w : 0.0f;
-  }
-  const float w = 1.0f - sdf / tf.outside_ramp;
-  return w > 0.0f ? tf.surface_extinction * w : 0.0f;
+// F: float, or a packet of lanes (kernels/math/lanes.h).
+template <typename F>
+HVC_HD inline F tf_extinction(const TransferFunctionParams& tf, F sdf) {
+  const auto inside = sdf <= 0.0f;
+  // Inside: 1 at the surface, 0 at the shell's floor, squared; outside: a linear ramp. A NaN
+  // lands on the outside side with a NaN weight, which the last test turns into no matter.
+  const F w = select(inside, 1.0f + sdf / tf.shell_thickness, 1.0f - sdf / tf.outside_ramp);
+  const F e = select(inside, tf.surface_extinction * w * w, tf.surface_extinction * w);
+  return select(w > 0.0f, e, F(0.0f));
 }
 
 // The SDF values beyond which the transfer function is empty (extinction exactly zero): outside
@@ -65,16 +67,16 @@ HVC_HD inline HighlightShape highlight_shape(const TransferFunctionParams& tf) {
 
 // The highlight coefficient o_h in [0, 1] at SDF value d: u = depth into the shell over its
 // thickness, d/d_max of the paper. Zero outside the surface and beyond the shell.
-HVC_HD inline float highlight_coefficient(const HighlightShape& shape, float sdf) {
-  if (!(sdf < 0.0f) || shape.band_count <= 0.0f) return 0.0f;
-  const float u = -sdf * shape.inverse_shell;
-  if (u >= 1.0f) return 0.0f;
-  const float fade = std::exp2(u * shape.log2_fade);  // o_0^u
-  const float bands = u * shape.band_count;           // the phase over pi
-  const float wave =
+template <typename F>
+HVC_HD inline F highlight_coefficient(const HighlightShape& shape, F sdf) {
+  const F u = -sdf * shape.inverse_shell;
+  const auto in_shell = (sdf < 0.0f) & (u < 1.0f);  // false for NaN
+  if (shape.band_count <= 0.0f || !any(in_shell)) return F(0.0f);
+  const F fade = lane_exp2(u * shape.log2_fade);  // o_0^u
+  const F bands = u * shape.band_count;           // the phase over pi
+  const F wave =
       shape.formula == HighlightFormula::kBanded ? abs_sin_pi(bands) : bands * 3.14159265f;
-  const float o = fade * wave;
-  return o < 1.0f ? o : 1.0f;
+  return select(in_shell, lane_min(fade * wave, F(1.0f)), F(0.0f));
 }
 
 HVC_HD inline float highlight_coefficient(const TransferFunctionParams& tf, float sdf) {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "kernels/hd.h"
+#include "kernels/math/lanes.h"
 #include "kernels/math/vec3.h"
 #include "kernels/optics/colour_map.h"
 #include "kernels/optics/compositing.h"
@@ -111,51 +112,62 @@ HVC_HD inline Vec3f nearest_atom_colour(const Volumes& v, Vec3f p) {
   return c;
 }
 
-// The light reaching p: the lighting volume's transmittance under single scattering, else all.
-// `cell` is p's cell on the geometry grid where the caller has it (march samples), else null.
+// Whether the light reaching a sample comes from the lighting volume (single scattering).
 template <typename Volumes>
-HVC_HD inline float light_at(const RenderParams& rp, const Volumes& v, Vec3f p,
-                             const typename Volumes::View::Cell* cell, int& samples) {
-  if (!rp.effects.single_scattering || !v.lighting.present()) return rp.light_intensity;
-  ++samples;
-  const float transmittance = cell != nullptr && v.lighting_on_geometry_grid
-                                  ? v.lighting.sample_cell(*cell)
-                                  : v.lighting.sample(p);
+HVC_HD inline bool lighting_on(const RenderParams& rp, const Volumes& v) {
+  return rp.effects.single_scattering && v.lighting.present();
+}
+
+// The light reaching a march sample at p, in its cell on the geometry grid: the lighting
+// volume's transmittance under single scattering (read in that cell where the volume shares the
+// grid), else all of it. F: float or a packet of lanes.
+template <typename Volumes, typename F, typename Cell>
+HVC_HD inline F light_in_cell(const RenderParams& rp, const Volumes& v, Vec3<F> p,
+                              const Cell& cell) {
+  if (!lighting_on(rp, v)) return F(rp.light_intensity);
+  const F transmittance =
+      v.lighting_on_geometry_grid ? v.lighting.sample_cell(cell) : v.lighting.sample(p);
   return transmittance * rp.light_intensity;
 }
 
-// Colour emitted by the volume sample at world position p with SDF value d: index-space u on
-// the geometry's grid, which the colour and gradient volumes share, and its cell there.
+// The trilinear samples a shaded march sample reads besides the geometry SDF: the colour
+// field, the light, the gradient.
 template <typename Volumes>
-HVC_HD inline Vec3f volume_sample_colour(const RenderParams& rp, const Volumes& v, const Ray& ray,
-                                         float t, Vec3f p, Vec3f u,
-                                         const typename Volumes::View::Cell& cell, float d,
-                                         float highlight, int& samples) {
-  ++samples;
-  const Vec3f base =
+HVC_HD inline int volume_sample_cost(const RenderParams& rp, const Volumes& v) {
+  int n = 1 + (lighting_on(rp, v) ? 1 : 0);
+  if (!rp.effects.shading) return n;
+  if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) return n + 3;
+  if (rp.gradient == GradientMethod::kTrilinearAnalytic) return n + 1;
+  return n + 6;
+}
+
+// Colour emitted by the volume sample at world position p with SDF value d, seen along to_eye
+// at distance t: index-space u on the geometry's grid, which the colour and gradient volumes
+// share, and its cell there.
+template <typename Volumes, typename F, typename Cell>
+HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
+                                           F t, Vec3<F> p, Vec3<F> u, const Cell& cell, F d,
+                                           F highlight) {
+  const Vec3<F> base =
       diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
-  const float light = light_at(rp, v, p, &cell, samples);
+  const F light = light_in_cell(rp, v, p, cell);
   if (!rp.effects.shading) {
     const float k = rp.shading.ambient;
     return base * (k + (1.0f - k) * light);
   }
-  Vec3f g;
+  Vec3<F> g;
   if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
-    samples += 3;
     g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
          v.gradient[2].sample_cell(cell)};
   } else if (rp.gradient == GradientMethod::kTrilinearAnalytic) {
-    samples += 1;
     g = v.geometry.gradient_in_cell(cell);
   } else {
-    samples += 6;
     g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
   }
-  const Vec3f n = safe_normal(g, -ray.direction);
-  const SurfaceCoefficients k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
-                                                     highlight, rp.tf.highlight_threshold);
-  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light,
-                     depth_cue(rp.shading, t));
+  const Vec3<F> n = safe_normal(g, to_eye);
+  const SurfaceCoefficientsT<F> k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
+                                                         highlight, rp.tf.highlight_threshold);
+  return blinn_phong(rp.shading, k, base, n, rp.to_light, to_eye, light, depth_cue(rp.shading, t));
 }
 
 template <typename Volumes>
@@ -170,73 +182,131 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
   samples += m == GradientMethod::kCentralDifference ? 6 : 1;
   const Vec3f n = safe_normal(v.overlay.gradient(p, m), -ray.direction);
   const SurfaceCoefficients k{rp.shading.ambient, rp.shading.diffuse, rp.shading.specular};
-  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction,
-                     light_at(rp, v, p, nullptr, samples), depth_cue(rp.shading, t));
+  float light = rp.light_intensity;
+  if (lighting_on(rp, v)) {
+    ++samples;
+    light *= v.lighting.sample(p);
+  }
+  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light,
+                     depth_cue(rp.shading, t));
 }
 
-template <typename Volumes>
-HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
-  PixelResult out;
-  // The march runs in the geometry grid's index space (shared by the colour and gradient
-  // volumes): one transform per ray instead of one per sample and volume.
-  const Vec3f u_origin = v.geometry.geometry.index_from_world(ray.origin);
-  const Vec3f u_direction = v.geometry.geometry.inverse_axes * ray.direction;
-  const RaySpan span =
-      ray_index_box_span(u_origin, u_direction, grid_index_box(v.geometry.dims), 0.0f);
-  if (!span.hit()) {
-    out.colour = rp.background;
-    return out;
-  }
-  const RaySpan band =
-      rp.march.skip_empty ? clip_span(span, u_origin, u_direction, rp.march.band_box) : span;
-  float t = band.t_enter;
-  float t_end = band.hit() ? band.t_exit : band.t_enter;
+// A ray's part before the volume integral: where it meets the grid (in the geometry grid's
+// index space, shared by the colour and gradient volumes: one transform per ray instead of one
+// per sample and volume), the stretch to march, and the overlay's surface, sphere traced.
+struct RaySetup {
+  bool hit = false;  // the ray meets the grid's box
+  Vec3f u_origin, u_direction;
+  float t = 0.0f, t_end = 0.0f;  // the march, ending at the overlay's surface where it is nearer
   SurfaceHit surface;
+  int samples = 0;
+};
+
+template <typename Volumes>
+HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
+  RaySetup s;
+  s.u_origin = v.geometry.geometry.index_from_world(ray.origin);
+  s.u_direction = v.geometry.geometry.inverse_axes * ray.direction;
+  const RaySpan span =
+      ray_index_box_span(s.u_origin, s.u_direction, grid_index_box(v.geometry.dims), 0.0f);
+  if (!span.hit()) return s;
+  s.hit = true;
+  const RaySpan band =
+      rp.march.skip_empty ? clip_span(span, s.u_origin, s.u_direction, rp.march.band_box) : span;
+  s.t = band.t_enter;
+  s.t_end = band.hit() ? band.t_exit : band.t_enter;
   if (rp.effects.overlay && v.overlay.present()) {
-    const RaySpan near = clip_span(span, u_origin, u_direction, rp.march.overlay_box);
+    const RaySpan near = clip_span(span, s.u_origin, s.u_direction, rp.march.overlay_box);
     if (near.hit()) {
-      surface = sphere_trace(v.overlay, ray, near.t_enter, near.t_exit, rp.march.trace_epsilon);
-      out.samples += surface.samples;
-      if (surface.hit && surface.t < t_end) t_end = surface.t;
+      s.surface = sphere_trace(v.overlay, ray, near.t_enter, near.t_exit, rp.march.trace_epsilon);
+      s.samples += s.surface.samples;
+      if (s.surface.hit && s.surface.t < s.t_end) s.t_end = s.surface.t;
     }
   }
+  return s;
+}
+
+// The volume integral along rays from t to t_end, in the geometry grid's index space (u =
+// u_origin + u_direction t), front to back into acc, counting each lane's samples. Written once
+// for F = float (one ray) and for a packet of rays in SIMD lanes; lanes finish independently.
+// Empty-space skipping jumps a lane to the band where the SDF says it is farther than a step.
+template <typename Volumes, typename F>
+HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
+                                Vec3<F> origin, Vec3<F> direction, Vec3<F> u_origin,
+                                Vec3<F> u_direction, F t, F t_end, AccumulatorT<F>& acc,
+                                lane_int_t<F>& samples) {
+  using Mask = lane_mask_t<F>;
+  using Int = lane_int_t<F>;
   const SkipBand skip = skip_band(rp.tf, rp.march);
   const float step = rp.march.step;
   const HighlightShape highlight = highlight_shape(rp.tf);
-  Accumulator acc;
-  while (t < t_end) {
-    const Vec3f u = u_origin + u_direction * t;
+  const int shade_cost = volume_sample_cost(rp, v);
+  Mask live = t < t_end;
+  while (any(live)) {
+    const Vec3<F> u = u_origin + u_direction * t;
     const auto cell = v.geometry.cell(u);
-    const float d = v.geometry.sample_cell(cell);
-    ++out.samples;
+    const F d = v.geometry.sample_cell(cell);
+    samples = samples + select(live, Int(1), Int(0));
+    Mask marching = live;
     if (rp.march.skip_empty) {
-      const float clear =
-          d > skip.outside ? d - skip.outside : (-d > skip.inside ? -d - skip.inside : 0.0f);
-      if (clear > 0.0f) {
-        t += clear > step ? clear : step;
-        continue;
+      const F clear = select(d > skip.outside, d - skip.outside,
+                             select(-d > skip.inside, -d - skip.inside, F(0.0f)));
+      const Mask skipping = live & (clear > 0.0f);
+      t = select(skipping, t + lane_max(clear, F(step)), t);
+      marching = live & !skipping;
+    }
+    if (any(marching)) {
+      const F segment = lane_min(t_end - t, F(step));
+      F sigma = tf_extinction(rp.tf, d);
+      const F h = rp.effects.highlight ? highlight_coefficient(highlight, d) : F(0.0f);
+      sigma = select(h > rp.tf.highlight_threshold,
+                     sigma + rp.tf.surface_extinction * rp.tf.highlight_gain * h, sigma);
+      const F alpha = select(marching,
+                             rp.march.opacity_correction ? step_opacity(sigma, segment)
+                                                         : step_opacity_linear(sigma, segment),
+                             F(0.0f));
+      const Mask shaded = alpha > 0.0f;
+      if (any(shaded)) {
+        const Vec3<F> p = origin + direction * t;
+        const Vec3<F> c = volume_sample_colour(rp, v, to_eye, t, p, u, cell, d, h);
+        acc.add(select(shaded, c, Vec3<F>{F(0.0f), F(0.0f), F(0.0f)}), alpha);
+        samples = samples + select(shaded, Int(shade_cost), Int(0));
       }
+      t = select(marching, t + step, t);
     }
-    const float segment = t_end - t < step ? t_end - t : step;
-    float sigma = tf_extinction(rp.tf, d);
-    const float h = rp.effects.highlight ? highlight_coefficient(highlight, d) : 0.0f;
-    if (h > rp.tf.highlight_threshold) sigma += rp.tf.surface_extinction * rp.tf.highlight_gain * h;
-    const float alpha = rp.march.opacity_correction ? step_opacity(sigma, segment)
-                                                    : step_opacity_linear(sigma, segment);
-    if (alpha > 0.0f) {
-      const Vec3f p = ray.origin + ray.direction * t;
-      acc.add(volume_sample_colour(rp, v, ray, t, p, u, cell, d, h, out.samples), alpha);
-      if (acc.opaque(rp.march.termination)) break;
-    }
-    t += step;
+    live = live & (t < t_end) & !acc.opaque(rp.march.termination);
   }
-  if (surface.hit && !acc.opaque(rp.march.termination)) {
-    acc.add(overlay_surface_colour(rp, v, ray, surface.t, out.samples), 1.0f);
+}
+
+// A ray's part after the volume integral: the overlay's surface behind what the volume left
+// visible, then the background.
+template <typename Volumes>
+HVC_HD inline PixelResult finish_ray(const RenderParams& rp, const Volumes& v, const Ray& ray,
+                                     const RaySetup& s, Accumulator acc, int samples) {
+  PixelResult out;
+  if (s.surface.hit && !acc.opaque(rp.march.termination)) {
+    acc.add(overlay_surface_colour(rp, v, ray, s.surface.t, samples), 1.0f);
   }
   const float transmittance = static_cast<float>(acc.transmittance);
   out.colour = acc.colour() + rp.background * transmittance;
   out.alpha = 1.0f - transmittance;
+  out.samples = samples;
   return out;
+}
+
+template <typename Volumes>
+HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
+  const RaySetup s = setup_ray(rp, v, ray);
+  if (!s.hit) {
+    PixelResult out;
+    out.colour = rp.background;
+    return out;
+  }
+  Accumulator acc;
+  int samples = s.samples;
+  march_volume(rp, v, -ray.direction, ray.origin, ray.direction, s.u_origin, s.u_direction, s.t,
+               s.t_end, acc, samples);
+  return finish_ray(rp, v, ray, s, acc, samples);
 }
 
 template <typename Volumes>

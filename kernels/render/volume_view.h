@@ -25,13 +25,22 @@ enum class GradientMethod : int {
 // has the hardware-filtered one.
 struct SoftwareFilter {
   using Cell = TrilinearCell;
-  HVC_HD static Cell locate(GridDims d, Vec3f u) { return trilinear_cell(d, u); }
-  HVC_HD static float read(const float* data, unsigned long long, const Cell& c) {
+  template <typename T>
+  HVC_HD static TrilinearCellT<T> locate(GridDims d, Vec3<T> u) {
+    return trilinear_cell(d, u);
+  }
+  template <typename T>
+  HVC_HD static T read(const float* data, unsigned long long, const TrilinearCellT<T>& c) {
     return trilinear_value(data, c);
   }
-  HVC_HD static TrilinearCell software_cell(GridDims, const Cell& c) { return c; }
+  template <typename T>
+  HVC_HD static const TrilinearCellT<T>& software_cell(GridDims, const TrilinearCellT<T>& c) {
+    return c;
+  }
 };
 
+// Positions and values are per lane of F (kernels/math/lanes.h): float for one ray, a packet
+// of rays on the CPU's SIMD path.
 template <typename Filter>
 struct VolumeViewT {
   using Cell = typename Filter::Cell;
@@ -42,40 +51,57 @@ struct VolumeViewT {
   unsigned long long texture = 0;  // a CUDA texture object over the same values, where used
 
   HVC_HD bool present() const { return data != nullptr; }
-  HVC_HD Cell cell(Vec3f u) const { return Filter::locate(dims, u); }
+  template <typename F>
+  HVC_HD auto cell(Vec3<F> u) const {
+    return Filter::locate(dims, u);
+  }
   // The value in a cell found on this volume's grid (or on one of the same dimensions).
-  HVC_HD float sample_cell(const Cell& c) const { return Filter::read(data, texture, c); }
-  HVC_HD float sample_index(Vec3f u) const { return sample_cell(cell(u)); }
-  HVC_HD float sample(Vec3f world) const { return sample_index(geometry.index_from_world(world)); }
+  template <typename C>
+  HVC_HD auto sample_cell(const C& c) const {
+    return Filter::read(data, texture, c);
+  }
+  template <typename F>
+  HVC_HD F sample_index(Vec3<F> u) const {
+    return sample_cell(cell(u));
+  }
+  template <typename F>
+  HVC_HD F sample(Vec3<F> world) const {
+    return sample_index(geometry.index_from_world(world));
+  }
 
   // Gradient in world space (per bohr).
-  HVC_HD Vec3f gradient(Vec3f world, GradientMethod method) const {
+  template <typename F>
+  HVC_HD Vec3<F> gradient(Vec3<F> world, GradientMethod method) const {
     return gradient_at_index(geometry.index_from_world(world), method);
   }
-  HVC_HD Vec3f gradient_at_index(Vec3f u, GradientMethod method) const {
+  template <typename F>
+  HVC_HD Vec3<F> gradient_at_index(Vec3<F> u, GradientMethod method) const {
     return method == GradientMethod::kTrilinearAnalytic
                ? world_from_index_gradient(trilinear_derivative(data, trilinear_cell(dims, u)))
                : world_from_index_gradient(central_difference(u));
   }
   // The trilinear interpolant's exact gradient in a cell (from the values in memory).
-  HVC_HD Vec3f gradient_in_cell(const Cell& c) const {
+  template <typename C>
+  HVC_HD auto gradient_in_cell(const C& c) const {
     return world_from_index_gradient(trilinear_derivative(data, Filter::software_cell(dims, c)));
   }
   // An index-space gradient in world space: through the transposed inverse axes,
   // d/dp = (A^-1)^T d/du.
-  HVC_HD Vec3f world_from_index_gradient(Vec3f g) const {
+  template <typename F>
+  HVC_HD Vec3<F> world_from_index_gradient(Vec3<F> g) const {
     const Mat3<float>& m = geometry.inverse_axes;
     return {m.m[0][0] * g.x + m.m[1][0] * g.y + m.m[2][0] * g.z,
             m.m[0][1] * g.x + m.m[1][1] * g.y + m.m[2][1] * g.z,
             m.m[0][2] * g.x + m.m[1][2] * g.y + m.m[2][2] * g.z};
   }
 
-  HVC_HD Vec3f central_difference(Vec3f u) const {
-    Vec3f g;
+  template <typename F>
+  HVC_HD Vec3<F> central_difference(Vec3<F> u) const {
+    Vec3<F> g;
     for (int a = 0; a < 3; ++a) {
-      Vec3f lo = u, hi = u;
-      lo[a] -= 1.0f;
-      hi[a] += 1.0f;
+      Vec3<F> lo = u, hi = u;
+      lo[a] = lo[a] - 1.0f;
+      hi[a] = hi[a] + 1.0f;
       g[a] = 0.5f * (sample_index(hi) - sample_index(lo));
     }
     return g;

@@ -59,7 +59,7 @@ TEST(FastMath, OpacityAndNormalsOfDegenerateInputsAreFinite) {
   for (float sigma : {0.0f, 1e-30f, 1e30f}) {
     for (float dt : {1e-6f, 1.0f, 1e6f}) EXPECT_TRUE(finite_bits(step_opacity(sigma, dt)));
   }
-  const Vec3f n = safe_normal({0, 0, 0}, {0, 1, 0});
+  const Vec3f n = safe_normal(Vec3f{0, 0, 0}, Vec3f{0, 1, 0});
   EXPECT_TRUE(finite_bits(n.x) && finite_bits(n.y) && finite_bits(n.z));
 }
 

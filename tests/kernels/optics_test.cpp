@@ -99,7 +99,7 @@ TEST(SafeNormal, ZeroOrNonFiniteGradientGivesTheFallbackNotNan) {
     const Vec3f n = safe_normal(g, fallback);
     EXPECT_EQ(n.z, 1.0f);
   }
-  const Vec3f n = safe_normal({3, 0, 4}, fallback);
+  const Vec3f n = safe_normal(Vec3f{3, 0, 4}, fallback);
   EXPECT_FLOAT_EQ(length(n), 1.0f);
 }
 
