@@ -16,6 +16,7 @@ add_executable(hvcast_core_tests
   core/backend/light_sweep_test.cpp
   core/backend/render_outputs_test.cpp
   core/backend/node_ops_test.cpp
+  core/backend/packet/packet_render_test.cpp
   core/scene/scene_test.cpp
   core/scene/evaluator_test.cpp
   core/tools/inspect_cli_test.cpp

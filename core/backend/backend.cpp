@@ -142,7 +142,7 @@ bool cuda_compiled() { return HVCAST_HAVE_CUDA != 0; }
 
 StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested,
                                                 const BackendOptions& options) {
-  if (requested == BackendKind::kCpu) return make_cpu_backend();
+  if (requested == BackendKind::kCpu) return make_cpu_backend(options);
 #if HVCAST_HAVE_CUDA
   if (requested == BackendKind::kCuda) return make_cuda_backend(options);
   if (cuda_device_count() > 0) {
@@ -160,7 +160,7 @@ StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested,
   }
   log::get("backend")->info("built without CUDA; using the CPU backend");
 #endif
-  return make_cpu_backend();
+  return make_cpu_backend(options);
 }
 
 }  // namespace hvc

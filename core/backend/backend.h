@@ -182,6 +182,9 @@ struct BackendOptions {
   // The distance transform's x pass as a block per line over the line's seeds (coalesced)
   // instead of the scan's thread per line (which strides by a row); off only to measure it.
   bool cuda_edt_block_lines = true;
+  // The CPU renderer's packets: 4x4 pixels in the 16 lanes of an AVX-512 register where the
+  // CPU has AVX-512 (core/backend/packet/), else one ray at a time; off only to measure them.
+  bool cpu_packets = true;
 };
 
 // kCpu: always. kCuda: an error when CUDA was not built or no device exists (never a silent
@@ -189,7 +192,7 @@ struct BackendOptions {
 StatusOr<std::unique_ptr<Backend>> make_backend(BackendKind requested,
                                                 const BackendOptions& options = {});
 
-std::unique_ptr<Backend> make_cpu_backend();
+std::unique_ptr<Backend> make_cpu_backend(const BackendOptions& options = {});
 #if HVCAST_HAVE_CUDA
 StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& options);
 #endif

@@ -2,6 +2,9 @@
 #include <cmath>
 
 #include "core/backend/backend.h"
+#if HVCAST_HAVE_PACKETS
+#include "core/backend/packet/packet_render.h"
+#endif
 #include "core/backend/thread_pool.h"
 #include "kernels/field/sample_points.h"
 #include "kernels/image/yuv420.h"
@@ -27,11 +30,42 @@ render_rows(const RenderParams& rp, const RenderVolumes& volumes, int first, int
   return samples;
 }
 
+// The packet renderer where this build has it (x86-64 with GCC; core/backend/packet/), else
+// the rows one ray at a time.
+bool packets_supported() {
+#if HVCAST_HAVE_PACKETS
+  return simd::packet_render_supported();
+#else
+  return false;
+#endif
+}
+bool packets_fit(const RenderVolumes& v) {
+#if HVCAST_HAVE_PACKETS
+  return simd::packet_render_fits(v);
+#else
+  (void)v;
+  return false;
+#endif
+}
+std::uint64_t render_some_rows(bool packets, const RenderParams& rp, const RenderVolumes& v,
+                               int first, int stride, unsigned char* rgb8, float* rgb) {
+#if HVCAST_HAVE_PACKETS
+  if (packets) return simd::render_tile_rows(rp, v, first, stride, rgb8, rgb);
+#else
+  (void)packets;
+#endif
+  return render_rows(rp, v, first, stride, rgb8, rgb);
+}
+
 class CpuBackend final : public Backend {
  public:
+  explicit CpuBackend(const BackendOptions& options)
+      : packets_(HVCAST_HAVE_PACKETS && options.cpu_packets && packets_supported()) {}
+
   BackendKind kind() const override { return BackendKind::kCpu; }
   std::string describe() const override {
-    return "cpu (" + std::to_string(pool_.size()) + " threads)";
+    return "cpu (" + std::to_string(pool_.size()) + " threads" +
+           (packets_ ? ", AVX-512 packets)" : ")");
   }
 
   Status sample_points(const std::vector<float>& volume, GridDims dims,
@@ -167,11 +201,13 @@ class CpuBackend final : public Backend {
     // threads holding the top and bottom rows idle with contiguous blocks.
     const long long threads = pool_.size();
     std::atomic<std::uint64_t> samples{0};
+    const bool packets = packets_ && packets_fit(volumes);
     pool_.parallel_for(threads, [&](long long b, long long e) {
       std::uint64_t local = 0;
-      for (long long p = b; p < e; ++p)
-        local += render_rows(rp, volumes, static_cast<int>(p), static_cast<int>(threads),
-                             out.rgb8.data(), rgb);
+      for (long long p = b; p < e; ++p) {
+        const int first = static_cast<int>(p), stride = static_cast<int>(threads);
+        local += render_some_rows(packets, rp, volumes, first, stride, out.rgb8.data(), rgb);
+      }
       samples += local;
     });
     out.samples = samples.load();
@@ -201,11 +237,14 @@ class CpuBackend final : public Backend {
   }
 
   ThreadPool pool_;
+  bool packets_;
 };
 
 }  // namespace
 
-std::unique_ptr<Backend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+std::unique_ptr<Backend> make_cpu_backend(const BackendOptions& options) {
+  return std::make_unique<CpuBackend>(options);
+}
 
 #if !HVCAST_HAVE_CUDA
 int cuda_device_count() { return 0; }

@@ -263,6 +263,19 @@ int bench_render(int argc, char** argv) {
         "query %.3f ms per frame\n",
         b1 - b0, bricks.bricks.count(), bricks.size, b2 - b1);
   }
+  if (!gpu && (*backend)->describe().find("packets") != std::string::npos) {
+    // The same frames one ray at a time: what the CPU's AVX-512 packets save.
+    BackendOptions one_ray;
+    one_ray.cpu_packets = false;
+    const auto scalar_backend = make_cpu_backend(one_ray);
+    SceneRenderer scalar_renderer(shared, *scalar_backend);
+    q.skip_empty = true;
+    r.settings = q;
+    const Measured one = measure(scalar_renderer, r, reference->pixels.rgb, o.repeat);
+    print("SDF skipping, one ray a time", one, pixels);
+    std::printf("AVX-512 packets: %.2fx faster than one ray at a time at RMSE %.5f vs %.5f\n",
+                one.wall.median / skipping.wall.median, skipping.rmse, one.rmse);
+  }
   if (gpu) {
     // The same frames read through hardware-filtered 3D textures: what the texture unit's
     // 8-bit weights cost in error, and what they save in time, against the software filter.

@@ -321,13 +321,11 @@ HVC_HD inline unsigned char to_unorm8(float c) {
   return static_cast<unsigned char>(c * 255.0f + 0.5f);
 }
 
-// Renders pixel (x, y) into the output images (rgb8 always, rgb float where not null); returns
-// the trilinear samples it took. Both backends call exactly this per pixel.
-template <typename Volumes>
-HVC_HD inline int render_pixel_into(const RenderParams& rp, const Volumes& v, int x, int y,
-                                    unsigned char* rgb8, float* rgb) {
-  const PixelResult r = render_pixel(rp, v, x, y);
-  const long long i = (static_cast<long long>(y) * rp.camera.width + x) * 3;
+// Stores pixel (x, y) of the result into the output images (rgb8 always, rgb float where not
+// null).
+HVC_HD inline void store_pixel(const PixelResult& r, int width, int x, int y, unsigned char* rgb8,
+                               float* rgb) {
+  const long long i = (static_cast<long long>(y) * width + x) * 3;
   rgb8[i + 0] = to_unorm8(r.colour.x);
   rgb8[i + 1] = to_unorm8(r.colour.y);
   rgb8[i + 2] = to_unorm8(r.colour.z);
@@ -336,6 +334,16 @@ HVC_HD inline int render_pixel_into(const RenderParams& rp, const Volumes& v, in
     rgb[i + 1] = r.colour.y;
     rgb[i + 2] = r.colour.z;
   }
+}
+
+// Renders pixel (x, y) into the output images; returns the trilinear samples it took. Both
+// backends call exactly this per pixel (the CPU's packet path, core/backend/packet/, the same
+// steps for 16 pixels at once).
+template <typename Volumes>
+HVC_HD inline int render_pixel_into(const RenderParams& rp, const Volumes& v, int x, int y,
+                                    unsigned char* rgb8, float* rgb) {
+  const PixelResult r = render_pixel(rp, v, x, y);
+  store_pixel(r, rp.camera.width, x, y, rgb8, rgb);
   return r.samples;
 }
 
