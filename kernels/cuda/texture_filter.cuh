@@ -22,6 +22,16 @@ struct TextureFilter {
   HVC_HD static TrilinearCell software_cell(GridDims d, const Cell& c) {
     return trilinear_cell(d, Vec3f{c.texel.x - 0.5f, c.texel.y - 0.5f, c.texel.z - 0.5f});
   }
+  // No corners are read: the value is one fetch, the derivative reads memory when asked.
+  struct NoCorners {};
+  HVC_HD static NoCorners corners(const float*, const Cell&) { return {}; }
+  __device__ static float read_corners(const float* data, unsigned long long texture, const Cell& c,
+                                       NoCorners) {
+    return read(data, texture, c);
+  }
+  HVC_HD static Vec3f derivative(const float* data, GridDims d, const Cell& c, NoCorners) {
+    return trilinear_derivative(data, software_cell(d, c));
+  }
 };
 
 using TextureVolumeView = VolumeViewT<TextureFilter>;

@@ -50,31 +50,52 @@ HVC_HD inline TrilinearCellT<T> trilinear_cell(GridDims d, Vec3<T> u) {
   return c;
 }
 
-// The interpolated value of data in cell c.
+// The eight values of data at the corners of cell c, [z][y][x]: read once where both the value
+// and the derivative are wanted (the renderer's geometry SDF).
+template <typename T>
+struct TrilinearCorners {
+  T v[2][2][2];
+};
+
 template <typename Value, typename T>
-HVC_HD inline T trilinear_value(const Value* data, const TrilinearCellT<T>& c) {
+HVC_HD inline TrilinearCorners<T> trilinear_corners(const Value* data, const TrilinearCellT<T>& c) {
   const auto sx = c.step[0], sy = c.step[1], sz = c.step[2];
-  auto at = [&](typename LaneTraits<T>::Offset off) { return lane_load(data, c.base + off, T(0)); };
+  TrilinearCorners<T> k;
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 2; ++y) {
+      // The corners in pairs along x (one gather of neighbours for a packet).
+      const LanePair<T> row = lane_load_pair(data, c.base + (y * sy + z * sz), sx, T(0));
+      k.v[z][y][0] = row.lo;
+      k.v[z][y][1] = row.hi;
+    }
+  return k;
+}
+
+// The interpolated value in cell c from its corners.
+template <typename T>
+HVC_HD inline T trilinear_value(const TrilinearCorners<T>& k, const TrilinearCellT<T>& c) {
   const T wx = c.weight[0];
-  const T c00 = at(0) + (at(sx) - at(0)) * wx;
-  const T c10 = at(sy) + (at(sy + sx) - at(sy)) * wx;
-  const T c01 = at(sz) + (at(sz + sx) - at(sz)) * wx;
-  const T c11 = at(sz + sy) + (at(sz + sy + sx) - at(sz + sy)) * wx;
+  const T c00 = k.v[0][0][0] + (k.v[0][0][1] - k.v[0][0][0]) * wx;
+  const T c10 = k.v[0][1][0] + (k.v[0][1][1] - k.v[0][1][0]) * wx;
+  const T c01 = k.v[1][0][0] + (k.v[1][0][1] - k.v[1][0][0]) * wx;
+  const T c11 = k.v[1][1][0] + (k.v[1][1][1] - k.v[1][1][0]) * wx;
   const T c0 = c00 + (c10 - c00) * c.weight[1];
   const T c1 = c01 + (c11 - c01) * c.weight[1];
   return c0 + (c1 - c0) * c.weight[2];
 }
 
-// The exact derivative of the trilinear interpolant in cell c, per unit of index space (zero
-// along one-point axes).
+// The interpolated value of data in cell c.
 template <typename Value, typename T>
-HVC_HD inline Vec3<T> trilinear_derivative(const Value* data, const TrilinearCellT<T>& c) {
-  const auto sx = c.step[0], sy = c.step[1], sz = c.step[2];
-  T v[2][2][2];  // [z][y][x]
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i)
-        v[k][j][i] = lane_load(data, c.base + (i * sx + j * sy + k * sz), T(0));
+HVC_HD inline T trilinear_value(const Value* data, const TrilinearCellT<T>& c) {
+  return trilinear_value(trilinear_corners(data, c), c);
+}
+
+// The exact derivative of the trilinear interpolant in cell c, per unit of index space (zero
+// along one-point axes), from its corners.
+template <typename T>
+HVC_HD inline Vec3<T> trilinear_derivative(const TrilinearCorners<T>& k,
+                                           const TrilinearCellT<T>& c) {
+  const auto& v = k.v;
   auto mix = [](T a, T b, T t) { return a + (b - a) * t; };
   const T wx = c.weight[0], wy = c.weight[1], wz = c.weight[2];
   return {mix(mix(v[0][0][1] - v[0][0][0], v[0][1][1] - v[0][1][0], wy),
@@ -83,6 +104,11 @@ HVC_HD inline Vec3<T> trilinear_derivative(const Value* data, const TrilinearCel
               mix(v[1][1][0] - v[1][0][0], v[1][1][1] - v[1][0][1], wx), wz),
           mix(mix(v[1][0][0] - v[0][0][0], v[1][0][1] - v[0][0][1], wx),
               mix(v[1][1][0] - v[0][1][0], v[1][1][1] - v[0][1][1], wx), wy)};
+}
+
+template <typename Value, typename T>
+HVC_HD inline Vec3<T> trilinear_derivative(const Value* data, const TrilinearCellT<T>& c) {
+  return trilinear_derivative(trilinear_corners(data, c), c);
 }
 
 // Samples data at index-space position u (see trilinear_cell for the clamping).

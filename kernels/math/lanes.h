@@ -73,6 +73,23 @@ HVC_HD inline double lane_from_int(int i, double) { return static_cast<double>(i
 HVC_HD inline double lane_widen(float x) { return double(x); }
 HVC_HD inline float lane_narrow(double x) { return static_cast<float>(x); }
 
+// Elements i and i + step of data (a cell's two corners along x): two loads for one lane; for a
+// packet, where step is 1, one gather of neighbouring pairs.
+template <typename F>
+struct LanePair {
+  F lo, hi;
+};
+template <typename Value>
+HVC_HD inline LanePair<float> lane_load_pair(const Value* data, std::size_t i, std::size_t step,
+                                             float) {
+  return {static_cast<float>(data[i]), static_cast<float>(data[i + step])};
+}
+template <typename Value>
+HVC_HD inline LanePair<double> lane_load_pair(const Value* data, std::size_t i, std::size_t step,
+                                              double) {
+  return {static_cast<double>(data[i]), static_cast<double>(data[i + step])};
+}
+
 // Element i of data: a load for one lane, a gather for a packet.
 template <typename Value>
 HVC_HD inline float lane_load(const Value* data, std::size_t i, float) {

@@ -143,11 +143,12 @@ HVC_HD inline int volume_sample_cost(const RenderParams& rp, const Volumes& v) {
 
 // Colour emitted by the volume sample at world position p with SDF value d, seen along to_eye
 // at distance t: index-space u on the geometry's grid, which the colour and gradient volumes
-// share, and its cell there.
-template <typename Volumes, typename F, typename Cell>
+// share, and its cell there with the geometry's corners (read once for the value and the
+// interpolant's gradient).
+template <typename Volumes, typename F, typename Cell, typename Corners>
 HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
-                                           F t, Vec3<F> p, Vec3<F> u, const Cell& cell, F d,
-                                           F highlight) {
+                                           F t, Vec3<F> p, Vec3<F> u, const Cell& cell,
+                                           const Corners& corners, F d, F highlight) {
   const Vec3<F> base =
       diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
   const F light = light_in_cell(rp, v, p, cell);
@@ -160,7 +161,7 @@ HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes
     g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
          v.gradient[2].sample_cell(cell)};
   } else if (rp.gradient == GradientMethod::kTrilinearAnalytic) {
-    g = v.geometry.gradient_in_cell(cell);
+    g = v.geometry.gradient_in_cell(cell, corners);
   } else {
     g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
   }
@@ -245,7 +246,8 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
   while (any(live)) {
     const Vec3<F> u = u_origin + u_direction * t;
     const auto cell = v.geometry.cell(u);
-    const F d = v.geometry.sample_cell(cell);
+    const auto corners = v.geometry.corners(cell);  // again for the gradient, where shaded
+    const F d = v.geometry.sample_corners(cell, corners);
     samples = samples + select(live, Int(1), Int(0));
     Mask marching = live;
     if (rp.march.skip_empty) {
@@ -268,7 +270,7 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
       const Mask shaded = alpha > 0.0f;
       if (any(shaded)) {
         const Vec3<F> p = origin + direction * t;
-        const Vec3<F> c = volume_sample_colour(rp, v, to_eye, t, p, u, cell, d, h);
+        const Vec3<F> c = volume_sample_colour(rp, v, to_eye, t, p, u, cell, corners, d, h);
         acc.add(select(shaded, c, Vec3<F>{F(0.0f), F(0.0f), F(0.0f)}), alpha);
         samples = samples + select(shaded, Int(shade_cost), Int(0));
       }

@@ -37,6 +37,21 @@ struct SoftwareFilter {
   HVC_HD static const TrilinearCellT<T>& software_cell(GridDims, const TrilinearCellT<T>& c) {
     return c;
   }
+  // The corners read once for the value and the interpolant's derivative.
+  template <typename T>
+  HVC_HD static TrilinearCorners<T> corners(const float* data, const TrilinearCellT<T>& c) {
+    return trilinear_corners(data, c);
+  }
+  template <typename T>
+  HVC_HD static T read_corners(const float*, unsigned long long, const TrilinearCellT<T>& c,
+                               const TrilinearCorners<T>& k) {
+    return trilinear_value(k, c);
+  }
+  template <typename T>
+  HVC_HD static Vec3<T> derivative(const float*, GridDims, const TrilinearCellT<T>& c,
+                                   const TrilinearCorners<T>& k) {
+    return trilinear_derivative(k, c);
+  }
 };
 
 // Positions and values are per lane of F (kernels/math/lanes.h): float for one ray, a packet
@@ -84,6 +99,20 @@ struct VolumeViewT {
   template <typename C>
   HVC_HD auto gradient_in_cell(const C& c) const {
     return world_from_index_gradient(trilinear_derivative(data, Filter::software_cell(dims, c)));
+  }
+  // A cell read once for both its value and its gradient: the filter's corners (the software
+  // filter's eight values; nothing for a hardware filter, whose derivative reads memory).
+  template <typename C>
+  HVC_HD auto corners(const C& c) const {
+    return Filter::corners(data, c);
+  }
+  template <typename C, typename K>
+  HVC_HD auto sample_corners(const C& c, const K& k) const {
+    return Filter::read_corners(data, texture, c, k);
+  }
+  template <typename C, typename K>
+  HVC_HD auto gradient_in_cell(const C& c, const K& k) const {
+    return world_from_index_gradient(Filter::derivative(data, dims, c, k));
   }
   // An index-space gradient in world space: through the transposed inverse axes,
   // d/dp = (A^-1)^T d/du.

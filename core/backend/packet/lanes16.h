@@ -104,6 +104,20 @@ inline F16 lane_narrow(D16 x) {
 inline F16 lane_load(const float* data, I16 index, F16) {
   return F16(_mm512_i32gather_ps(index.v, data, 4));
 }
+// Where the pair is adjacent (step 1), each lane's two floats are one 8-byte element: two
+// gathers of eight such elements, then split into the lower and upper floats, instead of two
+// gathers of sixteen.
+inline LanePair<F16> lane_load_pair(const float* data, I16 index, int step, F16) {
+  if (step != 1) return {lane_load(data, index, F16()), lane_load(data, index + I16(step), F16())};
+  const __m512 first8 =
+      _mm512_castpd_ps(_mm512_i32gather_pd(_mm512_castsi512_si256(index.v), data, 4));
+  const __m512 last8 =
+      _mm512_castpd_ps(_mm512_i32gather_pd(_mm512_extracti64x4_epi64(index.v, 1), data, 4));
+  const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+  const __m512i odd = _mm512_set_epi32(31, 29, 27, 25, 23, 21, 19, 17, 15, 13, 11, 9, 7, 5, 3, 1);
+  return {F16(_mm512_permutex2var_ps(first8, even, last8)),
+          F16(_mm512_permutex2var_ps(first8, odd, last8))};
+}
 
 // e^r for |r| <= ln(2)/2 by its Taylor series to r^7 (remainder below 5e-9 relatively).
 inline F16 exp_reduced(F16 r) {
