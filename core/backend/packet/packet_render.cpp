@@ -5,13 +5,18 @@
 // (cmake/check_packet_symbols.cmake).
 #include "core/backend/packet/packet_render.h"
 
-#include "core/backend/packet/lanes16.h"
+#include "core/backend/packet/simd_lanes.h"
 
 namespace hvc::simd {
 namespace {
 
-constexpr int kTile = 4;  // 4x4 pixels: neighbours in both directions, so rays stay together
-constexpr int kLanes = kTile * kTile;
+// Two registers of 16 lanes: two chains of gathers in flight (the march waits on their
+// latency). A tile of 8x4 pixels, neighbours in both directions, so that its rays stay together.
+constexpr int kRegisters = 2;
+constexpr int kLanes = 16 * kRegisters;
+constexpr int kTileWidth = 8, kTileHeight = kLanes / kTileWidth;
+using F = FloatLanes<kRegisters>;
+using I = IntLanes<kRegisters>;
 
 struct TileRays {
   Ray ray[kLanes];
@@ -22,9 +27,9 @@ struct TileRays {
 // The lanes' rays as packets: positions and directions in world and index space, the march's
 // stretch (empty for lanes outside the image or missing the grid) and the samples so far.
 struct PacketRays {
-  Vec3<F16> origin, direction, u_origin, u_direction;
-  F16 t, t_end;
-  I16 samples;
+  Vec3<F> origin, direction, u_origin, u_direction;
+  F t, t_end;
+  I samples;
 };
 
 inline PacketRays pack(const TileRays& tile) {
@@ -44,10 +49,17 @@ inline PacketRays pack(const TileRays& tile) {
     f[13][l] = march ? s.t_end : 0.0f;
     samples[l] = s.samples;
   }
-  auto vec = [&](int k) {
-    return Vec3<F16>{load16(f[3 * k]), load16(f[3 * k + 1]), load16(f[3 * k + 2])};
-  };
-  return {vec(0), vec(1), vec(2), vec(3), load16(f[12]), load16(f[13]), load16(samples)};
+  PacketRays p;
+  Vec3<F>* vectors[4] = {&p.origin, &p.direction, &p.u_origin, &p.u_direction};
+  for (int k = 0; k < 4; ++k) {
+    load_lanes(f[3 * k], vectors[k]->x);
+    load_lanes(f[3 * k + 1], vectors[k]->y);
+    load_lanes(f[3 * k + 2], vectors[k]->z);
+  }
+  load_lanes(f[12], p.t);
+  load_lanes(f[13], p.t_end);
+  load_lanes(samples, p.samples);
+  return p;
 }
 
 // Marches one tile and stores its pixels; returns the samples taken.
@@ -56,28 +68,28 @@ inline std::uint64_t render_tile(const RenderParams& rp, const RenderVolumes& v,
   const int w = rp.camera.width, h = rp.camera.height;
   TileRays tile;
   for (int l = 0; l < kLanes; ++l) {
-    const int x = x0 + l % kTile, y = y0 + l / kTile;
+    const int x = x0 + l % kTileWidth, y = y0 + l / kTileWidth;
     tile.in_image[l] = x < w && y < h;
     tile.ray[l] = camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f);
     tile.setup[l] = tile.in_image[l] ? setup_ray(rp, v, tile.ray[l]) : RaySetup{};
   }
   const PacketRays p = pack(tile);
-  AccumulatorT<F16> acc;
-  I16 samples = p.samples;
+  AccumulatorT<F> acc;
+  I samples = p.samples;
   march_volume(rp, v, -p.direction, p.origin, p.direction, p.u_origin, p.u_direction, p.t, p.t_end,
                acc, samples);
 
   alignas(64) double colour[3][kLanes], transmittance[kLanes];
   alignas(64) int counts[kLanes];
-  store16(colour[0], acc.colour_sum.x);
-  store16(colour[1], acc.colour_sum.y);
-  store16(colour[2], acc.colour_sum.z);
-  store16(transmittance, acc.transmittance);
-  store16(counts, samples);
+  store_lanes(colour[0], acc.colour_sum.x);
+  store_lanes(colour[1], acc.colour_sum.y);
+  store_lanes(colour[2], acc.colour_sum.z);
+  store_lanes(transmittance, acc.transmittance);
+  store_lanes(counts, samples);
   std::uint64_t total = 0;
   for (int l = 0; l < kLanes; ++l) {
     if (!tile.in_image[l]) continue;
-    const int x = x0 + l % kTile, y = y0 + l / kTile;
+    const int x = x0 + l % kTileWidth, y = y0 + l / kTileWidth;
     PixelResult r;
     if (tile.setup[l].hit) {
       Accumulator a;
@@ -101,9 +113,9 @@ __attribute__((flatten)) std::uint64_t render_tile_rows(const RenderParams& rp,
                                                         float* rgb) {
   std::uint64_t samples = 0;
   const int w = rp.camera.width, h = rp.camera.height;
-  for (int ty = first; ty * kTile < h; ty += stride)
-    for (int x0 = 0; x0 < w; x0 += kTile)
-      samples += render_tile(rp, volumes, x0, ty * kTile, rgb8, rgb);
+  for (int ty = first; ty * kTileHeight < h; ty += stride)
+    for (int x0 = 0; x0 < w; x0 += kTileWidth)
+      samples += render_tile(rp, volumes, x0, ty * kTileHeight, rgb8, rgb);
   return samples;
 }
 
