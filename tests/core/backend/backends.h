@@ -19,4 +19,15 @@ inline std::vector<std::unique_ptr<Backend>> available_backends() {
   return out;
 }
 
+// The backends and, where the CPU's default is its AVX-512 packet renderer, the CPU one ray at a
+// time as well: every path that renders, for the renderer's hard cases.
+inline std::vector<std::unique_ptr<Backend>> render_paths() {
+  std::vector<std::unique_ptr<Backend>> out = available_backends();
+  BackendOptions one_ray;
+  one_ray.cpu_packets = false;
+  auto scalar = make_cpu_backend(one_ray);
+  if (scalar->describe() != out.front()->describe()) out.push_back(std::move(scalar));
+  return out;
+}
+
 }  // namespace hvc::testing

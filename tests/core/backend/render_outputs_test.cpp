@@ -21,7 +21,7 @@ std::vector<std::uint8_t> host_yuv420(const RenderOutput& out) {
 }
 
 TEST(RenderOutputs, YuvPlanesEqualTheConvertedRgbImageOnEveryBackend) {
-  for (auto& backend : testing::available_backends()) {
+  for (auto& backend : testing::render_paths()) {
     SceneRenderer renderer(testing::builtin_scene(), *backend);
     RenderRequest r = testing::framed_request(*testing::builtin_scene(), 75, 41);  // odd sizes
     r.outputs = {.rgb8 = true, .rgb_float = false, .yuv420 = true};
@@ -46,7 +46,7 @@ TEST(RenderOutputs, YuvPlanesEqualTheConvertedRgbImageOnEveryBackend) {
 }
 
 TEST(RenderOutputs, AskingForNoOutputIsRefused) {
-  for (auto& backend : testing::available_backends()) {
+  for (auto& backend : testing::render_paths()) {
     SceneRenderer renderer(testing::builtin_scene(), *backend);
     RenderRequest r = testing::framed_request(*testing::builtin_scene(), 8, 8);
     r.outputs = {.rgb8 = false, .rgb_float = false, .yuv420 = false};
@@ -57,7 +57,7 @@ TEST(RenderOutputs, AskingForNoOutputIsRefused) {
 }
 
 TEST(RenderOutputs, ConcurrentRendersMatchTheSameRendersOneAfterAnother) {
-  for (auto& backend : testing::available_backends()) {
+  for (auto& backend : testing::render_paths()) {
     SceneRenderer renderer(testing::builtin_scene(), *backend);
     constexpr int kThreads = 4;
     std::vector<RenderRequest> requests;

@@ -53,7 +53,7 @@ TEST(GradientVolume, ZeroGradientOfAConstantFieldIsZeroNotNaN) {
 }
 
 TEST(GradientVolume, PrecomputedNormalsDrawTheCentralDifferenceImageFromFewerSamples) {
-  for (auto& backend : testing::available_backends()) {
+  for (auto& backend : testing::render_paths()) {
     SceneRenderer renderer(testing::builtin_scene(), *backend);
     RenderRequest r = testing::framed_request(*testing::builtin_scene(), 80, 60, 35, 15);
     r.time = 0.4;

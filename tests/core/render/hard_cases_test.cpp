@@ -29,7 +29,7 @@ StatusOr<RenderedImage> render_on(Backend& b, std::shared_ptr<const Scene> scene
 
 TEST(RendererHardCases, CameraInsideTheVolumeSeesTheMoleculeFromWithin) {
   // Guards: rays that start inside the box (t_enter = 0), inside the density shell.
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     RenderRequest r = framed_request(*builtin_scene(), 32, 24);
     r.camera.eye = {0.0, 0.0, 1.2};  // inside the molecule's 0.001 au surface, above the C atom
     r.camera.target = {0.0, 0.0, 0.0};
@@ -42,7 +42,7 @@ TEST(RendererHardCases, CameraInsideTheVolumeSeesTheMoleculeFromWithin) {
 
 TEST(RendererHardCases, CameraInsideAnAtomSphereLooksOutThroughIt) {
   // Guards: sphere tracing that starts at a negative distance (inside a ball).
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     auto atoms = builtin_scene()->series->atoms_at(0.0);
     ASSERT_TRUE(atoms.ok());
     RenderRequest r = framed_request(*builtin_scene(), 32, 24);
@@ -56,7 +56,7 @@ TEST(RendererHardCases, CameraInsideAnAtomSphereLooksOutThroughIt) {
 
 TEST(RendererHardCases, ExtremelySmallAndLargeStepsStayFiniteAndAlike) {
   // Guards: opacity correction at 1e-4 and 10 voxels, and loops that must still end.
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     RenderRequest r = framed_request(*builtin_scene(), 8, 6);
     QualitySettings q = quality_settings(QualityPreset::kFinal);
     q.step_voxels = 1e-4f;
@@ -80,7 +80,7 @@ TEST(RendererHardCases, OpacityNearZeroShowsTheBackgroundAndNearOneAnOpaqueSurfa
       s.mutable_effects()->set_balls_and_sticks(false);
     });
   };
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     RenderRequest r = framed_request(*builtin_scene(), 32, 24);
     auto faint = render_on(*b, with_extinction(1e-6), r);
     auto solid = render_on(*b, with_extinction(1e4), r);
@@ -107,7 +107,7 @@ TEST(RendererHardCases, EmptyAndFullIsosurfacesRenderFiniteImages) {
       testing::find_node(s, "surface")->mutable_distance_transform()->set_isovalue(iso);
     });
   };
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     RenderRequest r = framed_request(*builtin_scene(), 32, 24);
     auto empty = render_on(*b, with_isovalue(1e6), r);
     auto full = render_on(*b, with_isovalue(1e-30), r);
@@ -120,7 +120,7 @@ TEST(RendererHardCases, EmptyAndFullIsosurfacesRenderFiniteImages) {
 TEST(RendererHardCases, AxisAlignedOrthographicRaysInTheFacePlanesStayFinite) {
   // Guards: orthographic rays with two zero direction components, some of them exactly in the
   // grid's face planes (0 * inf in a naive slab test).
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     const Grid& g = builtin_scene()->series->grid();
     RenderRequest r = framed_request(*builtin_scene(), 57, 49);
     const Vec3d lo = g.origin();
@@ -153,7 +153,7 @@ TEST(RendererHardCases, DegenerateCamerasAreRefused) {
 }
 
 TEST(RendererHardCases, ExtremeFieldsOfViewRenderFiniteImages) {
-  for (auto& b : testing::available_backends()) {
+  for (auto& b : testing::render_paths()) {
     for (double fov : {0.01, 179.0}) {
       RenderRequest r = framed_request(*builtin_scene(), 16, 12);
       r.camera.fov_deg = fov;

@@ -65,7 +65,7 @@ TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
               .ok());
     }
   }
-  for (auto& backend : testing::available_backends()) {
+  for (auto& backend : testing::render_paths()) {
     SceneRenderer renderer(builtin_scene(), *backend);
     for (const GoldenCase& g : kGolden) {
       auto golden = read_png_file(golden_path(g));
@@ -214,10 +214,13 @@ TEST(Renderer, MovingTheCameraReevaluatesNothing) {
 }
 
 TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
-  auto backends = testing::available_backends();
-  if (backends.size() < 2) GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
-  SceneRenderer cpu(builtin_scene(), *backends[0]);
-  SceneRenderer cuda(builtin_scene(), *backends[1]);
+  if (cuda_device_count() == 0)
+    GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
+  auto cuda_backend = make_backend(BackendKind::kCuda);
+  ASSERT_TRUE(cuda_backend.ok()) << cuda_backend.status().message();
+  auto cpu_backend = make_cpu_backend();
+  SceneRenderer cpu(builtin_scene(), *cpu_backend);
+  SceneRenderer cuda(builtin_scene(), **cuda_backend);
   int cases = 0;
   for (double time : {0.0, 0.35, 1.0})
     for (double az : {0.0, 90.0, 200.0})
