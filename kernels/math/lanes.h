@@ -28,13 +28,7 @@ struct LaneTraits<float> {
   using Offset = std::size_t;
 };
 template <>
-struct LaneTraits<double> {
-  using Mask = bool;
-  using Int = int;
-  using Wide = double;
-  using Index = std::size_t;
-  using Offset = std::size_t;
-};
+struct LaneTraits<double> : LaneTraits<float> {};
 
 template <typename F>
 using lane_mask_t = typename LaneTraits<F>::Mask;

@@ -50,6 +50,27 @@ inline RenderRequest framed_request(const Scene& scene, int w, int h, double azi
   return r;
 }
 
+// The built-in scene's effects with changes, for comparisons over effects: 0 as the scene asks
+// (all, single scattering), 1 emission-absorption, 2 no shading, 3 no overlay or highlight,
+// 4 the bare integral (emission-absorption with none of them).
+constexpr int kEffectVariants = 5;
+inline hvcast::v1::Effects effects_variant(int variant) {
+  hvcast::v1::Effects fx = builtin_scene()->spec.effects();
+  if (variant == 1) fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+  if (variant == 2) fx.set_shading(false);
+  if (variant == 3) {
+    fx.set_balls_and_sticks(false);
+    fx.set_isosurface_highlight(false);
+  }
+  if (variant == 4) {
+    fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+    fx.set_shading(false);
+    fx.set_balls_and_sticks(false);
+    fx.set_isosurface_highlight(false);
+  }
+  return fx;
+}
+
 struct ImageDifference {
   double rmse = 0;        // over channels, in [0, 1] units
   double max = 0;         // largest channel difference

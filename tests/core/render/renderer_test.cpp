@@ -224,17 +224,10 @@ TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
   int cases = 0;
   for (double time : {0.0, 0.35, 1.0})
     for (double az : {0.0, 90.0, 200.0})
-      for (int fx_case = 0; fx_case < 4; ++fx_case) {
+      for (int fx_case = 0; fx_case < testing::kEffectVariants; ++fx_case) {
         RenderRequest r = framed_request(*builtin_scene(), 80, 60, az, 20);
         r.time = time;
-        hvcast::v1::Effects fx = builtin_scene()->spec.effects();
-        if (fx_case == 1) fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
-        if (fx_case == 2) fx.set_shading(false);
-        if (fx_case == 3) {
-          fx.set_balls_and_sticks(false);
-          fx.set_isosurface_highlight(false);
-        }
-        r.effects = fx;
+        r.effects = testing::effects_variant(fx_case);
         auto a = cpu.render(r);
         auto b = cuda.render(r);
         ASSERT_TRUE(a.ok() && b.ok());
@@ -244,7 +237,7 @@ TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
             << "t=" << time << " az=" << az << " effects " << fx_case << " max " << d.max;
         ++cases;
       }
-  EXPECT_EQ(cases, 36);
+  EXPECT_EQ(cases, 9 * testing::kEffectVariants);
 }
 
 TEST(Renderer, CudaTexturesMatchTheCpuReferenceWithinTheirFilterPrecision) {

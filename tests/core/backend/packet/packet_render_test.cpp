@@ -62,24 +62,16 @@ TEST(PacketRenderer, MatchesOneRayAtATimeOverCamerasTimesAndEffects) {
   int cases = 0;
   for (double time : {0.0, 0.6})
     for (double az : {0.0, 130.0, 250.0})
-      for (int fx_case = 0; fx_case < 5; ++fx_case) {
+      for (int fx_case = 0; fx_case < testing::kEffectVariants; ++fx_case) {
         RenderRequest r = framed_request(*builtin_scene(), 83, 61, az, 20);
         r.time = time;
-        hvcast::v1::Effects fx = builtin_scene()->spec.effects();
-        if (fx_case == 1) fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
-        if (fx_case == 2) fx.set_shading(false);
-        if (fx_case == 3) {
-          fx.set_balls_and_sticks(false);
-          fx.set_isosurface_highlight(false);
-        }
-        if (fx_case == 4) fx.set_optical_model(hvcast::v1::Effects::SINGLE_SCATTERING);
-        r.effects = fx;
+        r.effects = testing::effects_variant(fx_case);
         expect_same_image(r, p,
                           "t=" + std::to_string(time) + " az=" + std::to_string(az) + " effects " +
                               std::to_string(fx_case));
         ++cases;
       }
-  EXPECT_EQ(cases, 30);
+  EXPECT_EQ(cases, 6 * testing::kEffectVariants);
 }
 
 TEST(PacketRenderer, MatchesOneRayAtATimeAtEveryQualityPreset) {
