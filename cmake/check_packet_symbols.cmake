@@ -1,6 +1,6 @@
-# Fails the build if the x86-64-v4 packet renderer's object defines any symbol but its entry
-# point: a weak out-of-line copy of a shared inline function compiled with AVX-512 could be the
-# copy the linker keeps for every caller, and baseline CPUs would then fault on it.
+# Fails the build if the x86-64-v4 packet renderer's object defines any code symbol but its
+# entry point: a weak out-of-line copy of a shared inline function compiled with AVX-512 could
+# be the copy the linker keeps for every caller, and baseline CPUs would then fault on it.
 #   cmake -DOBJECTS=<object files> -P check_packet_symbols.cmake
 find_program(NM nm REQUIRED)
 foreach(object IN LISTS OBJECTS)
@@ -11,8 +11,9 @@ foreach(object IN LISTS OBJECTS)
   endif()
   string(REPLACE "\n" ";" lines "${symbols}")
   foreach(line IN LISTS lines)
-    # Global (T, D, B, R) and weak (W, V, u) symbols; local ones (t, d, b, r) cannot be picked.
-    if(line MATCHES "^[0-9a-f]+ [TDBRWVu] (.*)$")
+    # Global and weak code (T, W, i); local symbols cannot be picked, and data (the exception
+    # tables' DW.ref personality, sanitizer globals) holds no instructions.
+    if(line MATCHES "^[0-9a-f]+ [TWi] (.*)$")
       set(name "${CMAKE_MATCH_1}")
       if(NOT name MATCHES "^hvc::simd::render_tile_rows\\(")
         message(FATAL_ERROR "the packet renderer's object exports '${name}': inline it "
