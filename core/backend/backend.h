@@ -182,7 +182,7 @@ struct BackendOptions {
   // The distance transform's x pass as a block per line over the line's seeds (coalesced)
   // instead of the scan's thread per line (which strides by a row); off only to measure it.
   bool cuda_edt_block_lines = true;
-  // The CPU renderer's packets: 4x4 pixels in the 16 lanes of an AVX-512 register where the
+  // The CPU renderer's packets: 8x4 pixels in 32 lanes of two AVX-512 registers where the
   // CPU has AVX-512 (core/backend/packet/), else one ray at a time; off only to measure them.
   bool cpu_packets = true;
 };

@@ -1,9 +1,9 @@
 // The per-lane vocabulary the shared per-sample math is written in. A formula is written once
 // for a number type F: float here (the CUDA backend, one thread per ray, and the CPU's scalar
-// path), or a packet of rays in SIMD lanes on the CPU (core/backend/packet/simd_lanes.h gives the
-// same names for 16 lanes). A branch on a lane value becomes a mask and a select; an early exit
-// becomes `if (all(...))`, which for one lane is the plain branch it was, so the scalar code
-// keeps its short cuts.
+// path), or a packet of rays in SIMD lanes on the CPU (core/backend/packet/simd_lanes.h gives
+// the same names for 16 lanes per register). A branch on a lane value becomes a mask and a
+// select; an early exit becomes `if (all(...))` or `if (!any(...))`, which for one lane is the
+// plain branch it was, so the scalar code keeps its short cuts.
 #pragma once
 
 #include <cmath>

@@ -1,6 +1,6 @@
-// The CPU backend's packet renderer (16 rays per AVX-512 register) against one ray at a time:
+// The CPU backend's packet renderer (32 rays in two AVX-512 registers) against one ray at a time:
 // the same per-sample math, so the same image and nearly the same samples, over cameras, times,
-// effects, gradient methods and image sizes that are not multiples of the 4x4 tile.
+// effects, gradient methods and image sizes that are not multiples of the 8x4 tile.
 #include <gtest/gtest.h>
 
 #include <cmath>
