@@ -13,6 +13,38 @@ int brick_count(int n, int size) { return n > 1 ? (n - 2) / size + 1 : 1; }
 int first_voxel(int b, int size) { return b * size; }
 int last_voxel(int b, int size, int n) { return std::min(b * size + size, n - 1); }
 
+// The value range of each x column over some rows: NaN is flagged apart, as the comparisons
+// skip it.
+struct ColumnRanges {
+  std::vector<float> lo, hi;
+  std::vector<unsigned char> nan;
+  explicit ColumnRanges(std::size_t n) : lo(n), hi(n), nan(n) {}
+  void reset() {
+    std::fill(lo.begin(), lo.end(), INFINITY);
+    std::fill(hi.begin(), hi.end(), -INFINITY);
+    std::fill(nan.begin(), nan.end(), 0);
+  }
+};
+
+// Folds one row of the volume into the column ranges. Compiled for x86-64-v3 too (picked at load
+// time), as the renderer's pixel loop is: the summary of a new 256^3 volume is paid at every time
+// step there.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void fold_row(const float* row, ColumnRanges& c) {
+  float* lo = c.lo.data();
+  float* hi = c.hi.data();
+  unsigned char* nan = c.nan.data();
+  const std::size_t n = c.lo.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = row[i];
+    lo[i] = x < lo[i] ? x : lo[i];
+    hi[i] = x > hi[i] ? x : hi[i];
+    nan[i] |= static_cast<unsigned char>(x != x);
+  }
+}
+
 }  // namespace
 
 BrickRanges summarise_bricks(const NodeVolume& volume, int size) {
@@ -30,25 +62,28 @@ BrickRanges summarise_bricks(const NodeVolume& volume, int size) {
   r.bricks = {brick_count(d.nx, size), brick_count(d.ny, size), brick_count(d.nz, size)};
   r.min.assign(r.bricks.count(), INFINITY);
   r.max.assign(r.bricks.count(), -INFINITY);
+  // Per row of bricks (bj, bk): the range of every x column over the bricks' rows first
+  // (whole rows, element by element, which vectorises), then of each brick's columns.
+  ColumnRanges columns(static_cast<std::size_t>(d.nx));
   for (int bk = 0; bk < r.bricks.nz; ++bk)
-    for (int bj = 0; bj < r.bricks.ny; ++bj)
+    for (int bj = 0; bj < r.bricks.ny; ++bj) {
+      columns.reset();
+      for (int k = first_voxel(bk, size); k <= last_voxel(bk, size, d.nz); ++k)
+        for (int j = first_voxel(bj, size); j <= last_voxel(bj, size, d.ny); ++j)
+          fold_row(volume.values.data() + voxel_index(d, 0, j, k), columns);
       for (int bi = 0; bi < r.bricks.nx; ++bi) {
         float lo = INFINITY, hi = -INFINITY;
         bool nan = false;
-        for (int k = first_voxel(bk, size); k <= last_voxel(bk, size, d.nz); ++k)
-          for (int j = first_voxel(bj, size); j <= last_voxel(bj, size, d.ny); ++j) {
-            const float* row = volume.values.data() + voxel_index(d, 0, j, k);
-            for (int i = first_voxel(bi, size); i <= last_voxel(bi, size, d.nx); ++i) {
-              const float v = row[i];
-              nan |= std::isnan(v);
-              lo = v < lo ? v : lo;
-              hi = v > hi ? v : hi;
-            }
-          }
+        for (int i = first_voxel(bi, size); i <= last_voxel(bi, size, d.nx); ++i) {
+          lo = columns.lo[i] < lo ? columns.lo[i] : lo;
+          hi = columns.hi[i] > hi ? columns.hi[i] : hi;
+          nan |= columns.nan[i] != 0;
+        }
         const std::size_t b = voxel_index(r.bricks, bi, bj, bk);
         r.min[b] = nan ? -INFINITY : lo;
         r.max[b] = nan ? INFINITY : hi;
       }
+    }
   return r;
 }
 
