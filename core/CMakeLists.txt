@@ -55,21 +55,28 @@ if(HVCAST_HAVE_CUDA)
 endif()
 hvcast_warnings(hvcast_core)
 
-# The CPU backend's packet renderer (backend/packet/): one file built for x86-64-v4 (AVX-512),
-# chosen at run time where the CPU has it; elsewhere the scalar path renders. GCC on x86-64.
+# The CPU backend's packet renderer (backend/packet/): one file built for x86-64-v4 (AVX-512)
+# and one for x86-64-v3 (AVX2), the best the CPU has chosen at run time; elsewhere the scalar
+# path renders. GCC on x86-64.
 # The check after the build fails it if that file emitted an out-of-line copy of a shared
 # function (which the linker could hand to baseline code).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_library(hvcast_packet OBJECT backend/packet/packet_render.cpp)
-  target_link_libraries(hvcast_packet PRIVATE hvcast::kernels)
-  hvcast_warnings(hvcast_packet)
-  # -Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 headers (_mm512_undefined_*).
+  add_library(hvcast_packet_avx2 OBJECT backend/packet/packet_render_avx2.cpp)
+  foreach(packet hvcast_packet hvcast_packet_avx2)
+    target_link_libraries(${packet} PRIVATE hvcast::kernels)
+    hvcast_warnings(${packet})
+  endforeach()
+  # -Wno-maybe-uninitialized: GCC 12 warns inside its own gather intrinsics (_mm*_undefined_*).
   target_compile_options(hvcast_packet PRIVATE -march=x86-64-v4 -Wno-maybe-uninitialized)
+  target_compile_options(hvcast_packet_avx2 PRIVATE -march=x86-64-v3 -Wno-maybe-uninitialized)
   target_sources(hvcast_core PRIVATE backend/packet/packet_dispatch.cpp
-                                     $<TARGET_OBJECTS:hvcast_packet>)
+                                     $<TARGET_OBJECTS:hvcast_packet>
+                                     $<TARGET_OBJECTS:hvcast_packet_avx2>)
   target_compile_definitions(hvcast_core PUBLIC HVCAST_HAVE_PACKETS=1)
   add_custom_command(TARGET hvcast_core POST_BUILD
-    COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<TARGET_OBJECTS:hvcast_packet>"
+    COMMAND ${CMAKE_COMMAND}
+            "-DOBJECTS=$<TARGET_OBJECTS:hvcast_packet>;$<TARGET_OBJECTS:hvcast_packet_avx2>"
             -P "${PROJECT_SOURCE_DIR}/cmake/check_packet_symbols.cmake"
     VERBATIM)
 else()

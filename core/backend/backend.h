@@ -172,6 +172,8 @@ bool cuda_compiled();
 int cuda_device_count();
 
 // How the CUDA backend launches (the CPU backend has no options).
+enum class CpuPackets { kBest, kAvx2, kOff };
+
 struct BackendOptions {
   // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
   // instead of a launch per slice; off only to measure what the graph saves.
@@ -182,9 +184,11 @@ struct BackendOptions {
   // The distance transform's x pass as a block per line over the line's seeds (coalesced)
   // instead of the scan's thread per line (which strides by a row); off only to measure it.
   bool cuda_edt_block_lines = true;
-  // The CPU renderer's packets: 8x4 pixels in 32 lanes of two AVX-512 registers where the
-  // CPU has AVX-512 (core/backend/packet/), else one ray at a time; off only to measure them.
-  bool cpu_packets = true;
+  // The CPU renderer's packets (core/backend/packet/): tiles of pixels in SIMD lanes, with the
+  // best instruction set the CPU has (AVX-512, else AVX2), else one ray at a time. kAvx2 asks
+  // for AVX2 even where AVX-512 exists, and kOff for one ray at a time: both only to measure
+  // and test the paths.
+  CpuPackets cpu_packets = CpuPackets::kBest;
 };
 
 // kCpu: always. kCuda: an error when CUDA was not built or no device exists (never a silent

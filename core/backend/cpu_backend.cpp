@@ -32,40 +32,42 @@ render_rows(const RenderParams& rp, const RenderVolumes& volumes, int first, int
 
 // The packet renderer where this build has it (x86-64 with GCC; core/backend/packet/), else
 // the rows one ray at a time.
-bool packets_supported() {
 #if HVCAST_HAVE_PACKETS
-  return simd::packet_render_supported();
-#else
-  return false;
-#endif
+using simd::PacketIsa;
+PacketIsa packet_isa(CpuPackets asked) {
+  const PacketIsa best = simd::best_packet_isa();
+  if (asked == CpuPackets::kOff) return PacketIsa::kNone;
+  if (asked == CpuPackets::kAvx2 && best != PacketIsa::kNone) return PacketIsa::kAvx2;
+  return best;
 }
-bool packets_fit(const RenderVolumes& v) {
-#if HVCAST_HAVE_PACKETS
-  return simd::packet_render_fits(v);
-#else
-  (void)v;
-  return false;
-#endif
-}
-std::uint64_t render_some_rows(bool packets, const RenderParams& rp, const RenderVolumes& v,
+const char* isa_name(PacketIsa isa) { return simd::packet_isa_name(isa); }
+bool packets_fit(const RenderVolumes& v) { return simd::packet_render_fits(v); }
+std::uint64_t render_some_rows(PacketIsa isa, const RenderParams& rp, const RenderVolumes& v,
                                int first, int stride, unsigned char* rgb8, float* rgb) {
-#if HVCAST_HAVE_PACKETS
-  if (packets) return simd::render_tile_rows(rp, v, first, stride, rgb8, rgb);
-#else
-  (void)packets;
-#endif
+  if (isa == PacketIsa::kAvx512) return simd::render_tile_rows(rp, v, first, stride, rgb8, rgb);
+  if (isa == PacketIsa::kAvx2) return simd::render_tile_rows_avx2(rp, v, first, stride, rgb8, rgb);
   return render_rows(rp, v, first, stride, rgb8, rgb);
 }
+#else
+enum class PacketIsa { kNone };
+PacketIsa packet_isa(CpuPackets) { return PacketIsa::kNone; }
+const char* isa_name(PacketIsa) { return "none"; }
+bool packets_fit(const RenderVolumes&) { return false; }
+std::uint64_t render_some_rows(PacketIsa, const RenderParams& rp, const RenderVolumes& v, int first,
+                               int stride, unsigned char* rgb8, float* rgb) {
+  return render_rows(rp, v, first, stride, rgb8, rgb);
+}
+#endif
 
 class CpuBackend final : public Backend {
  public:
-  explicit CpuBackend(const BackendOptions& options)
-      : packets_(HVCAST_HAVE_PACKETS && options.cpu_packets && packets_supported()) {}
+  explicit CpuBackend(const BackendOptions& options) : packets_(packet_isa(options.cpu_packets)) {}
 
   BackendKind kind() const override { return BackendKind::kCpu; }
   std::string describe() const override {
     return "cpu (" + std::to_string(pool_.size()) + " threads" +
-           (packets_ ? ", AVX-512 packets)" : ")");
+           (packets_ != PacketIsa::kNone ? std::string(", ") + isa_name(packets_) + " packets)"
+                                         : std::string(")"));
   }
 
   Status sample_points(const std::vector<float>& volume, GridDims dims,
@@ -201,7 +203,7 @@ class CpuBackend final : public Backend {
     // threads holding the top and bottom rows idle with contiguous blocks.
     const long long threads = pool_.size();
     std::atomic<std::uint64_t> samples{0};
-    const bool packets = packets_ && packets_fit(volumes);
+    const PacketIsa packets = packets_fit(volumes) ? packets_ : PacketIsa::kNone;
     pool_.parallel_for(threads, [&](long long b, long long e) {
       std::uint64_t local = 0;
       for (long long p = b; p < e; ++p) {
@@ -237,7 +239,7 @@ class CpuBackend final : public Backend {
   }
 
   ThreadPool pool_;
-  bool packets_;
+  PacketIsa packets_;
 };
 
 }  // namespace

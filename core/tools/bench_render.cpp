@@ -264,17 +264,24 @@ int bench_render(int argc, char** argv) {
         b1 - b0, bricks.bricks.count(), bricks.size, b2 - b1);
   }
   if (!gpu && (*backend)->describe().find("packets") != std::string::npos) {
-    // The same frames one ray at a time: what the CPU's AVX-512 packets save.
-    BackendOptions one_ray;
-    one_ray.cpu_packets = false;
-    const auto scalar_backend = make_cpu_backend(one_ray);
-    SceneRenderer scalar_renderer(shared, *scalar_backend);
+    // The same frames one ray at a time, and with AVX2 packets where the best is AVX-512: what
+    // the CPU's packets save.
     q.skip_empty = true;
     r.settings = q;
-    const Measured one = measure(scalar_renderer, r, reference->pixels.rgb, o.repeat);
-    print("SDF skipping, one ray a time", one, pixels);
-    std::printf("AVX-512 packets: %.2fx faster than one ray at a time at RMSE %.5f vs %.5f\n",
-                one.wall.median / skipping.wall.median, skipping.rmse, one.rmse);
+    for (CpuPackets path : {CpuPackets::kAvx2, CpuPackets::kOff}) {
+      BackendOptions options;
+      options.cpu_packets = path;
+      const auto other = make_cpu_backend(options);
+      if (other->describe() == (*backend)->describe()) continue;
+      SceneRenderer other_renderer(shared, *other);
+      const Measured m = measure(other_renderer, r, reference->pixels.rgb, o.repeat);
+      const bool one_ray = path == CpuPackets::kOff;
+      print(one_ray ? "SDF skipping, one ray a time" : "SDF skipping, AVX2 packets", m, pixels);
+      std::printf("%s: %.2fx the time of %s at RMSE %.5f vs %.5f\n",
+                  one_ray ? "one ray at a time" : "AVX2 packets",
+                  m.wall.median / skipping.wall.median, (*backend)->describe().c_str(), m.rmse,
+                  skipping.rmse);
+    }
   }
   if (gpu) {
     // The same frames read through hardware-filtered 3D textures: what the texture unit's

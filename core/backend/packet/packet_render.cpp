@@ -1,122 +1,23 @@
-// Compiled for x86-64-v4 alone (core/CMakeLists.txt): called only where
-// packet_render_supported() holds. Everything here is inlined into render_tile_rows (flatten),
-// so that this file emits no out-of-line copy of a shared inline function built with AVX-512
-// which the linker could pick for the baseline code; a build step checks it
+// Compiled for x86-64-v4 alone (core/CMakeLists.txt): called only where the CPU has AVX-512
+// (packet_dispatch.cpp). Everything here is inlined into render_tile_rows (flatten), so that
+// this file emits no out-of-line copy of a shared inline function built with AVX-512 which the
+// linker could pick for the baseline code; a build step checks it
 // (cmake/check_packet_symbols.cmake).
 #include "core/backend/packet/packet_render.h"
 
+#include "core/backend/packet/packet_tile.h"
 #include "core/backend/packet/simd_lanes.h"
 
 namespace hvc::simd {
-namespace {
 
 // Two registers of 16 lanes: two chains of gathers in flight (the march waits on their
-// latency). A tile of 8x4 pixels, neighbours in both directions, so that its rays stay together.
-constexpr int kRegisters = 2;
-constexpr int kLanes = 16 * kRegisters;
-constexpr int kTileWidth = 8, kTileHeight = kLanes / kTileWidth;
-using F = FloatLanes<kRegisters>;
-using I = IntLanes<kRegisters>;
-
-struct TileRays {
-  Ray ray[kLanes];
-  RaySetup setup[kLanes];
-  bool in_image[kLanes];
-};
-
-// The lanes' rays as packets: positions and directions in world and index space, the march's
-// stretch (empty for lanes outside the image or missing the grid) and the samples so far.
-struct PacketRays {
-  Vec3<F> origin, direction, u_origin, u_direction;
-  F t, t_end;
-  I samples;
-};
-
-inline PacketRays pack(const TileRays& tile) {
-  alignas(64) float f[14][kLanes];  // four vectors, then t and t_end
-  alignas(64) int samples[kLanes];
-  for (int l = 0; l < kLanes; ++l) {
-    const Ray& r = tile.ray[l];
-    const RaySetup& s = tile.setup[l];
-    const bool march = tile.in_image[l] && s.hit;
-    const Vec3f v[4] = {r.origin, r.direction, s.u_origin, s.u_direction};
-    for (int k = 0; k < 4; ++k) {
-      f[3 * k + 0][l] = v[k].x;
-      f[3 * k + 1][l] = v[k].y;
-      f[3 * k + 2][l] = v[k].z;
-    }
-    f[12][l] = march ? s.t : 0.0f;  // an empty stretch: the lane never marches
-    f[13][l] = march ? s.t_end : 0.0f;
-    samples[l] = s.samples;
-  }
-  PacketRays p;
-  Vec3<F>* vectors[4] = {&p.origin, &p.direction, &p.u_origin, &p.u_direction};
-  for (int k = 0; k < 4; ++k) {
-    load_lanes(f[3 * k], vectors[k]->x);
-    load_lanes(f[3 * k + 1], vectors[k]->y);
-    load_lanes(f[3 * k + 2], vectors[k]->z);
-  }
-  load_lanes(f[12], p.t);
-  load_lanes(f[13], p.t_end);
-  load_lanes(samples, p.samples);
-  return p;
-}
-
-// Marches one tile and stores its pixels; returns the samples taken.
-inline std::uint64_t render_tile(const RenderParams& rp, const RenderVolumes& v, int x0, int y0,
-                                 unsigned char* rgb8, float* rgb) {
-  const int w = rp.camera.width, h = rp.camera.height;
-  TileRays tile;
-  for (int l = 0; l < kLanes; ++l) {
-    const int x = x0 + l % kTileWidth, y = y0 + l / kTileWidth;
-    tile.in_image[l] = x < w && y < h;
-    tile.ray[l] = camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f);
-    tile.setup[l] = tile.in_image[l] ? setup_ray(rp, v, tile.ray[l]) : RaySetup{};
-  }
-  const PacketRays p = pack(tile);
-  AccumulatorT<F> acc;
-  I samples = p.samples;
-  march_volume(rp, v, -p.direction, p.origin, p.direction, p.u_origin, p.u_direction, p.t, p.t_end,
-               acc, samples);
-
-  alignas(64) double colour[3][kLanes], transmittance[kLanes];
-  alignas(64) int counts[kLanes];
-  store_lanes(colour[0], acc.colour_sum.x);
-  store_lanes(colour[1], acc.colour_sum.y);
-  store_lanes(colour[2], acc.colour_sum.z);
-  store_lanes(transmittance, acc.transmittance);
-  store_lanes(counts, samples);
-  std::uint64_t total = 0;
-  for (int l = 0; l < kLanes; ++l) {
-    if (!tile.in_image[l]) continue;
-    const int x = x0 + l % kTileWidth, y = y0 + l / kTileWidth;
-    PixelResult r;
-    if (tile.setup[l].hit) {
-      Accumulator a;
-      a.colour_sum = {colour[0][l], colour[1][l], colour[2][l]};
-      a.transmittance = transmittance[l];
-      r = finish_ray(rp, v, tile.ray[l], tile.setup[l], a, counts[l]);
-    } else {
-      r.colour = rp.background;
-    }
-    store_pixel(r, w, x, y, rgb8, rgb);
-    total += static_cast<std::uint64_t>(r.samples);
-  }
-  return total;
-}
-
-}  // namespace
-
+// latency; four registers were slower). A tile of 8x4 pixels, neighbours in both directions,
+// so that its rays stay together.
 __attribute__((flatten)) std::uint64_t render_tile_rows(const RenderParams& rp,
                                                         const RenderVolumes& volumes, int first,
                                                         int stride, unsigned char* rgb8,
                                                         float* rgb) {
-  std::uint64_t samples = 0;
-  const int w = rp.camera.width, h = rp.camera.height;
-  for (int ty = first; ty * kTileHeight < h; ty += stride)
-    for (int x0 = 0; x0 < w; x0 += kTileWidth)
-      samples += render_tile(rp, volumes, x0, ty * kTileHeight, rgb8, rgb);
-  return samples;
+  return render_tile_rows_of<FloatLanes<2>, 8>(rp, volumes, first, stride, rgb8, rgb);
 }
 
 }  // namespace hvc::simd

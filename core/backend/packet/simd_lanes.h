@@ -6,8 +6,7 @@
 //
 // Comparisons are ordered, so a NaN lane compares false as a float does; min and max keep the
 // scalar ternaries' rule (the second operand where the comparison fails). exp, exp2 and pow
-// are polynomials accurate to a few float ulps (libm's scalar calls would cost more than the
-// lanes save).
+// come from lane_math.h, over the exponent primitives here.
 //
 // Only packet_render.cpp includes this, and it is the one file compiled for x86-64-v4.
 #pragma once
@@ -16,24 +15,9 @@
 
 #include <cstdint>
 
-#include "kernels/math/lanes.h"
+#include "core/backend/packet/simd_lanes_common.h"
 
 namespace hvc::simd {
-
-// Register by register: out.v[r] = f(a.v[r], ...).
-template <typename Out, typename Fn, typename... In>
-inline Out per_register(Fn f, const In&... in) {
-  Out out;
-  for (unsigned r = 0; r < sizeof(out.v) / sizeof(out.v[0]); ++r) out.v[r] = f(in.v[r]...);
-  return out;
-}
-// A comparison register by register, into one 16-bit mask each.
-template <typename M, typename Fn, typename In>
-inline M compare(Fn f, const In& a, const In& b) {
-  M m;
-  for (unsigned r = 0; r < sizeof(a.v) / sizeof(a.v[0]); ++r) m.m[r] = f(a.v[r], b.v[r]);
-  return m;
-}
 
 template <int R>
 struct MaskLanes {
@@ -69,6 +53,7 @@ template <int R>
 struct FloatLanes {
   using F = FloatLanes;
   using M = MaskLanes<R>;
+  static constexpr int kLanes = 16 * R;
   __m512 v[R];
 
   FloatLanes() {
@@ -279,70 +264,19 @@ inline LanePair<FloatLanes<R>> lane_load_pair(const float* data, const IntLanes<
   return out;
 }
 
-// e^r for |r| <= ln(2)/2 by its Taylor series to r^7 (remainder below 5e-9 relatively).
+// The exponent primitives core/backend/packet/lane_math.h builds exp, exp2 and log2 from.
+// p 2^n for integral n, by SCALEF (which saturates to 0 and infinity).
 template <int R>
-inline FloatLanes<R> exp_reduced(const FloatLanes<R>& r) {
-  FloatLanes<R> p = 1.0f / 5040.0f;
-  p = p * r + 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
-  return p * r + 1.0f;
+inline FloatLanes<R> scale_pow2(const FloatLanes<R>& p, const FloatLanes<R>& n) {
+  return per_register<FloatLanes<R>>([](__m512 a, __m512 k) { return _mm512_scalef_ps(a, k); }, p,
+                                     n);
 }
-// 2^n e^r, the exponent applied by SCALEF (which saturates to 0 and infinity), NaN kept.
+// x = m 2^e with m in [1, 2), for finite x > 0.
 template <int R>
-inline FloatLanes<R> scale_exp(const FloatLanes<R>& x, const FloatLanes<R>& n,
-                               const FloatLanes<R>& r) {
-  const FloatLanes<R> e = per_register<FloatLanes<R>>(
-      [](__m512 p, __m512 k) { return _mm512_scalef_ps(p, k); }, exp_reduced(r), n);
-  return select(x == x, e, x);
-}
-// Arguments beyond +-200 are clamped: the result is 0 or infinity either way.
-template <int R>
-inline FloatLanes<R> clamp_exponent(const FloatLanes<R>& x) {
-  return lane_min(lane_max(x, FloatLanes<R>(-200.0f)), FloatLanes<R>(200.0f));
-}
-template <int R>
-inline FloatLanes<R> lane_exp(const FloatLanes<R>& x) {
-  const FloatLanes<R> c = clamp_exponent(x);
-  const FloatLanes<R> n = round_nearest(c * 1.44269504f);
-  // Cody and Waite: ln 2 in two parts, so that n ln 2 is subtracted without rounding.
-  const FloatLanes<R> r = (c - n * 0.693145752f) - n * 1.42860677e-6f;
-  return scale_exp(x, n, r);
-}
-template <int R>
-inline FloatLanes<R> lane_exp2(const FloatLanes<R>& x) {
-  const FloatLanes<R> c = clamp_exponent(x);
-  const FloatLanes<R> n = round_nearest(c);
-  return scale_exp(x, n, (c - n) * 0.693147181f);
-}
-// log2 x for x > 0: x = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s) with
-// s = (m - 1) / (m + 1), |s| < 0.172, by its series to s^11.
-template <int R>
-inline FloatLanes<R> lane_log2(const FloatLanes<R>& x) {
-  using F = FloatLanes<R>;
-  F m = per_register<F>(
+inline void mantissa_exponent(const FloatLanes<R>& x, FloatLanes<R>& m, FloatLanes<R>& e) {
+  m = per_register<FloatLanes<R>>(
       [](__m512 a) { return _mm512_getmant_ps(a, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_src); }, x);
-  F e = per_register<F>([](__m512 a) { return _mm512_getexp_ps(a); }, x);
-  const MaskLanes<R> high = m > 1.41421356f;
-  m = select(high, m * 0.5f, m);
-  e = select(high, e + 1.0f, e);
-  const F s = (m - 1.0f) / (m + 1.0f);
-  const F s2 = s * s;
-  F p = 2.0f / 11.0f;
-  p = p * s2 + 2.0f / 9.0f;
-  p = p * s2 + 2.0f / 7.0f;
-  p = p * s2 + 2.0f / 5.0f;
-  p = p * s2 + 2.0f / 3.0f;
-  p = p * s2 + 2.0f;
-  return e + (p * s) * 1.44269504f;
-}
-// x^n for x > 0 (the renderer's specular term asks for nothing else).
-template <int R>
-inline FloatLanes<R> lane_pow(const FloatLanes<R>& x, float n) {
-  return lane_exp2(lane_log2(x) * n);
+  e = per_register<FloatLanes<R>>([](__m512 a) { return _mm512_getexp_ps(a); }, x);
 }
 
 // Lanes to and from memory, 16 R values.
@@ -368,6 +302,8 @@ inline void store_lanes(double* p, const WideLanes<R>& x) {
 }
 
 }  // namespace hvc::simd
+
+#include "core/backend/packet/lane_math.h"
 
 namespace hvc {
 template <int R>

@@ -24,7 +24,7 @@ inline std::vector<std::unique_ptr<Backend>> available_backends() {
 inline std::vector<std::unique_ptr<Backend>> render_paths() {
   std::vector<std::unique_ptr<Backend>> out = available_backends();
   BackendOptions one_ray;
-  one_ray.cpu_packets = false;
+  one_ray.cpu_packets = CpuPackets::kOff;
   auto scalar = make_cpu_backend(one_ray);
   if (scalar->describe() != out.front()->describe()) out.push_back(std::move(scalar));
   return out;
