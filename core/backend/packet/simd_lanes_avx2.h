@@ -263,8 +263,8 @@ inline LanePair<Float8Lanes<R>> lane_load_pair(const float* data, const Int8Lane
 }
 
 // The exponent primitives of lane_math.h. p 2^n for integral n: the power of two built in the
-// exponent field, n split in two halves so that each stays a normal float's exponent (p 2^n
-// flushes to 0 below 2^-149 and overflows to infinity above, as SCALEF does).
+// exponent field, in two halves. n is first clamped to +-252, where 2^n is already 0 or
+// infinity for any p in [1/2, 2], so that each half is a normal float's exponent (|k| <= 126).
 template <int R>
 inline Float8Lanes<R> scale_pow2(const Float8Lanes<R>& p, const Float8Lanes<R>& n) {
   auto power = [](__m256 k) {
@@ -273,9 +273,11 @@ inline Float8Lanes<R> scale_pow2(const Float8Lanes<R>& p, const Float8Lanes<R>& 
   };
   Float8Lanes<R> out;
   for (int r = 0; r < R; ++r) {
-    const __m256 half = _mm256_round_ps(_mm256_mul_ps(n.v[r], _mm256_set1_ps(0.5f)),
+    const __m256 clamped =
+        _mm256_min_ps(_mm256_max_ps(n.v[r], _mm256_set1_ps(-252.0f)), _mm256_set1_ps(252.0f));
+    const __m256 half = _mm256_round_ps(_mm256_mul_ps(clamped, _mm256_set1_ps(0.5f)),
                                         _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
-    const __m256 rest = _mm256_sub_ps(n.v[r], half);
+    const __m256 rest = _mm256_sub_ps(clamped, half);
     out.v[r] = _mm256_mul_ps(_mm256_mul_ps(p.v[r], power(half)), power(rest));
   }
   return out;

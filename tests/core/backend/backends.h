@@ -19,14 +19,19 @@ inline std::vector<std::unique_ptr<Backend>> available_backends() {
   return out;
 }
 
-// The backends and, where the CPU's default is its AVX-512 packet renderer, the CPU one ray at a
-// time as well: every path that renders, for the renderer's hard cases.
+// The backends and the CPU's other render paths this CPU runs (AVX2 packets where its default
+// is AVX-512, and one ray at a time where its default is packets): every path that renders,
+// for the renderer's hard cases.
 inline std::vector<std::unique_ptr<Backend>> render_paths() {
   std::vector<std::unique_ptr<Backend>> out = available_backends();
-  BackendOptions one_ray;
-  one_ray.cpu_packets = CpuPackets::kOff;
-  auto scalar = make_cpu_backend(one_ray);
-  if (scalar->describe() != out.front()->describe()) out.push_back(std::move(scalar));
+  for (CpuPackets path : {CpuPackets::kAvx2, CpuPackets::kOff}) {
+    BackendOptions options;
+    options.cpu_packets = path;
+    auto cpu = make_cpu_backend(options);
+    bool seen = false;
+    for (const auto& b : out) seen = seen || b->describe() == cpu->describe();
+    if (!seen) out.push_back(std::move(cpu));
+  }
   return out;
 }
 
