@@ -42,7 +42,6 @@ HVC_HD inline bool all(bool m) { return m; }
 HVC_HD inline float select(bool m, float a, float b) { return m ? a : b; }
 HVC_HD inline double select(bool m, double a, double b) { return m ? a : b; }
 HVC_HD inline int select(bool m, int a, int b) { return m ? a : b; }
-HVC_HD inline std::size_t select(bool m, std::size_t a, std::size_t b) { return m ? a : b; }
 template <typename F, typename M>
 HVC_HD inline Vec3<F> select(M m, Vec3<F> a, Vec3<F> b) {
   return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};

@@ -118,27 +118,40 @@ HVC_HD inline bool lighting_on(const RenderParams& rp, const Volumes& v) {
   return rp.effects.single_scattering && v.lighting.present();
 }
 
-// The light reaching a march sample at p, in its cell on the geometry grid: the lighting
-// volume's transmittance under single scattering (read in that cell where the volume shares the
-// grid), else all of it. F: float or a packet of lanes.
+// The light reaching world position p: the lighting volume's transmittance under single
+// scattering, else all of it. F: float or a packet of lanes.
+template <typename Volumes, typename F>
+HVC_HD inline F light_at(const RenderParams& rp, const Volumes& v, Vec3<F> p) {
+  if (!lighting_on(rp, v)) return F(rp.light_intensity);
+  return v.lighting.sample(p) * rp.light_intensity;
+}
+// The same for a march sample, read in its cell on the geometry grid where the lighting volume
+// shares that grid.
 template <typename Volumes, typename F, typename Cell>
 HVC_HD inline F light_in_cell(const RenderParams& rp, const Volumes& v, Vec3<F> p,
                               const Cell& cell) {
-  if (!lighting_on(rp, v)) return F(rp.light_intensity);
-  const F transmittance =
-      v.lighting_on_geometry_grid ? v.lighting.sample_cell(cell) : v.lighting.sample(p);
-  return transmittance * rp.light_intensity;
+  if (!lighting_on(rp, v) || !v.lighting_on_geometry_grid) return light_at(rp, v, p);
+  return v.lighting.sample_cell(cell) * rp.light_intensity;
+}
+
+// The gradient a volume sample reads: the one asked for, except precomputed where no stored
+// gradient exists (the overlay's, or a frame without them), which is central differences.
+HVC_HD inline GradientMethod gradient_read(GradientMethod asked, bool stored) {
+  return asked == GradientMethod::kPrecomputed && !stored ? GradientMethod::kCentralDifference
+                                                          : asked;
+}
+// The trilinear samples a gradient method reads.
+HVC_HD inline int gradient_cost(GradientMethod m) {
+  return m == GradientMethod::kPrecomputed ? 3 : (m == GradientMethod::kTrilinearAnalytic ? 1 : 6);
 }
 
 // The trilinear samples a shaded march sample reads besides the geometry SDF: the colour
 // field, the light, the gradient.
 template <typename Volumes>
 HVC_HD inline int volume_sample_cost(const RenderParams& rp, const Volumes& v) {
-  int n = 1 + (lighting_on(rp, v) ? 1 : 0);
+  const int n = 1 + (lighting_on(rp, v) ? 1 : 0);
   if (!rp.effects.shading) return n;
-  if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) return n + 3;
-  if (rp.gradient == GradientMethod::kTrilinearAnalytic) return n + 1;
-  return n + 6;
+  return n + gradient_cost(gradient_read(rp.gradient, v.gradient[0].present()));
 }
 
 // Colour emitted by the volume sample at world position p with SDF value d, seen along to_eye
@@ -157,13 +170,17 @@ HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes
     return base * (k + (1.0f - k) * light);
   }
   Vec3<F> g;
-  if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
-    g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
-         v.gradient[2].sample_cell(cell)};
-  } else if (rp.gradient == GradientMethod::kTrilinearAnalytic) {
-    g = v.geometry.gradient_in_cell(cell, corners);
-  } else {
-    g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
+  switch (gradient_read(rp.gradient, v.gradient[0].present())) {
+    case GradientMethod::kPrecomputed:
+      g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
+           v.gradient[2].sample_cell(cell)};
+      break;
+    case GradientMethod::kTrilinearAnalytic:
+      g = v.geometry.gradient_in_cell(cell, corners);
+      break;
+    case GradientMethod::kCentralDifference:
+      g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
+      break;
   }
   const Vec3<F> n = safe_normal(g, to_eye);
   const SurfaceCoefficientsT<F> k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
@@ -177,18 +194,11 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
   const Vec3f p = ray.origin + ray.direction * t;
   const Vec3f base = nearest_atom_colour(v, p);
   // The overlay has no stored gradient: precomputed falls back to central differences.
-  const GradientMethod m = rp.gradient == GradientMethod::kPrecomputed
-                               ? GradientMethod::kCentralDifference
-                               : rp.gradient;
-  samples += m == GradientMethod::kCentralDifference ? 6 : 1;
+  const GradientMethod m = gradient_read(rp.gradient, false);
+  samples += gradient_cost(m) + (lighting_on(rp, v) ? 1 : 0);
   const Vec3f n = safe_normal(v.overlay.gradient(p, m), -ray.direction);
   const SurfaceCoefficients k{rp.shading.ambient, rp.shading.diffuse, rp.shading.specular};
-  float light = rp.light_intensity;
-  if (lighting_on(rp, v)) {
-    ++samples;
-    light *= v.lighting.sample(p);
-  }
-  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light,
+  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light_at(rp, v, p),
                      depth_cue(rp.shading, t));
 }
 
@@ -196,9 +206,10 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
 // index space, shared by the colour and gradient volumes: one transform per ray instead of one
 // per sample and volume), the stretch to march, and the overlay's surface, sphere traced.
 struct RaySetup {
-  bool hit = false;  // the ray meets the grid's box
   Vec3f u_origin, u_direction;
-  float t = 0.0f, t_end = 0.0f;  // the march, ending at the overlay's surface where it is nearer
+  // The march, ending at the overlay's surface where it is nearer; empty (0, 0) for a ray that
+  // misses the grid's box.
+  float t = 0.0f, t_end = 0.0f;
   SurfaceHit surface;
   int samples = 0;
 };
@@ -211,7 +222,6 @@ HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const
   const RaySpan span =
       ray_index_box_span(s.u_origin, s.u_direction, grid_index_box(v.geometry.dims), 0.0f);
   if (!span.hit()) return s;
-  s.hit = true;
   const RaySpan band =
       rp.march.skip_empty ? clip_span(span, s.u_origin, s.u_direction, rp.march.band_box) : span;
   s.t = band.t_enter;
@@ -296,14 +306,11 @@ HVC_HD inline PixelResult finish_ray(const RenderParams& rp, const Volumes& v, c
   return out;
 }
 
+// A ray that misses the grid has an empty stretch and no surface: it marches nothing and
+// finishes on the background alone.
 template <typename Volumes>
 HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
   const RaySetup s = setup_ray(rp, v, ray);
-  if (!s.hit) {
-    PixelResult out;
-    out.colour = rp.background;
-    return out;
-  }
   Accumulator acc;
   int samples = s.samples;
   march_volume(rp, v, -ray.direction, ray.origin, ray.direction, s.u_origin, s.u_direction, s.t,
