@@ -130,8 +130,10 @@ HVC_HD inline F light_at(const RenderParams& rp, const Volumes& v, Vec3<F> p) {
 template <typename Volumes, typename F, typename Cell>
 HVC_HD inline F light_in_cell(const RenderParams& rp, const Volumes& v, Vec3<F> p,
                               const Cell& cell) {
-  if (!lighting_on(rp, v) || !v.lighting_on_geometry_grid) return light_at(rp, v, p);
-  return v.lighting.sample_cell(cell) * rp.light_intensity;
+  if (!lighting_on(rp, v)) return F(rp.light_intensity);
+  const F transmittance =
+      v.lighting_on_geometry_grid ? v.lighting.sample_cell(cell) : v.lighting.sample(p);
+  return transmittance * rp.light_intensity;
 }
 
 // The gradient a volume sample reads: the one asked for, except precomputed where no stored
@@ -170,17 +172,13 @@ HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes
     return base * (k + (1.0f - k) * light);
   }
   Vec3<F> g;
-  switch (gradient_read(rp.gradient, v.gradient[0].present())) {
-    case GradientMethod::kPrecomputed:
-      g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
-           v.gradient[2].sample_cell(cell)};
-      break;
-    case GradientMethod::kTrilinearAnalytic:
-      g = v.geometry.gradient_in_cell(cell, corners);
-      break;
-    case GradientMethod::kCentralDifference:
-      g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
-      break;
+  if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
+    g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
+         v.gradient[2].sample_cell(cell)};
+  } else if (rp.gradient == GradientMethod::kTrilinearAnalytic) {
+    g = v.geometry.gradient_in_cell(cell, corners);
+  } else {
+    g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
   }
   const Vec3<F> n = safe_normal(g, to_eye);
   const SurfaceCoefficientsT<F> k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
@@ -206,10 +204,9 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
 // index space, shared by the colour and gradient volumes: one transform per ray instead of one
 // per sample and volume), the stretch to march, and the overlay's surface, sphere traced.
 struct RaySetup {
+  bool hit = false;  // the ray meets the grid's box
   Vec3f u_origin, u_direction;
-  // The march, ending at the overlay's surface where it is nearer; empty (0, 0) for a ray that
-  // misses the grid's box.
-  float t = 0.0f, t_end = 0.0f;
+  float t = 0.0f, t_end = 0.0f;  // the march, ending at the overlay's surface where it is nearer
   SurfaceHit surface;
   int samples = 0;
 };
@@ -222,6 +219,7 @@ HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const
   const RaySpan span =
       ray_index_box_span(s.u_origin, s.u_direction, grid_index_box(v.geometry.dims), 0.0f);
   if (!span.hit()) return s;
+  s.hit = true;
   const RaySpan band =
       rp.march.skip_empty ? clip_span(span, s.u_origin, s.u_direction, rp.march.band_box) : span;
   s.t = band.t_enter;
@@ -306,11 +304,14 @@ HVC_HD inline PixelResult finish_ray(const RenderParams& rp, const Volumes& v, c
   return out;
 }
 
-// A ray that misses the grid has an empty stretch and no surface: it marches nothing and
-// finishes on the background alone.
 template <typename Volumes>
 HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
   const RaySetup s = setup_ray(rp, v, ray);
+  if (!s.hit) {
+    PixelResult out;
+    out.colour = rp.background;
+    return out;
+  }
   Accumulator acc;
   int samples = s.samples;
   march_volume(rp, v, -ray.direction, ray.origin, ray.direction, s.u_origin, s.u_direction, s.t,

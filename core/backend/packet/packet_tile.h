@@ -33,14 +33,15 @@ inline PacketRays<F> pack(const TileRays<kLanes>& tile) {
   for (int l = 0; l < kLanes; ++l) {
     const Ray& r = tile.ray[l];
     const RaySetup& s = tile.setup[l];
+    const bool march = tile.in_image[l] && s.hit;
     const Vec3f v[4] = {r.origin, r.direction, s.u_origin, s.u_direction};
     for (int k = 0; k < 4; ++k) {
       f[3 * k + 0][l] = v[k].x;
       f[3 * k + 1][l] = v[k].y;
       f[3 * k + 2][l] = v[k].z;
     }
-    f[12][l] = s.t;  // an empty stretch (a miss, a lane outside the image) never marches
-    f[13][l] = s.t_end;
+    f[12][l] = march ? s.t : 0.0f;  // an empty stretch: the lane never marches
+    f[13][l] = march ? s.t_end : 0.0f;
     samples[l] = s.samples;
   }
   PacketRays<F> p;
@@ -87,10 +88,15 @@ inline std::uint64_t render_tile(const RenderParams& rp, const RenderVolumes& v,
   for (int l = 0; l < kLanes; ++l) {
     if (!tile.in_image[l]) continue;
     const int x = x0 + l % kTileWidth, y = y0 + l / kTileWidth;
-    Accumulator a;
-    a.colour_sum = {colour[0][l], colour[1][l], colour[2][l]};
-    a.transmittance = transmittance[l];
-    const PixelResult r = finish_ray(rp, v, tile.ray[l], tile.setup[l], a, counts[l]);
+    PixelResult r;
+    if (tile.setup[l].hit) {
+      Accumulator a;
+      a.colour_sum = {colour[0][l], colour[1][l], colour[2][l]};
+      a.transmittance = transmittance[l];
+      r = finish_ray(rp, v, tile.ray[l], tile.setup[l], a, counts[l]);
+    } else {
+      r.colour = rp.background;
+    }
     store_pixel(r, w, x, y, rgb8, rgb);
     total += static_cast<std::uint64_t>(r.samples);
   }
