@@ -9,6 +9,7 @@ add_library(hvcast_core STATIC
   util/numbers.cpp
   util/log.cpp
   util/json_writer.cpp
+  util/json_message.cpp
   util/cli_args.cpp
   field/grid.cpp
   field/scalar_field.cpp

@@ -2,8 +2,7 @@
 
 #include <filesystem>
 
-#include <google/protobuf/util/json_util.h>
-
+#include "core/util/json_message.h"
 #include "core/util/log.h"
 
 namespace hvc::server {
@@ -110,9 +109,7 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_json(const std::strin
                             " bytes, over the limit of " + std::to_string(config_.max_scene_bytes));
   }
   hvcast::v1::Scene spec;
-  google::protobuf::util::JsonParseOptions options;
-  const auto parsed = google::protobuf::util::JsonStringToMessage(json, &spec, options);
-  if (!parsed.ok()) return invalid_argument("scene JSON: " + std::string(parsed.message()));
+  HVC_RETURN_IF_ERROR(parse_json_message(json, spec, "scene JSON"));
   return load_spec(spec, replace);
 }
 

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(hvcast_core_tests
   core/util/status_test.cpp
   core/util/numbers_test.cpp
+  core/util/json_message_test.cpp
   core/field/grid_test.cpp
   core/field/cube_reader_test.cpp
   core/field/cube_writer_test.cpp

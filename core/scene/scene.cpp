@@ -1,7 +1,5 @@
 #include "core/scene/scene.h"
 
-#include <google/protobuf/util/json_util.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include <sstream>
 
 #include "core/data/builtin.h"
+#include "core/util/json_message.h"
 
 namespace hvc {
 
@@ -385,10 +384,7 @@ StatusOr<Scene> load_scene_spec(const hvcast::v1::Scene& spec, const std::string
 
 StatusOr<Scene> parse_scene_json(const std::string& text, const std::string& origin_path) {
   Spec spec;
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = false;
-  const auto parsed = google::protobuf::util::JsonStringToMessage(text, &spec, options);
-  if (!parsed.ok()) return invalid_argument(origin_path + ": " + std::string(parsed.message()));
+  HVC_RETURN_IF_ERROR(parse_json_message(text, spec, origin_path));
   return load_scene_spec(spec, origin_path);
 }
 

@@ -1,12 +1,11 @@
 #include "core/series/field_series.h"
 
-#include <google/protobuf/util/json_util.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "core/util/json_message.h"
 #include "hvcast/v1/series.pb.h"
 
 namespace hvc {
@@ -128,14 +127,8 @@ StatusOr<FieldSeries> FieldSeries::load_manifest(const std::string& path,
   std::stringstream text;
   text << in.rdbuf();
   hvcast::v1::SeriesManifest manifest;
-  google::protobuf::util::JsonParseOptions json_options;
-  json_options.ignore_unknown_fields = false;
-  const auto parsed =
-      google::protobuf::util::JsonStringToMessage(text.str(), &manifest, json_options);
-  if (!parsed.ok()) {
-    return invalid_argument(path +
-                            ": not a valid series manifest: " + std::string(parsed.message()));
-  }
+  HVC_RETURN_IF_ERROR(
+      parse_json_message(text.str(), manifest, path + ": not a valid series manifest"));
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::vector<SeriesFrame> frames;
   for (int i = 0; i < manifest.frames_size(); ++i) {
