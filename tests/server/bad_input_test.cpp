@@ -283,6 +283,13 @@ TEST(BadInput, SceneFilesStayInsideTheSceneFolder) {
   EXPECT_NE(s.error_message().find(".."), std::string::npos);
   bytes.set_json(std::string(2 << 20, ' '));
   EXPECT_EQ(load(bytes).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  bytes.set_json("{\"name\": \"broken\",\n \"series\": builtin}");
+  s = load(bytes);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("scene JSON: "), std::string::npos) << s.error_message();
+  EXPECT_NE(s.error_message().find("at line 2, column 12"), std::string::npos) << s.error_message();
+  grpc::ClientContext after;
+  EXPECT_TRUE(stub->ListScenes(&after, {}, &list).ok());  // still serving
 }
 
 }  // namespace
