@@ -106,9 +106,7 @@ TEST(StringVoice, PitchIsRightAt44100And48000And96000Hz) {
     v.set_pitch(329.63);
     v.pluck();
     const auto y = render(v, rate);
-    EXPECT_LT(std::fabs(cents(estimate_f0(y, rate, 329.63, rate / 10), 329.63)),
-              1.0)
-        << rate;
+    EXPECT_LT(std::fabs(cents(estimate_f0(y, rate, 329.63, rate / 10), 329.63)), 1.0) << rate;
   }
 }
 
@@ -158,8 +156,7 @@ TEST(OpusRoundTrip, DecodedOggOpusKeepsLengthPreSkipAndPitch) {
   auto decoded = decode_ogg_opus(ogg.bytes());
   ASSERT_TRUE(decoded.ok());
   EXPECT_EQ(static_cast<std::int64_t>(decoded->size()), wanted);
-  EXPECT_LT(std::fabs(cents(estimate_f0(*decoded, 48000, 523.25, 4800), 523.25)),
-            1.0);
+  EXPECT_LT(std::fabs(cents(estimate_f0(*decoded, 48000, 523.25, 4800), 523.25)), 1.0);
 }
 
 TEST(OpusRoundTrip, BrokenOggIsRefused) {
