@@ -21,8 +21,8 @@ std::string locate_json_error(std::string_view text, std::string_view message) {
   const std::size_t at = snippet.empty() ? std::string_view::npos : text.find(snippet);
   if (column_in_snippet == std::string_view::npos || at == std::string_view::npos ||
       text.find(snippet, at + 1) != std::string_view::npos) {
-    return std::string(
-        message.substr(0, first));  // not placeable: the bare message rather than a wrong place
+    // Not placeable: the bare message rather than a wrong place.
+    return std::string(message.substr(0, first));
   }
   const std::size_t offset = std::min(at + column_in_snippet, text.size());
   const std::string_view before = text.substr(0, offset);

@@ -11,17 +11,20 @@ concept Packet = requires {
   F::kLanes;
 };
 
+// c[0] x^(N-1) + c[1] x^(N-2) + ... + c[N-1], by Horner's rule.
+template <Packet F, int N>
+inline F horner(const F& x, const float (&c)[N]) {
+  F p = c[0];
+  for (int i = 1; i < N; ++i) p = p * x + c[i];
+  return p;
+}
+
 // e^r for |r| <= ln(2)/2 by its Taylor series to r^7 (remainder below 5e-9 relatively).
 template <Packet F>
 inline F exp_reduced(const F& r) {
-  F p = 1.0f / 5040.0f;
-  p = p * r + 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
-  return p * r + 1.0f;
+  static constexpr float kTaylor[] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f,
+                                      1.0f / 6.0f,    0.5f,          1.0f,          1.0f};
+  return horner(r, kTaylor);
 }
 // 2^n e^r, NaN kept.
 template <Packet F>
@@ -58,13 +61,9 @@ inline F lane_log2(const F& x) {
   e = select(high, e + 1.0f, e);
   const F s = (m - 1.0f) / (m + 1.0f);
   const F s2 = s * s;
-  F p = 2.0f / 11.0f;
-  p = p * s2 + 2.0f / 9.0f;
-  p = p * s2 + 2.0f / 7.0f;
-  p = p * s2 + 2.0f / 5.0f;
-  p = p * s2 + 2.0f / 3.0f;
-  p = p * s2 + 2.0f;
-  return e + (p * s) * 1.44269504f;
+  static constexpr float kAtanh[] = {2.0f / 11.0f, 2.0f / 9.0f, 2.0f / 7.0f,
+                                     2.0f / 5.0f,  2.0f / 3.0f, 2.0f};
+  return e + (horner(s2, kAtanh) * s) * 1.44269504f;
 }
 // x^n for x > 0 (the renderer's specular term asks for nothing else).
 template <Packet F>
