@@ -19,8 +19,11 @@ mkdir -p "$out/bin" "$out/lib"
 programs=$(find "$build" -maxdepth 3 -type f -executable \( -name 'hvcast-*' -o -name 'hvcast_*_tests' \) \
   -not -path '*/CMakeFiles/*')
 for p in $programs; do cp "$p" "$out/bin/"; done
+# The test binaries find their fixtures beside them (tests/test_support.h), so the bundle runs
+# from any folder.
+cp -r tests/data "$out/bin/test-data"
 # Every library the programs load except glibc's (and the driver's libcuda, which the host has).
-for p in "$out"/bin/*; do
+for p in "$out"/bin/hvcast*; do
   ldd "$p" | awk '/=>/ {print $3}' | while read -r lib; do
     case "$(basename "$lib")" in
       libc.so*|libm.so*|libdl.so*|librt.so*|libpthread.so*|ld-linux*|libcuda.so*) ;;
@@ -28,5 +31,5 @@ for p in "$out"/bin/*; do
     esac
   done
 done
-strip --strip-unneeded "$out"/bin/* "$out"/lib/* 2>/dev/null || true
+strip --strip-unneeded "$out"/bin/hvcast* "$out"/lib/* 2>/dev/null || true
 du -sh "$out"

@@ -16,6 +16,7 @@ add_executable(hvcast_core_tests
   core/backend/distance_transform_test.cpp
   core/backend/light_sweep_test.cpp
   core/backend/render_outputs_test.cpp
+  core/backend/nvjpeg_library_test.cpp
   core/backend/node_ops_test.cpp
   core/backend/packet/packet_render_test.cpp
   core/scene/scene_test.cpp
@@ -67,7 +68,6 @@ target_link_libraries(hvcast_server_tests PRIVATE hvcast::server hvcast::oggopus
 target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_server_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  HVCAST_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   HVCAST_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-client>")
 hvcast_warnings(hvcast_server_tests)
 gtest_discover_tests(hvcast_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

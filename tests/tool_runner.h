@@ -24,7 +24,7 @@ struct ToolRun {
 inline std::string tool_exe(const std::string& name) {
   const std::filesystem::path built = std::filesystem::path(HVCAST_TOOLS_DIR) / name;
   if (std::filesystem::exists(built)) return built.string();
-  return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / name).string();
+  return (executable_dir() / name).string();
 }
 
 inline ToolRun run_tool(const std::string& name, const std::string& args) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/data/builtin.h"
 #include "server/server_support.h"
 #include "test_support.h"
 
@@ -240,7 +241,7 @@ TEST(BadInput, ApiTokenIsRequiredWhenConfigured) {
 
 TEST(BadInput, SceneFilesStayInsideTheSceneFolder) {
   testing::TempDir dir;
-  std::ifstream builtin(std::string(HVCAST_SOURCE_DATA_DIR) + "/scenes/hcn-hnc.json");
+  std::ifstream builtin(builtin_data_dir() + "/scenes/hcn-hnc.json");
   std::stringstream text;
   text << builtin.rdbuf();
   std::string json = text.str();

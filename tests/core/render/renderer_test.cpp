@@ -20,6 +20,7 @@ using testing::builtin_variant;
 using testing::compare_float;
 using testing::framed_request;
 using testing::ImageDifference;
+using testing::test_data;
 
 struct GoldenCase {
   const char* name;
@@ -47,14 +48,14 @@ RenderRequest golden_request(const GoldenCase& g) {
 }
 
 std::string golden_path(const GoldenCase& g) {
-  return std::string(HVCAST_TEST_DATA_DIR) + "/golden/" + g.name + ".png";
+  return test_data(std::string("golden/") + g.name + ".png");
 }
 
 TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
   if (std::getenv("HVCAST_UPDATE_GOLDEN") != nullptr) {
     auto cpu = make_cpu_backend();
     SceneRenderer reference(builtin_scene(), *cpu);
-    std::filesystem::create_directories(std::string(HVCAST_TEST_DATA_DIR) + "/golden");
+    std::filesystem::create_directories(test_data("golden"));
     for (const GoldenCase& g : kGolden) {
       RenderRequest r = golden_request(g);
       r.quality = QualityPreset::kReference;
@@ -216,7 +217,7 @@ TEST(Renderer, MovingTheCameraReevaluatesNothing) {
 TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
   if (cuda_device_count() == 0)
     GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
-  auto cuda_backend = make_backend(BackendKind::kCuda);
+  auto cuda_backend = make_backend(BackendKind::kCuda, testing::cuda_software_filter());
   ASSERT_TRUE(cuda_backend.ok()) << cuda_backend.status().message();
   auto cpu_backend = make_cpu_backend();
   SceneRenderer cpu(builtin_scene(), *cpu_backend);
@@ -243,10 +244,10 @@ TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
 TEST(Renderer, CudaTexturesMatchTheCpuReferenceWithinTheirFilterPrecision) {
   if (cuda_device_count() == 0)
     GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
-  BackendOptions textured;
-  textured.cuda_textures = true;
-  auto tex = make_backend(BackendKind::kCuda, textured);
+  auto tex = make_backend(BackendKind::kCuda);
   ASSERT_TRUE(tex.ok()) << tex.status().message();
+  EXPECT_NE((*tex)->describe().find("hardware-filtered textures"), std::string::npos)
+      << "textures are the CUDA backend's default";
   auto cpu_backend = make_cpu_backend();
   SceneRenderer cpu(builtin_scene(), *cpu_backend);
   SceneRenderer cuda(builtin_scene(), **tex);
