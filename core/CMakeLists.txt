@@ -51,8 +51,10 @@ target_compile_definitions(hvcast_core
   PUBLIC HVCAST_HAVE_CUDA=$<IF:$<BOOL:${HVCAST_HAVE_CUDA}>,1,0>
   PRIVATE HVCAST_SOURCE_DATA_DIR="${HVCAST_SOURCE_DATA_DIR}")
 if(HVCAST_HAVE_CUDA)
-  target_sources(hvcast_core PRIVATE backend/cuda_backend.cu)
-  target_link_libraries(hvcast_core PUBLIC CUDA::cudart_static)
+  target_sources(hvcast_core PRIVATE backend/cuda_backend.cu backend/nvjpeg_library.cpp)
+  # nvJPEG is opened at run time (dlopen), never linked: the build needs neither its header nor
+  # its library.
+  target_link_libraries(hvcast_core PUBLIC CUDA::cudart_static PRIVATE ${CMAKE_DL_LIBS})
 endif()
 hvcast_warnings(hvcast_core)
 

@@ -5,7 +5,8 @@
 #   tests.log      each test binary's output
 #   bench.log      the card, then every benchmark (SDF, render, streaming)
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
-#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,bench,cpubench,stream,pool,accuracy]
+#   memcheck.log   compute-sanitizer memcheck over the CUDA tests (memcheck part)
+#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,memcheck,bench,cpubench,stream,pool,accuracy]
 # (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
 # on the GPU host)
 set -uo pipefail
@@ -17,6 +18,7 @@ out=${OUT:-out/gpu}
 mkdir -p "$out"
 export LD_LIBRARY_PATH="$PWD/$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export HVCAST_DATA_DIR="$PWD/data"
+export HVCAST_TEST_DATA_DIR="$PWD/tests/data"
 bin="$bundle/bin"
 status=0
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee "$out/bench.log"
@@ -29,6 +31,15 @@ if has tests; then
     timeout "${TEST_TIMEOUT:-400}" "$t" --gtest_brief=1 >> "$out/tests.log" 2>&1 || status=1
   done
   grep -E '^=====|^\[  (PASSED|FAILED|SKIPPED) |^\[  FAILED  \]' "$out/tests.log"
+fi
+
+if has memcheck; then
+  # Memory errors, leaks and failed CUDA API calls in the CUDA tests.
+  timeout 400 compute-sanitizer --tool memcheck --leak-check full \
+    "$bin/hvcast_core_tests" --gtest_brief=1 \
+    --gtest_filter='*Cuda*:*Backend*:*Renderer*:*RenderOutputs*:*LightSweep*' \
+    > "$out/memcheck.log" 2>&1 || status=1
+  grep -E 'ERROR SUMMARY|LEAK SUMMARY|Program hit|PASSED|FAILED' "$out/memcheck.log" | sort | uniq -c | head -20
 fi
 
 run() {  # one benchmark, appended to bench.log and echoed
@@ -54,12 +65,13 @@ fi
 
 if has stream; then
   # Streaming over loopback gRPC (server in process, clients on threads); each figure with its
-  # baseline in the same run: JPEG from the backend's YUV planes against JPEG from RGB.
-  # Shorter runs for a scarce machine: STREAM_SECONDS, CLIENTS_YUV, CLIENTS_RGB, VIEWERS
-  # (VIEWERS=none skips the fan-out run).
+  # baselines in the same run: nvJPEG on the GPU, libjpeg-turbo from the backend's YUV planes,
+  # libjpeg-turbo from RGB.
+  # Shorter runs for a scarce machine: STREAM_SECONDS, CLIENTS_GPU, CLIENTS_YUV, CLIENTS_RGB,
+  # VIEWERS (VIEWERS=none skips the fan-out run).
   s="$bin/hvcast-bench-stream"
   secs=${STREAM_SECONDS:-5}
-  for from in yuv rgb; do
+  for from in gpu yuv rgb; do
     run "$s" single --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12 --jpeg-from $from
   done
   if has pool; then
@@ -67,12 +79,14 @@ if has stream; then
     run "$s" pool --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12
   fi
   run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds "$secs" \
+    --clients "${CLIENTS_GPU:-50,100,150,200,250}" --encode-threads 14 --jpeg-from gpu
+  run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds "$secs" \
     --clients "${CLIENTS_YUV:-10,25,50,75,100,125,150}" --encode-threads 14 --jpeg-from yuv
   run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds "$secs" \
     --clients "${CLIENTS_RGB:-10,25,50,75,100}" --encode-threads 14 --jpeg-from rgb
   if [[ ${VIEWERS:-} != none ]]; then
     run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds "$secs" \
-      --viewers "${VIEWERS:-10,25,50,100,200}" --encode-threads 14
+      --viewers "${VIEWERS:-50,200,500}" --encode-threads 14
   fi
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
 fi

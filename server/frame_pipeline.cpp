@@ -55,6 +55,11 @@ void FramePipeline::submit(Job job) {
   job.done(unavailable("server shutting down"));
 }
 
+std::string FramePipeline::jpeg_encoder(const Backend& backend) const {
+  const std::string own = backend.jpeg_encoder();
+  return planar_jpeg_ && !own.empty() ? own + " (GPU)" : "libjpeg-turbo (CPU)";
+}
+
 void FramePipeline::render_loop() {
   for (;;) {
     Job job;
@@ -67,10 +72,15 @@ void FramePipeline::render_loop() {
     }
     EncodeJob e{std::move(job), {}, steady_now_us()};
     const bool planar = planar_jpeg_ && e.job.jpeg.subsampling == ChromaSubsampling::k420;
+    // A backend with its own encoder (nvJPEG) hands back the JPEG, or the planes where it could
+    // not make one; otherwise the planes (or RGB) come back for the encoder threads.
+    const bool backend_jpeg = planar && !e.job.scene->renderer->backend().jpeg_encoder().empty();
     e.job.request.outputs.rgb8 = !planar;
-    e.job.request.outputs.yuv420 = planar;
+    e.job.request.outputs.yuv420 = planar && !backend_jpeg;
+    e.job.request.outputs.jpeg_quality = backend_jpeg ? e.job.jpeg.quality : 0;
     e.image.pixels.rgb8 = pool_.acquire();
     if (planar) e.image.pixels.yuv420 = pool_.acquire();
+    if (backend_jpeg) e.image.pixels.jpeg = pool_.acquire();
     const Status s = e.job.scene->renderer->render_into(e.job.request, e.image);
     if (e.job.rendered) e.job.rendered();
     if (!s.ok()) {
@@ -78,6 +88,8 @@ void FramePipeline::render_loop() {
       e.job.done(s);
       continue;
     }
+    // The backend's own JPEG time is encoding, not rendering.
+    e.image.render_ms -= e.image.pixels.jpeg_ms;
     ++metrics_.frames_rendered;
     metrics_.render_us_total += static_cast<std::uint64_t>(e.image.render_ms * 1000.0);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -89,6 +101,7 @@ void FramePipeline::render_loop() {
 void FramePipeline::release_pixels(RenderOutput& pixels) {
   pool_.release(std::move(pixels.rgb8));
   pool_.release(std::move(pixels.yuv420));
+  pool_.release(std::move(pixels.jpeg));
 }
 
 void FramePipeline::encode_loop() {
@@ -104,16 +117,21 @@ void FramePipeline::encode_loop() {
     }
     auto frame = std::make_shared<EncodedFrame>();
     frame->pool = &pool_;
-    frame->jpeg = pool_.acquire();
-    const auto t0 = std::chrono::steady_clock::now();
-    const RenderOutput& px = e.image.pixels;
-    const Status s =
-        e.job.request.outputs.yuv420
-            ? encoder.encode_yuv420(px.yuv420.data(), px.width, px.height, e.job.jpeg.quality,
-                                    frame->jpeg)
-            : encoder.encode(px.rgb8.data(), px.width, px.height, e.job.jpeg, frame->jpeg);
-    frame->encode_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    RenderOutput& px = e.image.pixels;
+    Status s = ok_status();
+    if (!px.jpeg.empty()) {
+      frame->jpeg = std::move(px.jpeg);  // encoded by the backend
+      frame->encode_ms = px.jpeg_ms;
+    } else {
+      frame->jpeg = pool_.acquire();
+      const auto t0 = std::chrono::steady_clock::now();
+      s = !px.yuv420.empty()
+              ? encoder.encode_yuv420(px.yuv420.data(), px.width, px.height, e.job.jpeg.quality,
+                                      frame->jpeg)
+              : encoder.encode(px.rgb8.data(), px.width, px.height, e.job.jpeg, frame->jpeg);
+      frame->encode_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
     release_pixels(e.image.pixels);
     if (!s.ok()) {
       e.job.done(s);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -59,6 +60,9 @@ class FramePipeline {
   };
   void submit(Job job);
   void stop();
+  // Who encodes 4:2:0 frames rendered on `backend`: "nvjpeg (GPU)" where the backend has its
+  // own encoder and planar frames are on, else "libjpeg-turbo (CPU)".
+  std::string jpeg_encoder(const Backend& backend) const;
 
  private:
   struct EncodeJob {

@@ -100,6 +100,7 @@ HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, Backend& backen
   pipeline_ =
       std::make_unique<FramePipeline>(renderers, encoders, metrics_, pool_, config_.planar_jpeg);
   sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_);
+  log::get("server")->info("frames encoded by {}", pipeline_->jpeg_encoder(backend_));
   log::get("server")->info("backend {}; {} render worker(s), {} JPEG encoder(s)",
                            backend.describe(), renderers, encoders);
 }
@@ -290,6 +291,7 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::GetStats(grpc::CallbackServerContex
                                                       hvcast::v1::ServerStats* response) {
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
   response->set_backend(backend_.describe());
+  response->set_jpeg_encoder(pipeline_->jpeg_encoder(backend_));
   response->set_frames_rendered(metrics_.frames_rendered);
   response->set_frames_sent(metrics_.frames_sent);
   response->set_frames_skipped(metrics_.frames_skipped);

@@ -56,8 +56,13 @@ Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<fl
 }
 
 Status check_output_formats(const OutputFormats& formats) {
-  if (!formats.rgb8 && !formats.rgb_float && !formats.yuv420) {
-    return invalid_argument("render: no output format asked for (rgb8, rgb_float or yuv420)");
+  if (formats.jpeg_quality < 0 || formats.jpeg_quality > 100) {
+    return invalid_argument("render: JPEG quality " + std::to_string(formats.jpeg_quality) +
+                            " outside 1..100 (0 for none)");
+  }
+  if (!formats.rgb8 && !formats.rgb_float && !formats.yuv420 && formats.jpeg_quality == 0) {
+    return invalid_argument(
+        "render: no output format asked for (rgb8, rgb_float, yuv420 or jpeg_quality)");
   }
   return ok_status();
 }
@@ -137,6 +142,9 @@ Status check_render_frame(const RenderFrame& frame) {
   }
   return ok_status();
 }
+
+void log_backend_info(const std::string& message) { log::get("backend")->info(message); }
+void log_backend_warning(const std::string& message) { log::get("backend")->warn(message); }
 
 bool cuda_compiled() { return HVCAST_HAVE_CUDA != 0; }
 

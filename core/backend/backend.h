@@ -58,6 +58,11 @@ struct OutputFormats {
   bool rgb8 = true;        // RenderOutput::rgb8
   bool rgb_float = false;  // RenderOutput::rgb (tests, the accuracy report)
   bool yuv420 = false;     // RenderOutput::yuv420
+  // 1..100: a baseline 4:2:0 JPEG of this quality encoded where the pixels are
+  // (RenderOutput::jpeg), so only the bitstream leaves the GPU. A backend without an encoder
+  // (Backend::jpeg_encoder() empty), or whose encoder fails on a frame, returns the YUV planes
+  // instead, for the caller to encode. 0: none.
+  int jpeg_quality = 0;
 };
 
 struct RenderOutput {
@@ -65,6 +70,8 @@ struct RenderOutput {
   std::vector<std::uint8_t> rgb8;    // width * height * 3, top row first, when asked for
   std::vector<float> rgb;            // the same in float, when asked for
   std::vector<std::uint8_t> yuv420;  // JFIF 4:2:0 planes (kernels/image/yuv420.h), when asked for
+  std::vector<std::uint8_t> jpeg;    // the backend's JPEG (OutputFormats::jpeg_quality), or empty
+  double jpeg_ms = 0.0;              // wall time of that encode and its copy back
   std::uint64_t samples = 0;         // trilinear samples taken over the image
   double kernel_ms = -1.0;           // device time of the ray-casting kernel; negative on CPU
 };
@@ -80,6 +87,9 @@ class Backend {
   virtual BackendKind kind() const = 0;
   // "cpu (2 threads)", "cuda (NVIDIA H100 80GB HBM3, sm_90)".
   virtual std::string describe() const = 0;
+  // The JPEG encoder this backend runs where it renders ("nvjpeg"), or empty where it has none
+  // and the caller encodes (OutputFormats::jpeg_quality).
+  virtual std::string jpeg_encoder() const { return {}; }
 
   // Trilinear samples of a float volume at index-space points.
   virtual Status sample_points(const std::vector<float>& volume, GridDims dims,
@@ -166,6 +176,10 @@ Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<fl
 // The grid's diagonal length, bohr: the distance reported where a field has no surface.
 float grid_diagonal(const VolumeLayout& layout);
 
+// The backends' log (logger "backend"), for the CUDA sources, which do not include spdlog.
+void log_backend_info(const std::string& message);
+void log_backend_warning(const std::string& message);
+
 // Whether this build has the CUDA backend compiled in.
 bool cuda_compiled();
 // Number of usable CUDA devices (0 when not compiled or none present).
@@ -178,9 +192,14 @@ struct BackendOptions {
   // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
   // instead of a launch per slice; off only to measure what the graph saves.
   bool cuda_graphs = true;
+  // 4:2:0 JPEG encoded on the GPU with nvJPEG, loaded at run time where the CUDA runtime has
+  // it (core/backend/nvjpeg_library.h); off, or where it is missing, the caller encodes.
+  bool cuda_jpeg = true;
   // Node volumes read through 3D textures with hardware trilinear filtering (8-bit weights)
   // instead of the software filter over global memory; see kernels/cuda/texture_filter.cuh.
-  bool cuda_textures = false;
+  // On by default: the H200 run of 2026-12-17 measured 0.69x the software filter's kernel
+  // time at the same RMSE against the reference (0.00447 vs 0.00446; docs/render.md).
+  bool cuda_textures = true;
   // The distance transform's x pass as a block per line over the line's seeds (coalesced)
   // instead of the scan's thread per line (which strides by a row); off only to measure it.
   bool cuda_edt_block_lines = true;

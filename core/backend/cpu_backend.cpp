@@ -213,7 +213,9 @@ class CpuBackend final : public Backend {
       samples += local;
     });
     out.samples = samples.load();
-    if (formats.yuv420) {
+    // No JPEG encoder here: a JPEG asked for comes back as planes for the caller to encode.
+    out.jpeg.clear();
+    if (formats.yuv420 || formats.jpeg_quality > 0) {
       const Yuv420Layout l = yuv420_layout(w, h);
       out.yuv420.resize(l.total_bytes());
       pool_.parallel_for(l.chroma_height, [&](long long b, long long e) {

@@ -1,11 +1,14 @@
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <tuple>
 
 #include "core/backend/backend.h"
 #include "core/backend/cuda_check.h"
+#include "core/backend/nvjpeg_library.h"
 #include "kernels/cuda/distance_transform.cuh"
 #include "kernels/cuda/light_sweep.cuh"
 #include "kernels/cuda/node_ops.cuh"
@@ -157,12 +160,22 @@ class DeviceVolumeCache {
 };
 
 // The light sweep as one CUDA graph: captured per call (the light direction and buffers are
-// kernel arguments), applied to the cached executable graph by an update when only arguments
-// changed, instantiated again when the shape (slice count) did.
+// kernel arguments) and applied by an update to a cached executable graph of the same shape (the
+// slice count and the launch grid), instantiated only for a shape not seen yet. An update across
+// shapes is refused by CUDA (a topology change), so executables are kept per shape rather than
+// one that every new grid would throw away.
+struct SweepShape {
+  int slices;
+  unsigned grid_x, grid_y;
+  bool operator<(const SweepShape& o) const {
+    return std::tie(slices, grid_x, grid_y) < std::tie(o.slices, o.grid_x, o.grid_y);
+  }
+};
+
 class SweepGraph {
  public:
   ~SweepGraph() {
-    if (exec_) cudaGraphExecDestroy(exec_);
+    for (auto& [shape, exec] : execs_) cudaGraphExecDestroy(exec);
     if (stream_) cudaStreamDestroy(stream_);
   }
   cudaStream_t stream() { return stream_; }
@@ -174,36 +187,54 @@ class SweepGraph {
     }
     return ok_status();
   }
-  // Records `launches` and makes the executable graph current; launch() runs it.
+  // Records `launches` and makes the executable graph of `shape` current; launch() runs it.
   template <typename Launches>
-  Status capture(Launches&& launches) {
+  Status capture(SweepShape shape, Launches&& launches) {
     cudaGraph_t graph = nullptr;
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
     launches(stream_);
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamEndCapture(stream_, &graph));
-    if (exec_ != nullptr) {
-      cudaGraphExecUpdateResultInfo info{};
-      if (cudaGraphExecUpdate(exec_, graph, &info) != cudaSuccess) {
-        cudaGetLastError();  // a topology change: instantiate afresh below
-        cudaGraphExecDestroy(exec_);
-        exec_ = nullptr;
-      }
-    }
-    const cudaError_t made =
-        exec_ != nullptr ? cudaSuccess : cudaGraphInstantiate(&exec_, graph, 0);
+    const Status made = make_current(shape, graph);
     cudaGraphDestroy(graph);
-    if (made != cudaSuccess) exec_ = nullptr;
-    HVC_CUDA_RETURN_IF_ERROR(made);
-    return ok_status();
+    return made;
   }
   Status launch() {
-    HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(exec_, stream_));
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(current_, stream_));
     return ok_status();
   }
 
  private:
+  static constexpr std::size_t kMaxShapes = 8;  // grids a server sweeps; beyond, start over
+
+  Status make_current(SweepShape shape, cudaGraph_t graph) {
+    auto it = execs_.find(shape);
+    if (it != execs_.end()) {
+      cudaGraphExecUpdateResultInfo info{};
+      if (cudaGraphExecUpdate(it->second, graph, &info) == cudaSuccess) {
+        current_ = it->second;
+        return ok_status();
+      }
+      // Same shape yet refused (not expected): instantiate afresh, and say so once.
+      cudaGetLastError();
+      log_backend_warning("the light sweep's graph update was refused (result " +
+                          std::to_string(static_cast<int>(info.result)) + "); instantiating");
+      cudaGraphExecDestroy(it->second);
+      execs_.erase(it);
+    }
+    if (execs_.size() >= kMaxShapes) {
+      for (auto& [s, exec] : execs_) cudaGraphExecDestroy(exec);
+      execs_.clear();
+    }
+    cudaGraphExec_t exec = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphInstantiate(&exec, graph, 0));
+    execs_[shape] = exec;
+    current_ = exec;
+    return ok_status();
+  }
+
   cudaStream_t stream_ = nullptr;
-  cudaGraphExec_t exec_ = nullptr;
+  std::map<SweepShape, cudaGraphExec_t> execs_;
+  cudaGraphExec_t current_ = nullptr;
 };
 
 // A buffer that grows and is reused across calls: device memory (frame outputs), or page-locked
@@ -246,7 +277,9 @@ struct RenderSlot {
   ReusableBuffer<float> rgb;
   ReusableBuffer<unsigned long long> samples;
   ReusableBuffer<unsigned char, Memory::kPinnedHost> staging;
+  std::unique_ptr<NvjpegEncoder> jpeg;  // made on first use where nvJPEG is loaded
   ~RenderSlot() {
+    jpeg.reset();  // before its stream
     if (begin) cudaEventDestroy(begin);
     if (end) cudaEventDestroy(end);
     if (stream) cudaStreamDestroy(stream);
@@ -266,14 +299,19 @@ dim3 voxel_blocks(GridDims d, dim3 block) {
 
 class CudaBackend final : public Backend {
  public:
-  CudaBackend(cudaDeviceProp prop, BackendOptions options)
-      : prop_(prop), options_(options), volumes_(options.cuda_textures) {}
+  CudaBackend(cudaDeviceProp prop, BackendOptions options, std::shared_ptr<NvjpegLibrary> nvjpeg)
+      : prop_(prop),
+        options_(options),
+        nvjpeg_(std::move(nvjpeg)),
+        volumes_(options.cuda_textures) {}
   BackendKind kind() const override { return BackendKind::kCuda; }
   std::string describe() const override {
     return std::string("cuda (") + prop_.name + ", sm_" + std::to_string(prop_.major) +
            std::to_string(prop_.minor) +
-           (options_.cuda_textures ? ", hardware-filtered textures" : "") + ")";
+           (options_.cuda_textures ? ", hardware-filtered textures" : "") +
+           (nvjpeg_ ? ", JPEG by nvJPEG" : "") + ")";
   }
+  std::string jpeg_encoder() const override { return nvjpeg_ ? "nvjpeg" : ""; }
 
   Status sample_points(const std::vector<float>& volume, GridDims dims,
                        const std::vector<Vec3f>& points, std::vector<float>& out) override {
@@ -389,7 +427,8 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(sweep_graph_.ensure_stream());
     // The upload ran on the legacy stream, which the non-blocking sweep stream does not wait for.
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(nullptr));
-    HVC_RETURN_IF_ERROR(sweep_graph_.capture(launches));
+    const SweepShape shape{d[sweep.axis], grid.x, grid.y};
+    HVC_RETURN_IF_ERROR(sweep_graph_.capture(shape, launches));
     timer.stream = sweep_graph_.stream();
     HVC_RETURN_IF_ERROR(timer.start());
     HVC_RETURN_IF_ERROR(sweep_graph_.launch());
@@ -499,7 +538,10 @@ class CudaBackend final : public Backend {
     const Yuv420Layout yuv = yuv420_layout(w, h);
     HVC_RETURN_IF_ERROR(slot.rgb8.reserve(channels));
     if (formats.rgb_float) HVC_RETURN_IF_ERROR(slot.rgb.reserve(channels));
-    if (formats.yuv420) HVC_RETURN_IF_ERROR(slot.yuv420.reserve(yuv.total_bytes()));
+    const bool gpu_jpeg = formats.jpeg_quality > 0 && nvjpeg_ != nullptr;
+    // Planes are made for a JPEG too: nvJPEG encodes them here, or the caller does.
+    const bool planes = formats.yuv420 || formats.jpeg_quality > 0;
+    if (planes) HVC_RETURN_IF_ERROR(slot.yuv420.reserve(yuv.total_bytes()));
     HVC_RETURN_IF_ERROR(slot.samples.reserve(1));
     HVC_CUDA_RETURN_IF_ERROR(cudaMemsetAsync(slot.samples.ptr, 0, sizeof(unsigned long long), st));
 
@@ -520,12 +562,29 @@ class CudaBackend final : public Backend {
     }
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(slot.end, st));
-    if (formats.yuv420) {
+    if (planes) {
       const dim3 yblock(32, 8);
       const dim3 ygrid((yuv.chroma_width + 31) / 32, (yuv.chroma_height + 7) / 8);
       cuda::yuv420_kernel<<<ygrid, yblock, 0, st>>>(slot.rgb8.ptr, yuv, slot.yuv420.ptr);
       HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
     }
+    out.jpeg.clear();
+    out.jpeg_ms = 0.0;
+    if (gpu_jpeg) {
+      // The render's work first, so the time below is the encoder's alone.
+      HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(st));
+      const auto jpeg_start = std::chrono::steady_clock::now();
+      const Status encoded = encode_on_device(slot, yuv, formats.jpeg_quality, out.jpeg);
+      out.jpeg_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - jpeg_start)
+              .count();
+      if (!encoded.ok()) {
+        log_backend_warning("nvJPEG failed on a frame (" + encoded.to_string() +
+                            "); its planes go to the CPU encoder");
+      }
+    }
+    // The planes leave the device where asked for, or where no JPEG was made of them.
+    const bool planes_back = formats.yuv420 || (formats.jpeg_quality > 0 && out.jpeg.empty());
 
     // One staging area: samples, then each output asked for.
     struct Part {
@@ -535,7 +594,7 @@ class CudaBackend final : public Backend {
     std::vector<Part> parts{{slot.samples.ptr, sizeof(unsigned long long)}};
     if (formats.rgb8) parts.push_back({slot.rgb8.ptr, channels});
     if (formats.rgb_float) parts.push_back({slot.rgb.ptr, channels * sizeof(float)});
-    if (formats.yuv420) parts.push_back({slot.yuv420.ptr, yuv.total_bytes()});
+    if (planes_back) parts.push_back({slot.yuv420.ptr, yuv.total_bytes()});
     // Each part starts 16-byte aligned in the staging buffer.
     std::vector<std::size_t> offsets;
     std::size_t total = 0;
@@ -571,12 +630,27 @@ class CudaBackend final : public Backend {
     };
     unstage(formats.rgb8, out.rgb8, channels);
     unstage(formats.rgb_float, out.rgb, channels);
-    unstage(formats.yuv420, out.yuv420, yuv.total_bytes());
+    unstage(planes_back, out.yuv420, yuv.total_bytes());
     return ok_status();
+  }
+
+  // Encodes the slot's planes with nvJPEG on its stream and copies the bitstream into
+  // out.jpeg; on failure out.jpeg is left empty.
+  Status encode_on_device(RenderSlot& slot, const Yuv420Layout& yuv, int quality,
+                          std::vector<std::uint8_t>& jpeg) {
+    jpeg.clear();
+    if (!slot.jpeg) {
+      HVC_ASSIGN_OR_RETURN(slot.jpeg, nvjpeg_->make_encoder(slot.stream));
+    }
+    HVC_RETURN_IF_ERROR(slot.jpeg->encode_yuv420(slot.yuv420.ptr, yuv, quality));
+    const Status s = slot.jpeg->retrieve(jpeg);
+    if (!s.ok()) jpeg.clear();
+    return s;
   }
 
   cudaDeviceProp prop_;
   BackendOptions options_;
+  std::shared_ptr<NvjpegLibrary> nvjpeg_;  // null: JPEG on the CPU
   std::mutex sweep_mutex_;
   SweepGraph sweep_graph_;  // guarded by sweep_mutex_
   std::mutex volumes_mutex_;
@@ -604,7 +678,17 @@ StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& optio
   cudaDeviceProp prop{};
   HVC_CUDA_RETURN_IF_ERROR(cudaGetDeviceProperties(&prop, 0));
   HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(0));
-  return std::unique_ptr<Backend>(std::make_unique<CudaBackend>(prop, options));
+  std::shared_ptr<NvjpegLibrary> nvjpeg;
+  if (options.cuda_jpeg) {
+    auto loaded = NvjpegLibrary::load();
+    if (loaded.ok()) {
+      nvjpeg = *std::move(loaded);
+      log_backend_info("JPEG on the GPU with nvJPEG (" + nvjpeg->file() + ")");
+    } else {
+      log_backend_info("JPEG on the CPU with libjpeg-turbo: " + loaded.status().message());
+    }
+  }
+  return std::unique_ptr<Backend>(std::make_unique<CudaBackend>(prop, options, std::move(nvjpeg)));
 }
 
 }  // namespace hvc

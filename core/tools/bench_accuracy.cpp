@@ -500,14 +500,14 @@ int bench_accuracy(int argc, char** argv) {
       coarser_series(*c.scene->series, 2));
   storage_precision(c);
   if (gpu) {
-    // The interactive preset read through hardware-filtered 3D textures; the software filter's
-    // row is "ray-march step 0.75 voxel".
-    const auto tex_backend = make_textured_cuda_backend();
-    SceneRenderer renderer(c.scene, *tex_backend);
+    // The interactive preset read through the software filter (float weights); the default
+    // hardware-filtered textures' row is "ray-march step 0.75 voxel".
+    const auto software_backend = make_software_filter_cuda_backend();
+    SceneRenderer renderer(c.scene, *software_backend);
     RenderRequest r = c.base;
     r.settings = quality_settings(QualityPreset::kInteractive);
     c.rows.push_back(
-        measure(c, renderer, r, "volume filtering", "hardware textures (8-bit weights)"));
+        measure(c, renderer, r, "volume filtering", "software filter (float weights)"));
   }
   for (QualityPreset p :
        {QualityPreset::kDraft, QualityPreset::kInteractive, QualityPreset::kFinal}) {

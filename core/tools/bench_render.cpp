@@ -284,18 +284,20 @@ int bench_render(int argc, char** argv) {
     }
   }
   if (gpu) {
-    // The same frames read through hardware-filtered 3D textures: what the texture unit's
-    // 8-bit weights cost in error, and what they save in time, against the software filter.
-    const auto tex_backend = make_textured_cuda_backend();
-    SceneRenderer tex_renderer(shared, *tex_backend);
+    // The same frames through the software filter (float weights over global memory), against
+    // the default hardware-filtered textures: what the texture unit's 8-bit weights cost in
+    // error, and what they save in time.
+    const auto software_backend = make_software_filter_cuda_backend();
+    SceneRenderer software_renderer(shared, *software_backend);
     q.skip_empty = true;
     r.settings = q;
-    const Measured tex = measure(tex_renderer, r, reference->pixels.rgb, o.repeat);
-    print("SDF skipping, textures", tex, pixels);
-    const double c = tex.kernel.median > 0 ? tex.kernel.median : tex.wall.median;
+    const Measured software = measure(software_renderer, r, reference->pixels.rgb, o.repeat);
+    print("SDF skipping, software filter", software, pixels);
+    const double c = software.kernel.median > 0 ? software.kernel.median : software.wall.median;
     std::printf(
-        "hardware-filtered textures: %.2fx the software filter's time at RMSE %.5f vs %.5f\n",
-        c / b, tex.rmse, skipping.rmse);
+        "hardware-filtered textures (default): %.2fx the software filter's time at RMSE %.5f vs "
+        "%.5f\n",
+        b / c, skipping.rmse, software.rmse);
   }
   return 0;
 }

@@ -37,13 +37,14 @@ inline void exit_on_error(const Status& s, const char* what) {
   std::exit(1);
 }
 
-// The CUDA backend reading node volumes through hardware-filtered 3D textures: measured beside
-// the default software filter by the render and accuracy benchmarks.
-inline std::unique_ptr<Backend> make_textured_cuda_backend() {
-  BackendOptions textured;
-  textured.cuda_textures = true;
-  auto backend = make_backend(BackendKind::kCuda, textured);
-  exit_on_error(backend.status(), "textured CUDA backend");
+// The CUDA backend reading node volumes through the software trilinear filter (float weights)
+// over global memory: measured beside the default hardware-filtered textures by the render and
+// accuracy benchmarks.
+inline std::unique_ptr<Backend> make_software_filter_cuda_backend() {
+  BackendOptions software;
+  software.cuda_textures = false;
+  auto backend = make_backend(BackendKind::kCuda, software);
+  exit_on_error(backend.status(), "software-filter CUDA backend");
   return std::move(backend).value();
 }
 

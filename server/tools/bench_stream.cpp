@@ -10,8 +10,9 @@
 //            each viewer receives per second
 //   pool     frames per second and pool hits with the buffer pool and glibc's thresholds on
 //            (as the server runs) against off (malloc's defaults: frames fault in again)
-// --jpeg-from rgb sends 4:2:0 frames through RGB (the baseline) instead of the backend's YUV
-// planes.
+// --jpeg-from picks the encoder of 4:2:0 frames: gpu (the default: nvJPEG on the CUDA backend
+// where it loads, else as yuv), yuv (the backend's YUV planes to libjpeg-turbo) or rgb (RGB to
+// libjpeg-turbo, the first baseline).
 #include <grpcpp/grpcpp.h>
 #include <malloc.h>
 
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
   std::string clients = "10,25,50,100", viewers = "10,50,100,200";
   int encode_threads = 0, render_workers = 0;
   bool planar = true;
+  hvc::BackendOptions backend_options;  // nvJPEG where the CUDA backend finds it
   hvc::ArgCursor args(argc, argv, 2);
   while (!args.done()) {
     const std::string flag(args.flag());
@@ -182,10 +184,12 @@ int main(int argc, char** argv) {
     } else if (flag == "--render-workers") {
       render_workers = std::stoi(std::string(*v));
     } else if (flag == "--jpeg-from") {
-      if (*v != "yuv" && *v != "rgb") {
-        s = hvc::invalid_argument("--jpeg-from must be yuv or rgb, not '" + std::string(*v) + "'");
+      if (*v != "gpu" && *v != "yuv" && *v != "rgb") {
+        s = hvc::invalid_argument("--jpeg-from must be gpu, yuv or rgb, not '" + std::string(*v) +
+                                  "'");
       }
-      planar = *v == "yuv";
+      planar = *v != "rgb";
+      backend_options.cuda_jpeg = *v == "gpu";
     } else {
       s = hvc::invalid_argument("unknown option '" + flag + "'");
     }
@@ -199,12 +203,12 @@ int main(int argc, char** argv) {
                  "usage: hvcast-bench-stream single|many|viewers|pool [--backend B] [--size WxH]\n"
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
                  "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
-                 "       [--render-workers N] [--jpeg-from yuv|rgb]\n");
+                 "       [--render-workers N] [--jpeg-from gpu|yuv|rgb]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;
   if (!pool_off) hvc::server::keep_large_buffers_mapped();
-  auto backend = hvc::make_backend(kind);
+  auto backend = hvc::make_backend(kind, backend_options);
   if (!backend.ok()) {
     std::fprintf(stderr, "hvcast-bench-stream: %s\n", backend.status().to_string().c_str());
     return 1;
@@ -241,8 +245,12 @@ int main(int argc, char** argv) {
     a.mutable_image()->set_height(h);
     return a;
   };
-  std::printf("== streaming, built-in scene, %s, %s mode, loopback gRPC, JPEG from %s\n",
-              (*backend)->describe().c_str(), mode.c_str(), planar ? "YUV planes" : "RGB");
+  const bool gpu_jpeg = planar && !(*backend)->jpeg_encoder().empty();
+  std::printf("== streaming, built-in scene, %s, %s mode, loopback gRPC, JPEG %s\n",
+              (*backend)->describe().c_str(), mode.c_str(),
+              gpu_jpeg
+                  ? "by nvJPEG on the GPU from YUV planes"
+                  : (planar ? "by libjpeg-turbo from YUV planes" : "by libjpeg-turbo from RGB"));
 
   if (mode == "single" || mode == "pool") {
     if (size.width == 0) size = gpu ? hvc::ImageSize{1920, 1080} : hvc::ImageSize{640, 480};

@@ -1,6 +1,6 @@
 // End-to-end test support: a real hvcast server on a loopback port the OS picks, on the CPU
-// backend (the CUDA runs of the renderer are covered by the core suite), and clients over real
-// gRPC channels.
+// backend unless a test hands it another (the CUDA runs of the renderer are covered by the core
+// suite), and clients over real gRPC channels.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -20,10 +20,10 @@ namespace hvc::testing {
 
 class TestServer {
  public:
-  explicit TestServer(server::ServerConfig config = {}) {
+  explicit TestServer(server::ServerConfig config = {}, std::unique_ptr<Backend> backend = {}) {
     config.listen = "127.0.0.1:0";
     config.refine_after_ms = 80;
-    backend_ = make_cpu_backend();
+    backend_ = backend ? std::move(backend) : make_cpu_backend();
     auto s = server::RunningServer::start(config, *backend_);
     EXPECT_TRUE(s.ok()) << s.status().to_string();
     server_ = std::move(s).value();

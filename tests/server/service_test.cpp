@@ -12,6 +12,7 @@
 
 #include "core/audio/ogg_opus.h"
 #include "core/audio/opus_codec.h"
+#include "core/backend/backends.h"
 #include "server/server_support.h"
 
 namespace hvc {
@@ -66,6 +67,39 @@ TEST(Service, RenderFrameReturnsAJpegThatShowsTheMolecule) {
   EXPECT_LT(testing::molecule_share(*img), 0.9);
   EXPECT_GT(f.timings().render_ms(), 0.0);
   EXPECT_EQ(f.quality(), v1::INTERACTIVE);
+}
+
+v1::ServerStats stats(v1::HvcastService::Stub& stub) {
+  grpc::ClientContext ctx;
+  v1::ServerStats s;
+  EXPECT_TRUE(stub.GetStats(&ctx, {}, &s).ok());
+  return s;
+}
+
+TEST(Service, FramesAreEncodedByTheBackendsOwnEncoderWhereItHasOneAndStatsSayWhich) {
+  for (auto& backend : testing::available_backends()) {
+    const std::string described = backend->describe();
+    const bool own = !backend->jpeg_encoder().empty();
+    TestServer server({}, std::move(backend));
+    auto stub = server.stub();
+    v1::FrameRequest req;
+    req.set_scene("hcn-hnc");
+    req.set_time(0.4);
+    *req.mutable_camera() = framing();
+    *req.mutable_image() = small_image(160, 120, v1::FINAL);
+    grpc::ClientContext ctx;
+    set_deadline(ctx, 30);
+    v1::Frame f;
+    const grpc::Status s = stub->RenderFrame(&ctx, req, &f);
+    ASSERT_TRUE(s.ok()) << described << ": " << s.error_message();
+    auto img = decode_jpeg(reinterpret_cast<const std::uint8_t*>(f.jpeg().data()), f.jpeg().size());
+    ASSERT_TRUE(img.ok()) << described;
+    EXPECT_EQ(img->width, 160);
+    EXPECT_GT(testing::molecule_share(*img), 0.15) << described;
+    EXPECT_GT(f.timings().encode_ms(), 0.0) << described;
+    EXPECT_EQ(stats(*stub).jpeg_encoder(), own ? "nvjpeg (GPU)" : "libjpeg-turbo (CPU)")
+        << described;
+  }
 }
 
 TEST(Service, SequenceReturnsFramesInOrderWithAudioThatDecodes) {
@@ -300,13 +334,6 @@ TEST(Service, AViewerMayDetachToItsOwnCamera) {
   viewer.close();
   EXPECT_TRUE(viewer.status.ok()) << viewer.status.error_message();
   EXPECT_NE(std::find(viewer.roles.begin(), viewer.roles.end(), "detached"), viewer.roles.end());
-}
-
-v1::ServerStats stats(v1::HvcastService::Stub& stub) {
-  grpc::ClientContext ctx;
-  v1::ServerStats s;
-  EXPECT_TRUE(stub.GetStats(&ctx, {}, &s).ok());
-  return s;
 }
 
 TEST(Service, AClientThatVanishesIsCleanedUp) {

@@ -9,11 +9,21 @@
 
 namespace hvc::testing {
 
+// The CUDA backend reading volumes through the software trilinear filter, the CPU's arithmetic,
+// so that the tight CPU/CUDA comparisons hold; its default, hardware-filtered textures with
+// 8-bit weights, is compared within that filter's precision on its own
+// (Renderer.CudaTexturesMatchTheCpuReferenceWithinTheirFilterPrecision).
+inline BackendOptions cuda_software_filter() {
+  BackendOptions options;
+  options.cuda_textures = false;
+  return options;
+}
+
 inline std::vector<std::unique_ptr<Backend>> available_backends() {
   std::vector<std::unique_ptr<Backend>> out;
   out.push_back(make_cpu_backend());
   if (cuda_device_count() > 0) {
-    auto cuda = make_backend(BackendKind::kCuda);
+    auto cuda = make_backend(BackendKind::kCuda, cuda_software_filter());
     if (cuda.ok()) out.push_back(std::move(cuda).value());
   }
   return out;

@@ -3,10 +3,14 @@
 // own stream and buffers) identical to the same renders one after another.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/backend/backends.h"
+#include "core/image/image_io.h"
 #include "core/render/render_support.h"
 #include "kernels/image/yuv420.h"
 
@@ -42,6 +46,56 @@ TEST(RenderOutputs, YuvPlanesEqualTheConvertedRgbImageOnEveryBackend) {
     EXPECT_TRUE(planes_only->pixels.rgb8.empty()) << backend->describe();
     EXPECT_EQ(planes_only->pixels.yuv420, both->pixels.yuv420) << backend->describe();
     EXPECT_EQ(planes_only->pixels.samples, both->pixels.samples);
+  }
+}
+
+// Mean and largest absolute difference over two decoded images of one size.
+std::pair<double, int> decoded_difference(const Rgb8Image& a, const Rgb8Image& b) {
+  double sum = 0;
+  int worst = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const int d = std::abs(int(a.pixels[i]) - int(b.pixels[i]));
+    sum += d;
+    worst = std::max(worst, d);
+  }
+  return {sum / double(a.pixels.size()), worst};
+}
+
+TEST(RenderOutputs, AJpegComesFromTheBackendsEncoderOrAsPlanesForTheCallerOnEveryBackend) {
+  for (auto& backend : testing::available_backends()) {
+    SceneRenderer renderer(testing::builtin_scene(), *backend);
+    RenderRequest r = testing::framed_request(*testing::builtin_scene(), 161, 97);  // odd sizes
+    r.outputs = {.rgb8 = false, .rgb_float = false, .yuv420 = true};
+    auto planes = renderer.render(r);
+    ASSERT_TRUE(planes.ok()) << planes.status().to_string();
+    EXPECT_TRUE(planes->pixels.jpeg.empty());
+    r.outputs = {.rgb8 = false, .rgb_float = false, .yuv420 = false, .jpeg_quality = 90};
+    auto asked = renderer.render(r);
+    ASSERT_TRUE(asked.ok()) << asked.status().to_string();
+    if (backend->jpeg_encoder().empty()) {
+      EXPECT_TRUE(asked->pixels.jpeg.empty()) << backend->describe();
+      EXPECT_EQ(asked->pixels.yuv420, planes->pixels.yuv420) << backend->describe();
+      continue;
+    }
+    // The backend's JPEG against libjpeg-turbo's of the same planes: another DCT and rounding,
+    // the same quantisation.
+    ASSERT_FALSE(asked->pixels.jpeg.empty()) << backend->describe();
+    EXPECT_TRUE(asked->pixels.yuv420.empty());
+    EXPECT_GT(asked->pixels.jpeg_ms, 0.0);
+    auto own = decode_jpeg(asked->pixels.jpeg.data(), asked->pixels.jpeg.size());
+    ASSERT_TRUE(own.ok()) << own.status().to_string();
+    ASSERT_EQ(own->width, 161);
+    ASSERT_EQ(own->height, 97);
+    JpegEncoder turbo;
+    std::vector<std::uint8_t> reference_jpeg;
+    ASSERT_TRUE(
+        turbo.encode_yuv420(planes->pixels.yuv420.data(), 161, 97, 90, reference_jpeg).ok());
+    auto reference = decode_jpeg(reference_jpeg.data(), reference_jpeg.size());
+    ASSERT_TRUE(reference.ok());
+    const auto [mean, worst] = decoded_difference(*own, *reference);
+    EXPECT_LT(mean, 1.0) << backend->describe();
+    EXPECT_LE(worst, 24) << backend->describe();
+    EXPECT_LT(asked->pixels.jpeg.size(), 2 * reference_jpeg.size());
   }
 }
 
