@@ -10,6 +10,11 @@
 
 namespace hvc::server {
 
+// The default bounds on one frame's trilinear samples (request_mapping.h's
+// frame_sample_bound): about ten seconds of the CPU backend on two cores, and of an H100.
+inline constexpr double kDefaultMaxFrameSamplesCpu = 8e9;
+inline constexpr double kDefaultMaxFrameSamplesCuda = 1e12;
+
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   BackendKind backend = BackendKind::kAuto;
@@ -28,7 +33,11 @@ struct ServerConfig {
   int pipeline_depth = 3;     // frames of one session rendering or encoding at once
   int encode_threads = 0;     // 0: half the cores, at least 2
   int render_workers = 0;     // 0: 4 on CUDA (each renders on its own stream), 1 on the CPU
-  std::string api_token;      // non-empty: every call needs "authorization: Bearer TOKEN"
+  int batch_workers = 1;      // render workers of the batch lane (RenderFrame, RenderSequence)
+  // The most trilinear samples one frame may take by its bound (see above); 0: the backend's
+  // default. A frame over it is refused with RESOURCE_EXHAUSTED.
+  double max_frame_samples = 0;
+  std::string api_token;  // non-empty: every call needs "authorization: Bearer TOKEN"
   std::size_t max_resident_bytes_per_scene = std::size_t(2) << 30;
   bool pool_buffers = true;  // reuse frame buffers (off only to measure what the pool saves)
   bool planar_jpeg = true;   // 4:2:0 frames as YUV planes from the backend (off: RGB, to measure)

@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace hvc::server {
@@ -17,10 +18,15 @@ void keep_large_buffers_mapped() {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
-FramePipeline::FramePipeline(int render_workers, int encode_threads, Metrics& metrics,
-                             BufferPool& pool, bool planar_jpeg)
+FramePipeline::FramePipeline(int render_workers, int batch_workers, int encode_threads,
+                             Metrics& metrics, BufferPool& pool, bool planar_jpeg)
     : metrics_(metrics), pool_(pool), planar_jpeg_(planar_jpeg) {
-  for (int i = 0; i < render_workers; ++i) threads_.emplace_back([this] { render_loop(); });
+  for (int i = 0; i < render_workers; ++i) {
+    threads_.emplace_back([this] { render_loop(WorkPriority::kInteractive); });
+  }
+  for (int i = 0; i < std::max(1, batch_workers); ++i) {
+    threads_.emplace_back([this] { render_loop(WorkPriority::kBatch); });
+  }
   for (int i = 0; i < encode_threads; ++i) threads_.emplace_back([this] { encode_loop(); });
 }
 
@@ -32,23 +38,26 @@ void FramePipeline::stop() {
     if (stopping_ && threads_.empty()) return;
     stopping_ = true;
   }
-  render_wake_.notify_all();
+  for (auto& wake : render_wake_) wake.notify_all();
   encode_wake_.notify_all();
   for (auto& t : threads_) t.join();
   threads_.clear();
   // Whatever is still queued ends with a status, so no caller waits forever.
-  for (auto& j : render_queue_) j.done(unavailable("server shutting down"));
-  for (auto& e : encode_queue_) e.job.done(unavailable("server shutting down"));
-  render_queue_.clear();
-  encode_queue_.clear();
+  for (int lane = 0; lane < kLanes; ++lane) {
+    for (auto& j : render_queue_[lane]) j.done(unavailable("server shutting down"));
+    for (auto& e : encode_queue_[lane]) e.job.done(unavailable("server shutting down"));
+    render_queue_[lane].clear();
+    encode_queue_[lane].clear();
+  }
 }
 
 void FramePipeline::submit(Job job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!stopping_) {
-      render_queue_.push_back(std::move(job));
-      render_wake_.notify_one();
+      const int lane = static_cast<int>(job.request.priority);
+      render_queue_[lane].push_back(std::move(job));
+      render_wake_[lane].notify_one();
       return;
     }
   }
@@ -60,15 +69,16 @@ std::string FramePipeline::jpeg_encoder(const Backend& backend) const {
   return planar_jpeg_ && !own.empty() ? own + " (GPU)" : "libjpeg-turbo (CPU)";
 }
 
-void FramePipeline::render_loop() {
+void FramePipeline::render_loop(WorkPriority lane) {
+  auto& queue = render_queue_[static_cast<int>(lane)];
   for (;;) {
     Job job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      render_wake_.wait(lock, [&] { return stopping_ || !render_queue_.empty(); });
+      render_wake_[static_cast<int>(lane)].wait(lock, [&] { return stopping_ || !queue.empty(); });
       if (stopping_) return;
-      job = std::move(render_queue_.front());
-      render_queue_.pop_front();
+      job = std::move(queue.front());
+      queue.pop_front();
     }
     EncodeJob e{std::move(job), {}, steady_now_us()};
     const bool planar = planar_jpeg_ && e.job.jpeg.subsampling == ChromaSubsampling::k420;
@@ -93,9 +103,25 @@ void FramePipeline::render_loop() {
     ++metrics_.frames_rendered;
     metrics_.render_us_total += static_cast<std::uint64_t>(e.image.render_ms * 1000.0);
     std::lock_guard<std::mutex> lock(mutex_);
-    encode_queue_.push_back(std::move(e));
+    encode_queue_[static_cast<int>(lane)].push_back(std::move(e));
     encode_wake_.notify_one();
   }
+}
+
+bool FramePipeline::encode_queued_locked() const {
+  for (const auto& q : encode_queue_)
+    if (!q.empty()) return true;
+  return false;
+}
+
+FramePipeline::EncodeJob FramePipeline::take_encode_locked() {
+  for (int lane = kLanes - 1; lane >= 0; --lane) {  // interactive (1) before batch (0)
+    if (encode_queue_[lane].empty()) continue;
+    EncodeJob e = std::move(encode_queue_[lane].front());
+    encode_queue_[lane].pop_front();
+    return e;
+  }
+  return {};
 }
 
 void FramePipeline::release_pixels(RenderOutput& pixels) {
@@ -110,10 +136,9 @@ void FramePipeline::encode_loop() {
     EncodeJob e;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      encode_wake_.wait(lock, [&] { return stopping_ || !encode_queue_.empty(); });
+      encode_wake_.wait(lock, [&] { return stopping_ || encode_queued_locked(); });
       if (stopping_) return;
-      e = std::move(encode_queue_.front());
-      encode_queue_.pop_front();
+      e = take_encode_locked();
     }
     auto frame = std::make_shared<EncodedFrame>();
     frame->pool = &pool_;

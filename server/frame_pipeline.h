@@ -2,6 +2,11 @@
 // within a frame) feed a pool of JPEG encoders, so encoding runs in parallel across sessions and
 // never holds the renderer. Jobs carry everything per frame; completions run on an encoder
 // thread.
+//
+// Two lanes by the request's priority: interactive frames (sessions) and batch work (RenderFrame,
+// RenderSequence) have their own queues and render workers, and encoders take interactive frames
+// first, so a batch job never waits in front of a live view; inside the backend the same
+// priority makes batch grains yield (core/backend/thread_pool.h, CUDA stream priorities).
 #pragma once
 
 #include <condition_variable>
@@ -43,8 +48,9 @@ class FramePipeline {
 
   // planar_jpeg: 4:2:0 frames leave the backend as YUV planes (converted where they were
   // rendered: half the bytes of RGB off the GPU) and go to libjpeg-turbo's planar encoder.
-  FramePipeline(int render_workers, int encode_threads, Metrics& metrics, BufferPool& pool,
-                bool planar_jpeg = true);
+  // render_workers serve the interactive lane, batch_workers the batch lane.
+  FramePipeline(int render_workers, int batch_workers, int encode_threads, Metrics& metrics,
+                BufferPool& pool, bool planar_jpeg = true);
   ~FramePipeline();
 
   struct Job {
@@ -70,17 +76,21 @@ class FramePipeline {
     RenderedImage image;
     std::int64_t render_start_us;
   };
-  void render_loop();
+  static constexpr int kLanes = 2;  // indexed by WorkPriority
+  void render_loop(WorkPriority lane);
   void encode_loop();
+  // The encode job to take next: interactive first. Call with mutex_ held and work queued.
+  EncodeJob take_encode_locked();
+  bool encode_queued_locked() const;
   void release_pixels(RenderOutput& pixels);  // its buffers back to the pool
 
   Metrics& metrics_;
   BufferPool& pool_;
   const bool planar_jpeg_;
   std::mutex mutex_;
-  std::condition_variable render_wake_, encode_wake_;
-  std::deque<Job> render_queue_;
-  std::deque<EncodeJob> encode_queue_;
+  std::condition_variable render_wake_[kLanes], encode_wake_;
+  std::deque<Job> render_queue_[kLanes];
+  std::deque<EncodeJob> encode_queue_[kLanes];
   bool stopping_ = false;
   std::vector<std::thread> threads_;
 };

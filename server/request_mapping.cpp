@@ -1,6 +1,7 @@
 #include "server/request_mapping.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/field/volume_layout.h"
 
@@ -39,14 +40,15 @@ StatusOr<CameraSpec> camera_from_proto(const hvcast::v1::Camera& c, const Scene&
   return spec;
 }
 
-StatusOr<ImageSettings> image_from_proto(const hvcast::v1::ImageOptions& image,
+StatusOr<ImageSettings> image_from_proto(const hvcast::v1::ImageOptions* given, RequestUse use,
                                          const ServerConfig& config, const char* field) {
   const std::string f(field);
   ImageSettings s;
-  if (image.width() != 0 || image.height() != 0) {
-    s.width = image.width();
-    s.height = image.height();
-  }
+  s.quality = use == RequestUse::kStill ? QualityPreset::kFinal : QualityPreset::kInteractive;
+  if (given == nullptr) return s;
+  const hvcast::v1::ImageOptions& image = *given;
+  s.width = image.width();
+  s.height = image.height();
   if (s.width < 1 || s.width > config.max_side) {
     return invalid_argument(f + ".width must be in 1.." + std::to_string(config.max_side) +
                             ", not " + std::to_string(s.width));
@@ -102,6 +104,20 @@ StatusOr<ImageSettings> image_from_proto(const hvcast::v1::ImageOptions& image,
   return s;
 }
 
+StatusOr<ImageSettings> session_image_from_proto(const hvcast::v1::ImageOptions* given,
+                                                 const Scene& scene, const ServerConfig& config,
+                                                 BackendKind backend, const char* field) {
+  HVC_ASSIGN_OR_RETURN(ImageSettings image,
+                       image_from_proto(given, RequestUse::kSession, config, field));
+  if (image.quality == QualityPreset::kReference) {
+    return invalid_argument(std::string(field) +
+                            ".quality REFERENCE is for single frames, not sessions");
+  }
+  const QualityPreset slowest = image.quality_given ? image.quality : QualityPreset::kFinal;
+  HVC_RETURN_IF_ERROR(check_frame_cost(scene, image.width, image.height, slowest, config, backend));
+  return image;
+}
+
 Status check_time(const Scene& scene, double time, const char* field) {
   if (!std::isfinite(time) || time < 0.0 || time > 1.0) {
     return invalid_argument(std::string(field) + " must be a scene time in [0, 1], not " +
@@ -111,9 +127,38 @@ Status check_time(const Scene& scene, double time, const char* field) {
   return ok_status();
 }
 
-std::optional<hvcast::v1::Effects> effects_from_proto(const hvcast::v1::EffectsOverride& e) {
-  if (!e.set()) return std::nullopt;
-  return e.effects();
+StatusOr<std::optional<hvcast::v1::Effects>> effects_from_proto(
+    const hvcast::v1::EffectsOverride& e, const char* field) {
+  if (!e.set()) return std::optional<hvcast::v1::Effects>();
+  if (!hvcast::v1::Effects::OpticalModel_IsValid(e.effects().optical_model())) {
+    return invalid_argument(std::string(field) + ".effects.optical_model: unknown value " +
+                            std::to_string(e.effects().optical_model()));
+  }
+  return std::optional<hvcast::v1::Effects>(e.effects());
+}
+
+double frame_sample_bound(const Scene& scene, int width, int height, QualityPreset quality) {
+  const GridDims d = scene.series->grid().dims;
+  const double diagonal_voxels =
+      std::sqrt(double(d.nx) * d.nx + double(d.ny) * d.ny + double(d.nz) * d.nz);
+  const double steps = diagonal_voxels / double(quality_settings(quality).step_voxels);
+  return double(width) * double(height) * std::ceil(steps);
+}
+
+Status check_frame_cost(const Scene& scene, int width, int height, QualityPreset quality,
+                        const ServerConfig& config, BackendKind backend) {
+  const double limit = config.max_frame_samples > 0    ? config.max_frame_samples
+                       : backend == BackendKind::kCuda ? kDefaultMaxFrameSamplesCuda
+                                                       : kDefaultMaxFrameSamplesCpu;
+  const double bound = frame_sample_bound(scene, width, height, quality);
+  if (bound <= limit) return ok_status();
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "a %dx%d %s frame of this scene may take %.2g trilinear samples, over this "
+                "server's limit of %.2g (--max-frame-gsamples): ask for fewer pixels or a "
+                "faster preset",
+                width, height, quality_name(quality), bound, limit);
+  return resource_exhausted(text);
 }
 
 hvcast::v1::Quality quality_to_proto(QualityPreset q) {
@@ -137,11 +182,12 @@ StatusOr<RenderRequest> render_request_from_proto(const hvcast::v1::FrameRequest
   HVC_RETURN_IF_ERROR(check_time(scene, request.time()));
   r.time = request.time();
   HVC_ASSIGN_OR_RETURN(r.camera, camera_from_proto(request.camera(), scene));
-  HVC_ASSIGN_OR_RETURN(image, image_from_proto(request.image(), config));
+  HVC_ASSIGN_OR_RETURN(image, image_of(request, RequestUse::kStill, config));
   r.width = image.width;
   r.height = image.height;
-  r.quality = image.quality_given ? image.quality : QualityPreset::kFinal;
-  r.effects = effects_from_proto(request.effects());
+  r.quality = image.quality;
+  HVC_ASSIGN_OR_RETURN(r.effects, effects_from_proto(request.effects()));
+  r.priority = WorkPriority::kBatch;
   return r;
 }
 

@@ -16,15 +16,47 @@ struct ImageSettings {
   JpegOptions jpeg;
 };
 
+// What a request is for, which decides what an absent image or an unspecified quality means.
+enum class RequestUse {
+  kStill,    // RenderFrame, RenderSequence: FINAL
+  kSession,  // Interact, CreateSession, session updates: INTERACTIVE, refined when still
+};
+
+// The image a request asks for; the one place its defaults are decided. `image` null (the
+// message absent): 640x480 at the use's default quality. Present: width and height are each
+// required in 1..max_side (0 is refused, as the proto says), enums must be known values.
+StatusOr<ImageSettings> image_from_proto(const hvcast::v1::ImageOptions* image, RequestUse use,
+                                         const ServerConfig& config, const char* field = "image");
+// The same for a message's optional image field.
+template <typename Message>
+StatusOr<ImageSettings> image_of(const Message& m, RequestUse use, const ServerConfig& config,
+                                 const char* field = "image") {
+  return image_from_proto(m.has_image() ? &m.image() : nullptr, use, config, field);
+}
+
+// A session's image: as above, REFERENCE refused (it is for single frames), and the cost checked
+// at the slowest preset the session renders (FINAL when it refines a still view).
+StatusOr<ImageSettings> session_image_from_proto(const hvcast::v1::ImageOptions* image,
+                                                 const Scene& scene, const ServerConfig& config,
+                                                 BackendKind backend, const char* field = "image");
+
 StatusOr<CameraSpec> camera_from_proto(const hvcast::v1::Camera& camera, const Scene& scene,
                                        const char* field = "camera");
-StatusOr<ImageSettings> image_from_proto(const hvcast::v1::ImageOptions& image,
-                                         const ServerConfig& config, const char* field = "image");
 Status check_time(const Scene& scene, double time, const char* field = "time");
-std::optional<hvcast::v1::Effects> effects_from_proto(const hvcast::v1::EffectsOverride& e);
+// The override's effects, or none where it is not set; an enum value this server does not know
+// is an error naming the field.
+StatusOr<std::optional<hvcast::v1::Effects>> effects_from_proto(
+    const hvcast::v1::EffectsOverride& e, const char* field = "effects");
 hvcast::v1::Quality quality_to_proto(QualityPreset q);
 
-// A whole frame request.
+// An upper bound on the trilinear samples a frame of this size and preset takes on `scene`
+// (every pixel marching the grid's diagonal at the preset's step), and the refusal of a frame
+// over the server's limit (ServerConfig::max_frame_samples) with RESOURCE_EXHAUSTED naming both.
+double frame_sample_bound(const Scene& scene, int width, int height, QualityPreset quality);
+Status check_frame_cost(const Scene& scene, int width, int height, QualityPreset quality,
+                        const ServerConfig& config, BackendKind backend);
+
+// A whole frame request (batch priority: it yields to live sessions).
 StatusOr<RenderRequest> render_request_from_proto(const hvcast::v1::FrameRequest& request,
                                                   const Scene& scene, const ServerConfig& config,
                                                   ImageSettings& image);

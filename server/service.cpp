@@ -97,8 +97,8 @@ HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, Backend& backen
                                                   : static_cast<int>(std::max(2u, cores / 2));
   const int renderers = config_.render_workers > 0 ? config_.render_workers
                                                    : (backend.kind() == BackendKind::kCuda ? 4 : 1);
-  pipeline_ =
-      std::make_unique<FramePipeline>(renderers, encoders, metrics_, pool_, config_.planar_jpeg);
+  pipeline_ = std::make_unique<FramePipeline>(renderers, config_.batch_workers, encoders, metrics_,
+                                              pool_, config_.planar_jpeg);
   sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_);
   log::get("server")->info("frames encoded by {}", pipeline_->jpeg_encoder(backend_));
   log::get("server")->info("backend {}; {} render worker(s), {} JPEG encoder(s)",
@@ -240,9 +240,12 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
   }
   ImageSettings image;
   auto req = render_request_from_proto(*request, *(*served)->scene, config_, image);
-  if (!req.ok()) {
+  Status cost = req.ok() ? check_frame_cost(*(*served)->scene, req->width, req->height,
+                                            req->quality, config_, backend_.kind())
+                         : req.status();
+  if (!cost.ok()) {
     ++metrics_.requests_refused;
-    return finish(ctx, to_grpc(req.status()));
+    return finish(ctx, to_grpc(cost));
   }
   auto* reactor = ctx->DefaultReactor();
   FramePipeline::Job job;
@@ -277,7 +280,8 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::CreateSession(
   auto cam = camera_from_proto(camera, *(*served)->scene);
   if (!cam.ok()) return finish(ctx, to_grpc(cam.status()));
   view.camera = *cam;
-  auto image = image_from_proto(request->image(), config_);
+  auto image = session_image_from_proto(request->has_image() ? &request->image() : nullptr,
+                                        *(*served)->scene, config_, backend_.kind());
   if (!image.ok()) return finish(ctx, to_grpc(image.status()));
   view.image = *image;
   auto tokens = sessions_->create_shared(*served, view);
@@ -491,8 +495,15 @@ grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* HvcastServiceImpl::RenderSeq
   if (!request->has_camera()) camera.set_frame_scene(true);
   auto cam = camera_from_proto(camera, scene);
   if (!cam.ok()) return refuse(to_grpc(cam.status()));
-  auto image = image_from_proto(request->image(), config_);
+  auto image = image_of(*request, RequestUse::kStill, config_);
   if (!image.ok()) return refuse(to_grpc(image.status()));
+  if (auto s = check_frame_cost(scene, image->width, image->height, image->quality, config_,
+                                backend_.kind());
+      !s.ok()) {
+    return refuse(to_grpc(s));
+  }
+  auto effects = effects_from_proto(request->effects());
+  if (!effects.ok()) return refuse(to_grpc(effects.status()));
   std::unique_ptr<AudioStream> audio;
   if (!request->audio_probe().empty()) {
     if (!(request->audio_seconds() > 0.0 && request->audio_seconds() <= 600.0)) {
@@ -514,8 +525,9 @@ grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* HvcastServiceImpl::RenderSeq
     r.camera = orbit(*cam, request->orbit_deg() * w, 0.0);
     r.width = image->width;
     r.height = image->height;
-    r.quality = image->quality_given ? image->quality : QualityPreset::kFinal;
-    r.effects = effects_from_proto(request->effects());
+    r.quality = image->quality;
+    r.effects = *effects;
+    r.priority = WorkPriority::kBatch;
     frames.push_back(r);
   }
   return new SequenceReactor(*this, *served, std::move(frames), image->jpeg, std::move(audio),
@@ -689,11 +701,10 @@ class InteractReactor final
     hvcast::v1::Camera camera = a.camera();
     if (!a.has_camera()) camera.set_frame_scene(true);
     HVC_ASSIGN_OR_RETURN(view.camera, camera_from_proto(camera, scene, "attach.camera"));
-    HVC_ASSIGN_OR_RETURN(view.image,
-                         image_from_proto(a.image(), service_.config(), "attach.image"));
-    if (view.image.quality == QualityPreset::kReference) {
-      return invalid_argument("attach.image.quality REFERENCE is for single frames, not sessions");
-    }
+    HVC_ASSIGN_OR_RETURN(
+        view.image,
+        session_image_from_proto(a.has_image() ? &a.image() : nullptr, scene, service_.config(),
+                                 served->renderer->backend().kind(), "attach.image"));
     HVC_ASSIGN_OR_RETURN(auto s, service_.sessions().create_private(served, view));
     if (a.audio() || !a.probe().empty()) {
       std::string probe = a.probe();

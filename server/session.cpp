@@ -60,16 +60,15 @@ Status Session::apply(const hvcast::v1::ClientUpdate& u) {
         view_.loop = u.play().loop();
         break;
       case hvcast::v1::ClientUpdate::kImage: {
-        HVC_ASSIGN_OR_RETURN(ImageSettings image, image_from_proto(u.image(), config_));
-        if (image.quality == QualityPreset::kReference) {
-          return invalid_argument("image.quality REFERENCE is for single frames, not sessions");
-        }
-        view_.image = image;
+        HVC_ASSIGN_OR_RETURN(view_.image,
+                             session_image_from_proto(&u.image(), *scene_->scene, config_,
+                                                      scene_->renderer->backend().kind()));
         break;
       }
-      case hvcast::v1::ClientUpdate::kEffects:
-        view_.effects = effects_from_proto(u.effects());
+      case hvcast::v1::ClientUpdate::kEffects: {
+        HVC_ASSIGN_OR_RETURN(view_.effects, effects_from_proto(u.effects()));
         break;
+      }
       case hvcast::v1::ClientUpdate::kProbe:
         break;  // below, outside the lock's first part
       default:

@@ -61,6 +61,7 @@ gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)
 add_executable(hvcast_server_tests
   server/service_test.cpp
   server/bad_input_test.cpp
+  server/hardening_test.cpp
   client/client_cli_test.cpp
 )
 add_dependencies(hvcast_server_tests hvcast-client)

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/backend/work_priority.h"
 #include "core/util/status.h"
 #include "kernels/field/grid_geometry.h"
 #include "kernels/field/grid_index.h"
@@ -50,6 +51,9 @@ struct RenderFrame {
   std::shared_ptr<const NodeVolume> lighting;          // optional, its own grid
   std::shared_ptr<const NodeVolume> gradient[3];       // optional, the geometry's grid
   std::vector<AtomPaint> atoms;
+  // Interactive frames go before batch ones where both are rendering (the CPU pool's grains,
+  // CUDA's stream priorities), so a long batch frame never stalls a live view.
+  WorkPriority priority = WorkPriority::kInteractive;
 };
 
 // Which images a render returns; on CUDA each one is a device-to-host copy, so a server that

@@ -199,29 +199,34 @@ class CpuBackend final : public Backend {
     else
       out.rgb.clear();
     float* rgb = formats.rgb_float ? out.rgb.data() : nullptr;
-    // Rows interleaved over the threads: a molecule in the middle of the image would leave the
-    // threads holding the top and bottom rows idle with contiguous blocks.
-    const long long threads = pool_.size();
+    // One item per four rows (a packet tile's height; one ray at a time, four rows strided over
+    // the image), claimed one at a time: threads stay balanced where the molecule fills the
+    // middle rows, and a batch frame yields to an interactive one within one item.
+    const int items = (h + 3) / 4;
     std::atomic<std::uint64_t> samples{0};
     const PacketIsa packets = packets_fit(volumes) ? packets_ : PacketIsa::kNone;
-    pool_.parallel_for(threads, [&](long long b, long long e) {
-      std::uint64_t local = 0;
-      for (long long p = b; p < e; ++p) {
-        const int first = static_cast<int>(p), stride = static_cast<int>(threads);
-        local += render_some_rows(packets, rp, volumes, first, stride, out.rgb8.data(), rgb);
-      }
-      samples += local;
-    });
+    pool_.parallel_for(items,
+                       [&](long long b, long long e) {
+                         std::uint64_t local = 0;
+                         for (long long p = b; p < e; ++p) {
+                           local += render_some_rows(packets, rp, volumes, static_cast<int>(p),
+                                                     items, out.rgb8.data(), rgb);
+                         }
+                         samples += local;
+                       },
+                       {.priority = frame.priority, .grain = 1});
     out.samples = samples.load();
     // No JPEG encoder here: a JPEG asked for comes back as planes for the caller to encode.
     out.jpeg.clear();
     if (formats.yuv420 || formats.jpeg_quality > 0) {
       const Yuv420Layout l = yuv420_layout(w, h);
       out.yuv420.resize(l.total_bytes());
-      pool_.parallel_for(l.chroma_height, [&](long long b, long long e) {
-        rgb_to_yuv420_rows(out.rgb8.data(), l, static_cast<int>(b), static_cast<int>(e),
-                           out.yuv420.data());
-      });
+      pool_.parallel_for(l.chroma_height,
+                         [&](long long b, long long e) {
+                           rgb_to_yuv420_rows(out.rgb8.data(), l, static_cast<int>(b),
+                                              static_cast<int>(e), out.yuv420.data());
+                         },
+                         {.priority = frame.priority});
     } else {
       out.yuv420.clear();
     }

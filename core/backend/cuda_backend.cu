@@ -284,8 +284,13 @@ struct RenderSlot {
     if (end) cudaEventDestroy(end);
     if (stream) cudaStreamDestroy(stream);
   }
-  Status create() {
-    HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
+  // Interactive slots' streams at the device's highest priority, batch ones at its lowest: the
+  // block scheduler then starts an interactive frame's blocks ahead of a long batch kernel's.
+  Status create(WorkPriority priority) {
+    int least = 0, greatest = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaDeviceGetStreamPriorityRange(&least, &greatest));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithPriority(
+        &stream, cudaStreamNonBlocking, priority == WorkPriority::kInteractive ? greatest : least));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&begin));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&end));
     return ok_status();
@@ -494,31 +499,32 @@ class CudaBackend final : public Backend {
         HVC_ASSIGN_OR_RETURN(device[v->get()], volumes_.device_copy(*v));
       }
     }
-    HVC_ASSIGN_OR_RETURN(std::unique_ptr<RenderSlot> slot, take_slot());
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<RenderSlot> slot, take_slot(frame.priority));
     const Status s = render_on(*slot, frame, device, formats, out);
-    give_back_slot(std::move(slot));
+    give_back_slot(frame.priority, std::move(slot));
     return s;
   }
 
   double last_kernel_ms() const override { return last_kernel_ms_; }
 
  private:
-  StatusOr<std::unique_ptr<RenderSlot>> take_slot() {
+  StatusOr<std::unique_ptr<RenderSlot>> take_slot(WorkPriority priority) {
     {
       std::lock_guard<std::mutex> lock(slots_mutex_);
-      if (!free_slots_.empty()) {
-        auto slot = std::move(free_slots_.back());
-        free_slots_.pop_back();
+      auto& free = free_slots_[static_cast<int>(priority)];
+      if (!free.empty()) {
+        auto slot = std::move(free.back());
+        free.pop_back();
         return StatusOr<std::unique_ptr<RenderSlot>>(std::move(slot));
       }
     }
     auto slot = std::make_unique<RenderSlot>();
-    HVC_RETURN_IF_ERROR(slot->create());
+    HVC_RETURN_IF_ERROR(slot->create(priority));
     return StatusOr<std::unique_ptr<RenderSlot>>(std::move(slot));
   }
-  void give_back_slot(std::unique_ptr<RenderSlot> slot) {
+  void give_back_slot(WorkPriority priority, std::unique_ptr<RenderSlot> slot) {
     std::lock_guard<std::mutex> lock(slots_mutex_);
-    free_slots_.push_back(std::move(slot));
+    free_slots_[static_cast<int>(priority)].push_back(std::move(slot));
   }
 
   // The ray cast, the optional YUV conversion and the copies back, all on the slot's stream.
@@ -656,7 +662,8 @@ class CudaBackend final : public Backend {
   std::mutex volumes_mutex_;
   DeviceVolumeCache volumes_;  // guarded by volumes_mutex_
   std::mutex slots_mutex_;
-  std::vector<std::unique_ptr<RenderSlot>> free_slots_;  // guarded by slots_mutex_
+  // Per priority (WorkPriority's values); guarded by slots_mutex_.
+  std::vector<std::unique_ptr<RenderSlot>> free_slots_[2];
   double last_kernel_ms_ = -1.0;
 };
 

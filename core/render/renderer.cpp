@@ -64,6 +64,7 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   if (evaluate_ms != nullptr) *evaluate_ms = elapsed_ms(t0);
 
   RenderFrame frame;
+  frame.priority = request.priority;
   RenderParams& p = frame.params;
   p.camera = camera;
   p.effects = render_effects(fx);

@@ -27,7 +27,8 @@ struct RenderRequest {
   std::optional<QualitySettings> settings;  // hand-set knobs instead of the preset's
   std::optional<hvcast::v1::Effects> effects;
   std::optional<Vec3f> light_direction;
-  OutputFormats outputs;  // 8-bit RGB unless asked otherwise
+  OutputFormats outputs;                               // 8-bit RGB unless asked otherwise
+  WorkPriority priority = WorkPriority::kInteractive;  // batch work yields to live views
 };
 
 struct RenderedImage {

@@ -6,10 +6,15 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/backend/backend.h"
 #include "core/image/image_io.h"
@@ -95,6 +100,63 @@ inline hvcast::v1::ClientUpdate attach_private(const std::string& scene = "hcn-h
   *a->mutable_camera() = framing();
   *a->mutable_image() = small_image();
   a->set_audio(audio);
+  return u;
+}
+
+// Reads an Interact stream on a thread, collecting frames until told to stop.
+struct StreamReader {
+  std::unique_ptr<grpc::ClientContext> ctx = std::make_unique<grpc::ClientContext>();
+  std::unique_ptr<grpc::ClientReaderWriter<hvcast::v1::ClientUpdate, hvcast::v1::ServerEvent>>
+      stream;
+  std::thread thread;
+  std::atomic<int> frames{0}, audio{0}, finals{0};
+  std::atomic<bool> paused{false};
+  std::mutex mutex;
+  std::set<std::string> jpegs;
+  std::vector<std::string> roles;
+  std::uint64_t last_skipped = 0;
+  grpc::Status status;
+
+  void open(hvcast::v1::HvcastService::Stub& stub, const hvcast::v1::ClientUpdate& attach) {
+    stream = stub.Interact(ctx.get());
+    ASSERT_TRUE(stream->Write(attach));
+    thread = std::thread([this] {
+      hvcast::v1::ServerEvent e;
+      for (;;) {
+        while (paused) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        if (!stream->Read(&e)) break;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (e.has_frame()) {
+          ++frames;
+          if (e.frame().quality() == hvcast::v1::FINAL) ++finals;
+          jpegs.insert(e.frame().jpeg());
+          last_skipped = e.frame().frames_skipped();
+        } else if (e.has_audio()) {
+          ++audio;
+        } else if (e.has_notice()) {
+          roles.push_back(e.notice().role());
+        }
+      }
+    });
+  }
+  void close() {
+    stream->WritesDone();
+    thread.join();
+    status = stream->Finish();
+  }
+  bool wait_for(const std::function<bool()>& done, int ms = 10000) {
+    for (int i = 0; i < ms / 10; ++i) {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return done();
+  }
+};
+
+inline hvcast::v1::ClientUpdate camera_update(std::uint64_t seq, double azimuth) {
+  hvcast::v1::ClientUpdate u;
+  u.set_client_sequence(seq);
+  *u.mutable_camera() = framing(azimuth, 20);
   return u;
 }
 

@@ -18,9 +18,11 @@
 namespace hvc {
 namespace {
 
+using testing::camera_update;
 using testing::framing;
 using testing::set_deadline;
 using testing::small_image;
+using testing::StreamReader;
 using testing::TestServer;
 namespace v1 = hvcast::v1;
 
@@ -149,62 +151,6 @@ TEST(Service, SequenceReturnsFramesInOrderWithAudioThatDecodes) {
   ASSERT_TRUE(pcm.ok()) << pcm.status().to_string();
   EXPECT_EQ(pcm->size(), 48000u);
   EXPECT_GT(pitches.front(), pitches.back());  // N-C lengthens from HCN to HNC
-}
-
-// Reads an Interact stream on a thread, collecting frames until told to stop.
-struct StreamReader {
-  std::unique_ptr<grpc::ClientContext> ctx = std::make_unique<grpc::ClientContext>();
-  std::unique_ptr<grpc::ClientReaderWriter<v1::ClientUpdate, v1::ServerEvent>> stream;
-  std::thread thread;
-  std::atomic<int> frames{0}, audio{0}, finals{0};
-  std::atomic<bool> paused{false};
-  std::mutex mutex;
-  std::set<std::string> jpegs;
-  std::vector<std::string> roles;
-  std::uint64_t last_skipped = 0;
-  grpc::Status status;
-
-  void open(v1::HvcastService::Stub& stub, const v1::ClientUpdate& attach) {
-    stream = stub.Interact(ctx.get());
-    ASSERT_TRUE(stream->Write(attach));
-    thread = std::thread([this] {
-      v1::ServerEvent e;
-      for (;;) {
-        while (paused) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        if (!stream->Read(&e)) break;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (e.has_frame()) {
-          ++frames;
-          if (e.frame().quality() == v1::FINAL) ++finals;
-          jpegs.insert(e.frame().jpeg());
-          last_skipped = e.frame().frames_skipped();
-        } else if (e.has_audio()) {
-          ++audio;
-        } else if (e.has_notice()) {
-          roles.push_back(e.notice().role());
-        }
-      }
-    });
-  }
-  void close() {
-    stream->WritesDone();
-    thread.join();
-    status = stream->Finish();
-  }
-  bool wait_for(const std::function<bool()>& done, int ms = 10000) {
-    for (int i = 0; i < ms / 10; ++i) {
-      if (done()) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return done();
-  }
-};
-
-v1::ClientUpdate camera_update(std::uint64_t seq, double azimuth) {
-  v1::ClientUpdate u;
-  u.set_client_sequence(seq);
-  *u.mutable_camera() = framing(azimuth, 20);
-  return u;
 }
 
 TEST(Service, PrivateSessionStreamsFramesAndAudioAndRefinesWhenTheCameraStops) {

@@ -1,0 +1,162 @@
+// One client never harms another: batch work does not stall live views, costly requests are
+// refused up front, and the API says what its defaults are. Against a real server over gRPC.
+#include <gtest/gtest.h>
+
+#include <future>
+#include <thread>
+
+#include "server/server_support.h"
+
+namespace hvc {
+namespace {
+
+using testing::camera_update;
+using testing::framing;
+using testing::set_deadline;
+using testing::small_image;
+using testing::StreamReader;
+using testing::TestServer;
+namespace v1 = hvcast::v1;
+
+// Keeps a session's camera moving, as a user dragging would, until stopped.
+class Dragger {
+ public:
+  explicit Dragger(StreamReader& r)
+      : thread_([this, &r] {
+          for (std::uint64_t seq = 2; !stop_; ++seq) {
+            if (!r.stream->Write(camera_update(seq, double(seq % 360)))) return;
+            std::this_thread::sleep_for(std::chrono::milliseconds(8));
+          }
+        }) {}
+  ~Dragger() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+TEST(Fairness, AnInteractiveSessionKeepsGettingFramesWhileALargeBatchFrameRenders) {
+  TestServer server;
+  auto stub = server.stub();
+  StreamReader live;
+  live.open(*stub, testing::attach_private());
+  ASSERT_TRUE(live.wait_for([&] { return live.frames > 0; }));
+  Dragger drag(live);
+
+  // A 4K final frame takes over a second on two cores: before the lanes, the live session got
+  // no frame at all while it rendered.
+  v1::FrameRequest big;
+  big.set_scene("hcn-hnc");
+  big.set_time(0.3);
+  *big.mutable_camera() = framing();
+  *big.mutable_image() = small_image(3840, 2160, v1::FINAL);
+  std::atomic<int> frames_at_end{-1};
+  const int frames_at_start = live.frames.load();
+  auto batch = std::async(std::launch::async, [&] {
+    grpc::ClientContext ctx;
+    set_deadline(ctx, 120);
+    v1::Frame f;
+    const grpc::Status s = stub->RenderFrame(&ctx, big, &f);
+    frames_at_end = live.frames.load();
+    return s;
+  });
+  const grpc::Status s = batch.get();
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const int during = frames_at_end - frames_at_start;
+  std::printf("live frames while the 4K frame rendered: %d\n", during);
+  EXPECT_GE(during, 10);
+  live.close();
+}
+
+TEST(Fairness, AFrameOverTheCostLimitIsRefusedUpFrontNamingTheLimit) {
+  TestServer server;
+  auto stub = server.stub();
+  v1::FrameRequest req;
+  req.set_scene("hcn-hnc");
+  *req.mutable_camera() = framing();
+  *req.mutable_image() = small_image(3840, 2160, v1::REFERENCE);
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  v1::Frame f;
+  const auto started = std::chrono::steady_clock::now();
+  const grpc::Status s = stub->RenderFrame(&ctx, req, &f);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_NE(s.error_message().find("3840x2160 reference"), std::string::npos) << s.error_message();
+  EXPECT_NE(s.error_message().find("limit"), std::string::npos);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(2));
+
+  // A session whose still view would refine past the limit is refused at attach.
+  server::ServerConfig tight;
+  tight.max_frame_samples = 1e5;  // under a 64x48 draft frame of the built-in grid
+  TestServer small(tight);
+  auto stub2 = small.stub();
+  StreamReader r;
+  r.open(*stub2, testing::attach_private());
+  r.close();
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
+      << r.status.error_message();
+}
+
+TEST(RequestDefaults, AnAbsentImageIs640x480AtTheRequestsOwnDefaultQuality) {
+  TestServer server;
+  auto stub = server.stub();
+  v1::FrameRequest req;
+  req.set_scene("hcn-hnc");
+  *req.mutable_camera() = framing();
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 30);
+  v1::Frame f;
+  ASSERT_TRUE(stub->RenderFrame(&ctx, req, &f).ok());
+  EXPECT_EQ(f.width(), 640);
+  EXPECT_EQ(f.height(), 480);
+  EXPECT_EQ(f.quality(), v1::FINAL);  // a still frame
+
+  v1::ClientUpdate attach = testing::attach_private();
+  attach.mutable_attach()->clear_image();
+  StreamReader r;
+  r.open(*stub, attach);
+  ASSERT_TRUE(r.wait_for([&] { return r.frames > 0; }));
+  r.close();
+  EXPECT_TRUE(r.status.ok()) << r.status.error_message();
+}
+
+TEST(RequestDefaults, AZeroSideOrAnUnknownEnumIsRefusedNamingTheField) {
+  TestServer server;
+  auto stub = server.stub();
+  auto refused = [&](const v1::FrameRequest& req) {
+    grpc::ClientContext ctx;
+    set_deadline(ctx, 10);
+    v1::Frame f;
+    return stub->RenderFrame(&ctx, req, &f);
+  };
+  v1::FrameRequest req;
+  req.set_scene("hcn-hnc");
+  *req.mutable_camera() = framing();
+  req.mutable_image()->set_quality(v1::DRAFT);  // present, but no size
+  grpc::Status s = refused(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("image.width must be in 1.."), std::string::npos)
+      << s.error_message();
+
+  *req.mutable_image() = small_image(32, 24);
+  req.mutable_effects()->set_set(true);
+  req.mutable_effects()->mutable_effects()->set_optical_model(
+      static_cast<v1::Effects::OpticalModel>(7));
+  s = refused(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("effects.effects.optical_model: unknown value 7"),
+            std::string::npos)
+      << s.error_message();
+
+  req.clear_effects();
+  req.mutable_image()->set_quality(static_cast<v1::Quality>(9));
+  s = refused(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("image.quality: unknown value 9"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hvc
