@@ -5,6 +5,7 @@ add_library(hvcast_server STATIC
   frame_pipeline.cpp
   session.cpp
   service.cpp
+  interact_stream.cpp
   server.cpp
 )
 add_library(hvcast::server ALIAS hvcast_server)

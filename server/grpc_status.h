@@ -8,7 +8,17 @@
 
 namespace hvc::server {
 
-inline grpc::Status to_grpc(const Status& s) {
+// The most of a message that goes back: a safety net under quote_input() (core/util/status.h), so
+// no message can overflow gRPC's metadata and turn into another error.
+inline constexpr std::size_t kMaxStatusMessageBytes = 2048;
+
+inline std::string bounded_message(const std::string& m) {
+  if (m.size() <= kMaxStatusMessageBytes) return m;
+  return m.substr(0, kMaxStatusMessageBytes) + "... (" + std::to_string(m.size()) + " bytes)";
+}
+
+inline grpc::Status to_grpc(const Status& status) {
+  const Status s(status.code(), bounded_message(status.message()));
   switch (s.code()) {
     case StatusCode::kOk:
       return grpc::Status::OK;

@@ -37,7 +37,7 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::find(const std::string& na
   if (it == scenes_.end()) {
     std::string known;
     for (const auto& [n, s] : scenes_) known += (known.empty() ? "" : ", ") + n;
-    return not_found("no scene '" + name + "' (scenes: " + known + ")");
+    return not_found("no scene " + quote_input(name) + " (scenes: " + known + ")");
   }
   return it->second;
 }
@@ -55,18 +55,19 @@ StatusOr<std::string> SceneRegistry::confined_path(const std::string& name) cons
   }
   const fs::path rel(name);
   if (name.empty() || rel.is_absolute()) {
-    return invalid_argument("scene file '" + name +
-                            "' must be a relative name in the scene folder");
+    return invalid_argument("scene file " + quote_input(name) +
+                            " must be a relative name in the scene folder");
   }
   for (const auto& part : rel) {
-    if (part == "..") return invalid_argument("scene file '" + name + "' may not contain '..'");
+    if (part == "..")
+      return invalid_argument("scene file " + quote_input(name) + " may not contain '..'");
   }
   std::error_code ec;
   const fs::path root = fs::weakly_canonical(config_.scenes_dir, ec);
   const fs::path full = fs::weakly_canonical(root / rel, ec);
   const std::string r = root.string(), f = full.string();
   if (ec || f.compare(0, r.size(), r) != 0 || (f.size() > r.size() && f[r.size()] != '/')) {
-    return invalid_argument("scene file '" + name + "' leads out of the scene folder");
+    return invalid_argument("scene file " + quote_input(name) + " leads out of the scene folder");
   }
   return f;
 }
@@ -74,11 +75,12 @@ StatusOr<std::string> SceneRegistry::confined_path(const std::string& name) cons
 StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_file(const std::string& name,
                                                                 bool replace) {
   HVC_ASSIGN_OR_RETURN(const std::string path, confined_path(name));
-  if (!fs::is_regular_file(path)) return not_found("no scene file '" + name + "' in the folder");
+  if (!fs::is_regular_file(path))
+    return not_found("no scene file " + quote_input(name) + " in the folder");
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec || size > config_.max_scene_bytes) {
-    return invalid_argument("scene file '" + name + "' is larger than " +
+    return invalid_argument("scene file " + quote_input(name) + " is larger than " +
                             std::to_string(config_.max_scene_bytes) + " bytes");
   }
   HVC_ASSIGN_OR_RETURN(Scene scene, load_scene_file(path));
@@ -91,11 +93,12 @@ Status check_client_series(const std::string& series) {
   if (series.rfind("builtin:", 0) == 0) return ok_status();
   const fs::path p(series);
   if (series.empty() || p.is_absolute()) {
-    return invalid_argument("scene series '" + series +
-                            "' must be builtin:NAME or a manifest relative to the scene folder");
+    return invalid_argument("scene series " + quote_input(series) +
+                            " must be builtin:NAME or a manifest relative to the scene folder");
   }
   for (const auto& part : p) {
-    if (part == "..") return invalid_argument("scene series '" + series + "' may not contain '..'");
+    if (part == "..")
+      return invalid_argument("scene series " + quote_input(series) + " may not contain '..'");
   }
   return ok_status();
 }
@@ -124,8 +127,8 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_spec(const hvcast::v1
       (config_.scenes_dir.empty() ? std::string("client") : config_.scenes_dir) + "/" +
       (spec.name().empty() ? "scene" : spec.name()) + ".json";
   if (spec.series().rfind("builtin:", 0) != 0 && config_.scenes_dir.empty()) {
-    return failed_precondition("scene series '" + spec.series() +
-                               "' needs a scene folder on the server; use builtin:hcn-hnc");
+    return failed_precondition("scene series " + quote_input(spec.series()) +
+                               " needs a scene folder on the server; use builtin:hcn-hnc");
   }
   HVC_ASSIGN_OR_RETURN(Scene scene, load_scene_spec(spec, origin));
   return add(std::move(scene), false, replace);

@@ -10,6 +10,8 @@
 #include "core/chem/elements.h"
 #include "core/util/log.h"
 #include "server/grpc_status.h"
+#include "server/interact_stream.h"
+#include "server/stream_outbox.h"
 
 namespace hvc::server {
 
@@ -33,24 +35,6 @@ grpc::ServerUnaryReactor* finish(grpc::CallbackServerContext* ctx, const grpc::S
   r->Finish(s);
   return r;
 }
-
-// A token bucket: at most `rate` updates per second, bursts of `rate`.
-class RateLimit {
- public:
-  explicit RateLimit(double rate) : rate_(rate), tokens_(rate) {}
-  bool allow() {
-    const auto now = std::chrono::steady_clock::now();
-    tokens_ = std::min(rate_, tokens_ + rate_ * std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-    if (tokens_ < 1.0) return false;
-    tokens_ -= 1.0;
-    return true;
-  }
-
- private:
-  double rate_, tokens_;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 }  // namespace
 
@@ -284,7 +268,7 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::CreateSession(
                                         *(*served)->scene, config_, backend_.kind());
   if (!image.ok()) return finish(ctx, to_grpc(image.status()));
   view.image = *image;
-  auto tokens = sessions_->create_shared(*served, view);
+  auto tokens = sessions_->create_shared(*served, view, client_host(ctx->peer()));
   if (!tokens.ok()) return finish(ctx, to_grpc(tokens.status()));
   *response = *tokens;
   return finish(ctx, grpc::Status::OK);
@@ -328,7 +312,11 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
         jpeg_(jpeg),
         audio_(std::move(audio)),
         t0_(t0),
-        t1_(t1) {
+        t1_(t1),
+        // Every item in order, none dropped: the pipeline holds one frame ahead, so the queue
+        // holds at most one frame and its share of audio.
+        outbox_([this](hvcast::v1::SequenceItem& item) { write(item); },
+                [this](const grpc::Status& s) { Finish(s); }) {
     ++service_.metrics().clients;
     if (audio_) {
       audio_samples_ = static_cast<std::int64_t>(std::llround(audio_seconds * 48000.0));
@@ -341,21 +329,12 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
 
   void OnWriteDone(bool ok) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    writing_ = false;
-    if (deferred_finish_) {
-      deferred_finish_ = false;
-      Finish(finish_status_);
-      return;
-    }
-    if (!ok) {
-      finish_locked(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
-      return;
-    }
-    write_next_locked();
+    outbox_.write_done(ok);
+    finish_when_done_locked();
   }
   void OnCancel() override {
     std::lock_guard<std::mutex> lock(mutex_);
-    finish_locked(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
+    outbox_.finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
   }
   // Never blocks: with a frame still in the pipeline, its completion deletes the reactor.
   void OnDone() override {
@@ -368,8 +347,14 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
   }
 
  private:
+  void write(hvcast::v1::SequenceItem& item) {
+    if (item.has_frame()) ++service_.metrics().frames_sent;
+    if (item.has_audio()) ++service_.metrics().audio_packets_sent;
+    StartWrite(&item);
+  }
+
   void submit_locked() {
-    if (next_ >= frames_.size() || in_pipeline_ || finished_) return;
+    if (next_ >= frames_.size() || in_pipeline_ || outbox_.finished()) return;
     FramePipeline::Job job;
     job.scene = scene_;
     job.request = frames_[next_];
@@ -387,15 +372,16 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
       delete this;
       return;
     }
-    if (finished_) return;
+    if (outbox_.finished()) return;
     if (!f.ok()) {
-      finish_locked(to_grpc(f.status()));
+      outbox_.finish(to_grpc(f.status()));
       return;
     }
     hvcast::v1::SequenceItem item;
     fill_frame(**f, next_ + 1, 0, item.mutable_frame());
-    queue_.push_back(std::move(item));
     ++next_;
+    submit_locked();  // render the next frame while this one is written
+    outbox_.push_ordered(std::move(item));
     // The audio up to this frame's share of the sequence, in packet order.
     if (audio_) {
       const std::int64_t until = audio_packets_ * static_cast<std::int64_t>(next_) /
@@ -405,44 +391,25 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
                                            double(std::max<std::int64_t>(audio_samples_, 1)));
         auto packet = audio_->next(t0_ + (t1_ - t0_) * w);
         if (!packet.ok()) {
-          finish_locked(to_grpc(packet.status().with_context("audio_probe")));
+          outbox_.finish(to_grpc(packet.status().with_context("audio_probe")));
           return;
         }
         StampedAudio a{std::move(packet).value(), audio_->sonifier().probe().id,
                        audio_->pre_skip()};
         hvcast::v1::SequenceItem audio_item;
         fill_audio(a, audio_item.mutable_audio());
-        queue_.push_back(std::move(audio_item));
+        outbox_.push_ordered(std::move(audio_item));
         ++audio_done_;
       }
     }
-    submit_locked();  // render the next frame while this one is written
-    write_next_locked();
+    finish_when_done_locked();
   }
 
-  void write_next_locked() {
-    if (writing_ || finished_) return;
-    if (queue_.empty()) {
-      if (next_ >= frames_.size() && !in_pipeline_) finish_locked(grpc::Status::OK);
-      return;
+  // OK once every frame was rendered and every item written.
+  void finish_when_done_locked() {
+    if (next_ >= frames_.size() && !in_pipeline_ && outbox_.drained()) {
+      outbox_.finish(grpc::Status::OK);
     }
-    current_ = std::move(queue_.front());
-    queue_.pop_front();
-    if (current_.has_frame()) ++service_.metrics().frames_sent;
-    if (current_.has_audio()) ++service_.metrics().audio_packets_sent;
-    writing_ = true;
-    StartWrite(&current_);
-  }
-
-  void finish_locked(const grpc::Status& s) {
-    if (finished_) return;
-    finished_ = true;
-    if (writing_) {  // Finish only once the write in flight is done
-      deferred_finish_ = true;
-      finish_status_ = s;
-      return;
-    }
-    Finish(s);
   }
 
   HvcastServiceImpl& service_;
@@ -455,11 +422,8 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
 
   std::mutex mutex_;
   std::size_t next_ = 0;
-  bool in_pipeline_ = false, writing_ = false, finished_ = false, done_ = false;
-  bool deferred_finish_ = false;
-  grpc::Status finish_status_;
-  std::deque<hvcast::v1::SequenceItem> queue_;
-  hvcast::v1::SequenceItem current_;
+  bool in_pipeline_ = false, done_ = false;
+  StreamOutbox<hvcast::v1::SequenceItem> outbox_;
 };
 
 }  // namespace
@@ -535,271 +499,11 @@ grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* HvcastServiceImpl::RenderSeq
 }
 
 // ---------------------------------------------------------------------------------------------
-// Interact: one stream of a private or shared session.
+// Interact: server/interact_stream.cpp.
 
-namespace {
-
-class InteractReactor final
-    : public grpc::ServerBidiReactor<hvcast::v1::ClientUpdate, hvcast::v1::ServerEvent>,
-      public FrameSink {
- public:
-  explicit InteractReactor(HvcastServiceImpl& service)
-      : service_(service), limit_(service.config().max_updates_per_second) {
-    ++service_.metrics().clients;
-    StartRead(&update_);
-  }
-
-  // -- reading: updates from the client
-  void OnReadDone(bool ok) override {
-    if (!ok) {  // the client closed its side or went away
-      end(grpc::Status::OK);
-      return;
-    }
-    if (!limit_.allow()) {
-      ++service_.metrics().requests_refused;
-      end(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                       "more than " + std::to_string(service_.config().max_updates_per_second) +
-                           " updates per second"));
-      return;
-    }
-    const Status s = handle(update_);
-    if (!s.ok()) {
-      ++service_.metrics().requests_refused;
-      end(to_grpc(s));
-      return;
-    }
-    StartRead(&update_);
-  }
-
-  // -- FrameSink: what the session offers
-  void offer_frame(const std::shared_ptr<const EncodedFrame>& frame) override {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    if (finished_) return;
-    if (pending_frame_) {
-      ++skipped_;  // latest frame wins: the one waiting is never sent
-      ++service_.metrics().frames_skipped;
-    }
-    pending_frame_ = frame;
-    write_next_locked();
-  }
-  void offer_audio(const std::shared_ptr<const StampedAudio>& audio) override {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    if (finished_) return;
-    if (audio_.size() >= 50) audio_.pop_front();  // a second behind: drop the oldest
-    audio_.push_back(audio);
-    write_next_locked();
-  }
-  void offer_notice(const hvcast::v1::SessionNotice& notice) override {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    if (finished_) return;
-    notices_.push_back(notice);
-    write_next_locked();
-  }
-  bool wants_frame() override {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    return !finished_ && !pending_frame_;
-  }
-  void end(const grpc::Status& status) override {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    if (finished_) return;
-    finished_ = true;
-    if (writing_) {
-      finish_status_ = status;  // after the write in flight completes
-      finish_after_write_ = true;
-    } else {
-      Finish(status);
-    }
-  }
-
-  // -- writing
-  void OnWriteDone(bool ok) override {
-    bool frame_sent = false;
-    {
-      std::lock_guard<std::recursive_mutex> lock(mutex_);
-      writing_ = false;
-      frame_sent = event_.has_frame();
-      if (finish_after_write_) {
-        finish_after_write_ = false;
-        Finish(finish_status_);
-        return;
-      }
-      if (!ok) {
-        finished_ = true;
-        Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
-        return;
-      }
-      write_next_locked();
-    }
-    if (frame_sent) {
-      if (auto s = session(); s) s->sink_ready();
-    }
-  }
-  void OnCancel() override { end(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled")); }
-  void OnDone() override {
-    {
-      std::lock_guard<std::recursive_mutex> lock(mutex_);
-      finished_ = true;
-    }
-    std::shared_ptr<Session> s = session();
-    if (s) {
-      s->remove_sink(this);
-      service_.sessions().release(s);
-    }
-    --service_.metrics().clients;
-    delete this;
-  }
-
- private:
-  std::shared_ptr<Session> session() {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    return session_;
-  }
-
-  void notice(const std::string& role, const std::string& message) {
-    hvcast::v1::SessionNotice n;
-    auto s = session();
-    n.set_session_id(s ? s->id() : "");
-    n.set_role(role);
-    n.set_message(message);
-    offer_notice(n);
-  }
-
-  Status handle(const hvcast::v1::ClientUpdate& u) {
-    if (!session()) {
-      if (u.update_case() != hvcast::v1::ClientUpdate::kAttach) {
-        return invalid_argument("the first update of a stream must be attach");
-      }
-      return attach(u.attach());
-    }
-    if (u.update_case() == hvcast::v1::ClientUpdate::kAttach) {
-      return invalid_argument("attach: this stream is attached already");
-    }
-    if (u.update_case() == hvcast::v1::ClientUpdate::kDetach) {
-      if (driver_) return invalid_argument("detach: only a viewer of a shared session detaches");
-      return detach();
-    }
-    if (!driver_) {
-      notice("viewer", "ignored: viewers do not drive the session (send detach for your own view)");
-      return ok_status();
-    }
-    return session()->apply(u);
-  }
-
-  Status attach(const hvcast::v1::Attach& a) {
-    if (!a.session_id().empty()) {
-      HVC_ASSIGN_OR_RETURN(SessionRole role, service_.sessions().join(a.session_id(), a.token()));
-      driver_ = role.presenter;
-      set_session(role.session);
-      notice(driver_ ? "presenter" : "viewer", "joined shared session");
-      return ok_status();
-    }
-    HVC_ASSIGN_OR_RETURN(auto served, service_.scenes().find(a.scene()));
-    SessionView view;
-    const Scene& scene = *served->scene;
-    HVC_RETURN_IF_ERROR(check_time(scene, a.time(), "attach.time"));
-    view.time = a.time();
-    hvcast::v1::Camera camera = a.camera();
-    if (!a.has_camera()) camera.set_frame_scene(true);
-    HVC_ASSIGN_OR_RETURN(view.camera, camera_from_proto(camera, scene, "attach.camera"));
-    HVC_ASSIGN_OR_RETURN(
-        view.image,
-        session_image_from_proto(a.has_image() ? &a.image() : nullptr, scene, service_.config(),
-                                 served->renderer->backend().kind(), "attach.image"));
-    HVC_ASSIGN_OR_RETURN(auto s, service_.sessions().create_private(served, view));
-    if (a.audio() || !a.probe().empty()) {
-      std::string probe = a.probe();
-      if (probe.empty()) {
-        if (scene.probes.empty()) return not_found("attach.audio: scene has no probe");
-        probe = scene.probes.front().id;
-      }
-      const Status audio = s->set_audio_probe(probe);
-      if (!audio.ok()) {
-        service_.sessions().release(s);
-        return audio.with_context("attach.probe");
-      }
-    }
-    driver_ = true;
-    set_session(s);
-    notice("private", "session started");
-    return ok_status();
-  }
-
-  Status detach() {
-    auto shared = session();
-    SessionView view = shared->view();
-    HVC_ASSIGN_OR_RETURN(auto own, service_.sessions().create_private(shared->scene(), view));
-    shared->remove_sink(this);
-    {
-      std::lock_guard<std::recursive_mutex> lock(mutex_);
-      session_ = own;
-    }
-    driver_ = true;
-    own->add_sink(this);
-    notice("detached", "your own view from now on");
-    own->sink_ready();
-    return ok_status();
-  }
-
-  void set_session(std::shared_ptr<Session> s) {
-    {
-      std::lock_guard<std::recursive_mutex> lock(mutex_);
-      session_ = s;
-    }
-    s->add_sink(this);
-    s->sink_ready();
-  }
-
-  void write_next_locked() {
-    if (writing_ || finished_) return;
-    event_.Clear();
-    if (!notices_.empty()) {
-      *event_.mutable_notice() = notices_.front();
-      notices_.pop_front();
-    } else if (!audio_.empty()) {
-      fill_audio(*audio_.front(), event_.mutable_audio());
-      audio_.pop_front();
-      ++service_.metrics().audio_packets_sent;
-    } else if (pending_frame_) {
-      fill_frame(*pending_frame_, ++sent_, skipped_, event_.mutable_frame());
-      pending_frame_.reset();
-      ++service_.metrics().frames_sent;
-    } else {
-      return;
-    }
-    writing_ = true;
-    StartWrite(&event_);
-  }
-
-  HvcastServiceImpl& service_;
-  RateLimit limit_;
-  hvcast::v1::ClientUpdate update_;
-  bool driver_ = false;  // touched by the read side only
-
-  std::recursive_mutex mutex_;
-  std::shared_ptr<Session> session_;
-  std::shared_ptr<const EncodedFrame> pending_frame_;
-  std::deque<std::shared_ptr<const StampedAudio>> audio_;
-  std::deque<hvcast::v1::SessionNotice> notices_;
-  hvcast::v1::ServerEvent event_;  // the message being written; lives until OnWriteDone
-  bool writing_ = false, finished_ = false, finish_after_write_ = false;
-  grpc::Status finish_status_;
-  std::uint64_t sent_ = 0, skipped_ = 0;
-};
-
-}  // namespace
-
-grpc::ServerBidiReactor<hvcast::v1::ClientUpdate, hvcast::v1::ServerEvent>*
-HvcastServiceImpl::Interact(grpc::CallbackServerContext* ctx) {
-  if (auto s = authorize(ctx); !s.ok()) {
-    class Refused final
-        : public grpc::ServerBidiReactor<hvcast::v1::ClientUpdate, hvcast::v1::ServerEvent> {
-     public:
-      explicit Refused(const grpc::Status& s) { Finish(s); }
-      void OnDone() override { delete this; }
-    };
-    return new Refused(s);
-  }
-  return new InteractReactor(*this);
+grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* HvcastServiceImpl::Interact(
+    grpc::CallbackServerContext* ctx) {
+  return start_interact(*this, ctx);
 }
 
 }  // namespace hvc::server

@@ -13,7 +13,21 @@
 
 namespace hvc::server {
 
-class HvcastServiceImpl final : public hvcast::v1::HvcastService::CallbackService {
+// Every method on the callback API; Interact registered raw (ByteBuffer in and out) so that its
+// reactor parses updates itself and can tell malformed bytes from a clean end
+// (server/interact_stream.h).
+namespace api = hvcast::v1;
+using ServiceBase = api::HvcastService::WithCallbackMethod_ListScenes<
+    api::HvcastService::WithCallbackMethod_DescribeScene<
+        api::HvcastService::WithCallbackMethod_LoadScene<
+            api::HvcastService::WithCallbackMethod_RenderFrame<
+                api::HvcastService::WithCallbackMethod_RenderSequence<
+                    api::HvcastService::WithCallbackMethod_CreateSession<
+                        api::HvcastService::WithRawCallbackMethod_Interact<
+                            api::HvcastService::WithCallbackMethod_GetStats<
+                                api::HvcastService::Service>>>>>>>>;
+
+class HvcastServiceImpl final : public ServiceBase {
  public:
   HvcastServiceImpl(const ServerConfig& config, Backend& backend);
   ~HvcastServiceImpl() override;
@@ -39,7 +53,7 @@ class HvcastServiceImpl final : public hvcast::v1::HvcastService::CallbackServic
   grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* ctx,
                                           const hvcast::v1::CreateSessionRequest* request,
                                           hvcast::v1::SessionTokens* response) override;
-  grpc::ServerBidiReactor<hvcast::v1::ClientUpdate, hvcast::v1::ServerEvent>* Interact(
+  grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* Interact(
       grpc::CallbackServerContext* ctx) override;
   grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* ctx,
                                      const hvcast::v1::StatsRequest* request,

@@ -116,6 +116,18 @@ void Session::remove_sink(FrameSink* sink) {
   if (sinks_.empty()) idle_since_ = Clock::now();
 }
 
+void Session::announce_presenter(bool present, const std::string& message,
+                                 const FrameSink* except) {
+  hvcast::v1::SessionNotice n;
+  n.set_session_id(id_);
+  n.set_role("viewer");
+  n.set_message(message);
+  n.set_presenter_present(present);
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  for (FrameSink* s : sinks_)
+    if (s != except) s->offer_notice(n);
+}
+
 int Session::sink_count() const {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   return static_cast<int>(sinks_.size());
@@ -281,12 +293,29 @@ StatusOr<std::shared_ptr<Session>> SessionManager::create_private(
   return s;
 }
 
+std::string client_host(const std::string& peer) {
+  const auto colon = peer.rfind(':');
+  const auto scheme = peer.find(':');
+  return colon != std::string::npos && colon != scheme ? peer.substr(0, colon) : peer;
+}
+
 StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
-    std::shared_ptr<ServedScene> scene, SessionView view) {
+    std::shared_ptr<ServedScene> scene, SessionView view, const std::string& creator) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stopping_) return unavailable("server shutting down");
   HVC_RETURN_IF_ERROR(check_capacity());
+  int unjoined = 0;
+  for (const auto& [id, s] : shared_) unjoined += !s.joined && s.creator == creator;
+  if (unjoined >= config_.max_unattached_per_client) {
+    return resource_exhausted("CreateSession: " + std::to_string(unjoined) +
+                              " shared sessions of yours have not been joined yet (the most is " +
+                              std::to_string(config_.max_unattached_per_client) +
+                              "); attach to one, or wait: one nobody joins ends after " +
+                              std::to_string(config_.unattached_session_ms / 1000) + " s");
+  }
   Shared entry;
+  entry.creator = creator;
+  entry.created = Session::Clock::now();
   entry.session = std::make_shared<Session>(random_token(), true, std::move(scene), std::move(view),
                                             pipeline_, metrics_, config_);
   entry.presenter_token = random_token();
@@ -301,19 +330,45 @@ StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
   return t;
 }
 
-StatusOr<SessionRole> SessionManager::join(const std::string& id, const std::string& token) {
+StatusOr<SessionRole> SessionManager::join(const std::string& id, const std::string& token,
+                                           bool take_over, FrameSink* sink) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = shared_.find(id);
-  if (it == shared_.end()) return not_found("attach.session_id: no shared session '" + id + "'");
-  const Shared& s = it->second;
+  if (it == shared_.end())
+    return not_found("attach.session_id: no shared session " + quote_input(id));
+  Shared& s = it->second;
   if (token != s.presenter_token && token != s.viewer_token) {
-    return permission_denied("attach.token: not a token of session '" + id + "'");
+    return permission_denied("attach.token: not a token of session " + quote_input(id));
   }
   if (s.session->sink_count() >= config_.max_viewers) {
-    return resource_exhausted("session '" + id + "' has its maximum of " +
+    return resource_exhausted("session " + quote_input(id) + " has its maximum of " +
                               std::to_string(config_.max_viewers) + " viewers");
   }
-  return SessionRole{s.session, token == s.presenter_token};
+  const bool presenter = token == s.presenter_token;
+  if (presenter && s.presenter != nullptr) {
+    if (!take_over) {
+      return failed_precondition("attach: session " + quote_input(id) +
+                                 " has a presenter already; set attach.take_over to take over");
+    }
+    // Under the manager's lock the replaced stream is still alive: its end goes through
+    // presenter_left, which takes this lock first.
+    s.presenter->demote("another connection took over as presenter");
+  }
+  s.joined = true;
+  if (presenter) s.presenter = sink;
+  return SessionRole{s.session, presenter};
+}
+
+void SessionManager::presenter_left(const std::shared_ptr<Session>& session, FrameSink* sink) {
+  if (!session || !session->shared()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = shared_.find(session->id());
+  if (it == shared_.end() || it->second.presenter != sink) return;
+  it->second.presenter = nullptr;
+  session->announce_presenter(false,
+                              "the presenter left: the view stays as it was until a presenter "
+                              "joins again",
+                              sink);
 }
 
 void SessionManager::release(const std::shared_ptr<Session>& session) {
@@ -355,6 +410,12 @@ void SessionManager::schedule_loop() {
     for (auto& [id, s] : private_) all.push_back(s);
     const auto now = Session::Clock::now();
     for (auto it = shared_.begin(); it != shared_.end();) {
+      if (!it->second.joined &&
+          now - it->second.created > std::chrono::milliseconds(config_.unattached_session_ms)) {
+        log::get("session")->info("shared session {} ended: nobody joined it", it->first);
+        it = shared_.erase(it);
+        continue;
+      }
       const auto idle = it->second.session->idle_since();
       if (idle != Session::Clock::time_point::max() && now - idle > kSharedIdleLimit) {
         log::get("session")->info("shared session {} ended: idle for a minute", it->first);

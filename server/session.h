@@ -46,6 +46,8 @@ class FrameSink {
   virtual void offer_frame(const std::shared_ptr<const EncodedFrame>& frame) = 0;
   virtual void offer_audio(const std::shared_ptr<const StampedAudio>& audio) = 0;
   virtual void offer_notice(const hvcast::v1::SessionNotice& notice) = 0;
+  // Another stream took over as presenter: this one watches from now on.
+  virtual void demote(const std::string& why) = 0;
   // True when a frame offered now would be sent without replacing one still waiting.
   virtual bool wants_frame() = 0;
   // The server ends the stream (shutdown).
@@ -81,6 +83,8 @@ class Session : public std::enable_shared_from_this<Session> {
   void add_sink(FrameSink* sink);
   void remove_sink(FrameSink* sink);
   int sink_count() const;
+  // Tells every sink but `except` (which may be null) that a presenter came or went.
+  void announce_presenter(bool present, const std::string& message, const FrameSink* except);
   // A sink finished a write: it may want the next frame.
   void sink_ready() { maybe_render(); }
   // Wall-clock work: playback, refinement, audio. Called every few milliseconds.
@@ -123,6 +127,10 @@ struct SessionRole {
   bool presenter = false;
 };
 
+// Who asks (the peer's host, port left out), so that sessions nobody joined count against
+// whoever made them.
+std::string client_host(const std::string& peer);
+
 class SessionManager {
  public:
   SessionManager(FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config);
@@ -130,10 +138,18 @@ class SessionManager {
 
   StatusOr<std::shared_ptr<Session>> create_private(std::shared_ptr<ServedScene> scene,
                                                     SessionView view);
+  // A shared session for `creator` (client_host): refused past
+  // ServerConfig::max_unattached_per_client sessions of theirs that nobody has joined yet; one
+  // nobody joins within unattached_session_ms ends.
   StatusOr<hvcast::v1::SessionTokens> create_shared(std::shared_ptr<ServedScene> scene,
-                                                    SessionView view);
-  // Joins a shared session: the presenter token drives, the viewer token watches.
-  StatusOr<SessionRole> join(const std::string& id, const std::string& token);
+                                                    SessionView view, const std::string& creator);
+  // Joins a shared session: the presenter token drives, the viewer token watches. One stream
+  // presents at a time: a second presenter is refused unless it takes over, and then the one it
+  // replaces is demoted to a viewer and told.
+  StatusOr<SessionRole> join(const std::string& id, const std::string& token, bool take_over,
+                             FrameSink* sink);
+  // The presenting stream `sink` ended: the viewers are told.
+  void presenter_left(const std::shared_ptr<Session>& session, FrameSink* sink);
   // Drops a private session when its stream ends (shared ones end when idle for a minute).
   void release(const std::shared_ptr<Session>& session);
 
@@ -145,6 +161,10 @@ class SessionManager {
   struct Shared {
     std::shared_ptr<Session> session;
     std::string presenter_token, viewer_token;
+    std::string creator;
+    Session::Clock::time_point created;
+    bool joined = false;             // any stream attached since it was made
+    FrameSink* presenter = nullptr;  // the presenting stream, while one is attached
   };
   void schedule_loop();
   Status check_capacity() const;

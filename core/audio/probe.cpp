@@ -17,14 +17,15 @@ std::string fmt3(Vec3d v) {
 }
 
 Status probe_error(const std::string& id, const std::string& what) {
-  return invalid_argument("probe '" + id + "': " + what);
+  return invalid_argument("probe " + quote_input(id) + ": " + what);
 }
 
 StatusOr<ProbeTarget> resolve_bond(const std::string& id, const std::string& text,
                                    const std::vector<Atom>& atoms) {
   const std::size_t dash = text.find('-');
   if (dash == std::string::npos || dash == 0 || dash + 1 >= text.size()) {
-    return probe_error(id, "bond '" + text + "' must read A-B (elements like N-C, or indices)");
+    return probe_error(
+        id, "bond " + quote_input(text) + " must read A-B (elements like N-C, or indices)");
   }
   const std::string a = text.substr(0, dash), b = text.substr(dash + 1);
   ProbeTarget t;
@@ -33,14 +34,14 @@ StatusOr<ProbeTarget> resolve_bond(const std::string& id, const std::string& tex
   if (ia && ib) {
     const long long n = static_cast<long long>(atoms.size());
     if (*ia < 0 || *ia >= n || *ib < 0 || *ib >= n) {
-      return probe_error(id,
-                         "bond '" + text + "': the molecule has atoms 0.." + std::to_string(n - 1));
+      return probe_error(
+          id, "bond " + quote_input(text) + ": the molecule has atoms 0.." + std::to_string(n - 1));
     }
     t.atom_a = static_cast<int>(*ia);
     t.atom_b = static_cast<int>(*ib);
   } else {
     const auto za = atomic_number(a), zb = atomic_number(b);
-    if (!za || !zb) return probe_error(id, "bond '" + text + "': unknown element");
+    if (!za || !zb) return probe_error(id, "bond " + quote_input(text) + ": unknown element");
     int found = 0;
     for (std::size_t i = 0; i < atoms.size(); ++i)
       for (std::size_t j = 0; j < atoms.size(); ++j) {
@@ -50,13 +51,15 @@ StatusOr<ProbeTarget> resolve_bond(const std::string& id, const std::string& tex
         t.atom_a = static_cast<int>(i);
         t.atom_b = static_cast<int>(j);
       }
-    if (found == 0) return probe_error(id, "bond '" + text + "': no such pair of atoms");
+    if (found == 0) return probe_error(id, "bond " + quote_input(text) + ": no such pair of atoms");
     if (found > 1) {
-      return probe_error(id, "bond '" + text + "' is ambiguous (" + std::to_string(found) +
+      return probe_error(id, "bond " + quote_input(text) + " is ambiguous (" +
+                                 std::to_string(found) +
                                  " pairs); name the atoms by index, e.g. 0-2");
     }
   }
-  if (t.atom_a == t.atom_b) return probe_error(id, "bond '" + text + "' pairs an atom with itself");
+  if (t.atom_a == t.atom_b)
+    return probe_error(id, "bond " + quote_input(text) + " pairs an atom with itself");
   return t;
 }
 

@@ -54,8 +54,8 @@ StatusOr<ProbeTarget> find_or_parse_probe(const Scene& scene, const std::string&
   if (text.rfind("bond:", 0) != 0 && text.rfind("ray:", 0) != 0) {
     std::string known;
     for (const ProbeTarget& p : scene.probes) known += (known.empty() ? "" : ", ") + p.id;
-    return not_found("scene '" + scene.name + "' has no probe '" + text +
-                     "' (probes: " + (known.empty() ? "none" : known) +
+    return not_found("scene '" + scene.name + "' has no probe " + quote_input(text) +
+                     " (probes: " + (known.empty() ? "none" : known) +
                      "; or give bond:A-B or ray:X,Y,Z:DX,DY,DZ)");
   }
   HVC_ASSIGN_OR_RETURN(const hvcast::v1::Probe spec, parse_probe_arg(text));

@@ -62,7 +62,7 @@ using hvcast::v1::SceneNode;
 using Spec = hvcast::v1::Scene;
 
 Status node_error(const std::string& id, const std::string& field, const std::string& what) {
-  return invalid_argument("node '" + id + "': " + field + ": " + what);
+  return invalid_argument("node " + quote_input(id) + ": " + field + ": " + what);
 }
 
 bool valid_id(const std::string& id) {
@@ -177,8 +177,8 @@ StatusOr<RawNode> classify(const SceneNode& n) {
       break;
     }
     case SceneNode::KIND_NOT_SET:
-      return invalid_argument("node '" + n.id() +
-                              "': has no kind (field, distance_transform, ...)");
+      return invalid_argument("node " + quote_input(n.id()) +
+                              ": has no kind (field, distance_transform, ...)");
   }
   return r;
 }
@@ -203,7 +203,7 @@ const char* reference_wants(const std::string& field) {
 }  // namespace
 
 StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSeries> series) {
-  const std::string where = "scene '" + spec.name() + "'";
+  const std::string where = "scene " + quote_input(spec.name());
   if (!valid_id(spec.name()))
     return invalid_argument(where + ": name must be 1-64 letters, digits, '-' or '_'");
   std::map<std::string, int> index;
@@ -211,11 +211,11 @@ StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSerie
   for (int i = 0; i < spec.nodes_size(); ++i) {
     const SceneNode& n = spec.nodes(i);
     if (!valid_id(n.id())) {
-      return invalid_argument(where + ": nodes[" + std::to_string(i) + "].id '" + n.id() +
-                              "' must be 1-64 letters, digits, '-' or '_'");
+      return invalid_argument(where + ": nodes[" + std::to_string(i) + "].id " +
+                              quote_input(n.id()) + " must be 1-64 letters, digits, '-' or '_'");
     }
     if (index.count(n.id()))
-      return invalid_argument(where + ": node id '" + n.id() + "' is used twice");
+      return invalid_argument(where + ": node id " + quote_input(n.id()) + " is used twice");
     index[n.id()] = i;
     auto r = classify(n);
     if (!r.ok()) return r.status().with_context(where);
@@ -225,14 +225,15 @@ StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSerie
     for (const auto& [field, ref] : raw[static_cast<std::size_t>(i)].refs) {
       const auto it = index.find(ref);
       if (it == index.end()) {
-        return node_error(spec.nodes(i).id(), field, "'" + ref + "' is not a node of the scene")
+        return node_error(spec.nodes(i).id(), field,
+                          quote_input(ref) + " is not a node of the scene")
             .with_context(where);
       }
       const NodeKind target = raw[static_cast<std::size_t>(it->second)].kind;
       if (!reference_fits(field, target)) {
         return node_error(spec.nodes(i).id(), field,
-                          "'" + ref + "' is a " + node_kind_name(target) + " node, expected " +
-                              reference_wants(field))
+                          quote_input(ref) + " is a " + node_kind_name(target) +
+                              " node, expected " + reference_wants(field))
             .with_context(where);
       }
     }
@@ -287,7 +288,8 @@ StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSerie
       return invalid_argument(where + ": outputs." + field + ": '" + id +
                               "' is not a node of the scene");
     if (!fits(scene.nodes[static_cast<std::size_t>(slot)].kind)) {
-      return invalid_argument(where + ": outputs." + field + ": '" + id + "' must be " + wants);
+      return invalid_argument(where + ": outputs." + field + ": " + quote_input(id) + " must be " +
+                              wants);
     }
     return ok_status();
   };

@@ -31,6 +31,12 @@ const char* status_code_name(StatusCode code) {
   return "UNKNOWN";
 }
 
+std::string quote_input(std::string_view text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return "'" + std::string(text) + "'";
+  return "'" + std::string(text.substr(0, max_chars)) + "...' (" + std::to_string(text.size()) +
+         " characters)";
+}
+
 std::string Status::to_string() const {
   if (ok()) return "OK";
   return std::string(status_code_name(code_)) + ": " + message_;

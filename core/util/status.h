@@ -5,6 +5,7 @@
 #include <cassert>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -24,6 +25,11 @@ enum class StatusCode {
 };
 
 const char* status_code_name(StatusCode code);
+
+// Text a user gave, quoted for an error message and cut to a bounded prefix: 'abc', or
+// 'abcdef...' (8000 characters). Messages echo what was wrong without echoing a flood (an
+// 8000-character name would overflow gRPC's metadata and come back as another error).
+std::string quote_input(std::string_view text, std::size_t max_chars = 64);
 
 class [[nodiscard]] Status {
  public:

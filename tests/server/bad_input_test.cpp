@@ -1,5 +1,6 @@
 // Every bad field gets INVALID_ARGUMENT or NOT_FOUND (or the limit's code) with a message naming
 // it, over real gRPC, and the server keeps serving other clients afterwards.
+#include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,16 +137,47 @@ TEST(BadInput, BadSequenceFieldsAndUnknownProbesAreRefused) {
   EXPECT_TRUE(sequence(*stub, r).ok());
 }
 
-grpc::Status interact_once(v1::HvcastService::Stub& stub, const std::vector<v1::ClientUpdate>& us) {
+// What one Interact stream ended with, and the update errors it was sent on the way.
+struct InteractOutcome {
+  grpc::Status status;
+  std::vector<v1::UpdateError> errors;
+  int frames = 0;
+};
+
+InteractOutcome interact(v1::HvcastService::Stub& stub, const std::vector<v1::ClientUpdate>& us) {
   grpc::ClientContext ctx;
   testing::set_deadline(ctx, 20);
   auto stream = stub.Interact(&ctx);
   for (const auto& u : us) stream->Write(u);
   stream->WritesDone();
+  InteractOutcome out;
   v1::ServerEvent e;
   while (stream->Read(&e)) {
+    if (e.has_error()) out.errors.push_back(e.error());
+    out.frames += e.has_frame();
   }
-  return stream->Finish();
+  out.status = stream->Finish();
+  return out;
+}
+
+grpc::Status interact_once(v1::HvcastService::Stub& stub, const std::vector<v1::ClientUpdate>& us) {
+  return interact(stub, us).status;
+}
+
+// One bad update after a good attach: an error event with the code and the field; the stream
+// goes on and ends cleanly.
+void expect_update_error(v1::HvcastService::Stub& stub, v1::ClientUpdate bad, grpc::StatusCode code,
+                         const std::string& mentions) {
+  bad.set_client_sequence(7);
+  v1::ClientUpdate good;
+  good.set_client_sequence(8);
+  *good.mutable_camera() = framing(70, 10);
+  const InteractOutcome r = interact(stub, {testing::attach_private(), bad, good});
+  EXPECT_TRUE(r.status.ok()) << mentions << ": " << r.status.error_message();
+  ASSERT_EQ(r.errors.size(), 1u) << mentions;
+  EXPECT_EQ(r.errors[0].code(), static_cast<int>(code)) << r.errors[0].message();
+  EXPECT_EQ(r.errors[0].client_sequence(), 7u);
+  EXPECT_NE(r.errors[0].message().find(mentions), std::string::npos) << r.errors[0].message();
 }
 
 TEST(BadInput, InteractRefusesBadAttachAndUpdatesWithTheirCodes) {
@@ -164,20 +196,56 @@ TEST(BadInput, InteractRefusesBadAttachAndUpdatesWithTheirCodes) {
   s = interact_once(*stub, {join});
   EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
   EXPECT_NE(s.error_message().find("session_id"), std::string::npos);
+}
+
+TEST(BadInput, ABadUpdateAfterAttachGetsAnErrorEventAndTheStreamGoesOn) {
+  TestServer server;
+  auto stub = server.stub();
   v1::ClientUpdate bad_time;
   bad_time.set_time(-1);
-  s = interact_once(*stub, {testing::attach_private(), bad_time});
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_NE(s.error_message().find("time"), std::string::npos);
+  expect_update_error(*stub, bad_time, grpc::StatusCode::INVALID_ARGUMENT, "time");
   v1::ClientUpdate bad_probe;
   bad_probe.set_probe("ray:0,0,40:0,0,1");  // misses every atom
-  s = interact_once(*stub, {testing::attach_private(), bad_probe});
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_NE(s.error_message().find("hits no atom"), std::string::npos);
+  expect_update_error(*stub, bad_probe, grpc::StatusCode::FAILED_PRECONDITION, "hits no atom");
   v1::ClientUpdate play;
   play.mutable_play()->set_rate(100);
-  s = interact_once(*stub, {testing::attach_private(), play});
-  EXPECT_NE(s.error_message().find("play.rate"), std::string::npos);
+  expect_update_error(*stub, play, grpc::StatusCode::INVALID_ARGUMENT, "play.rate");
+  v1::ClientUpdate nan_camera;
+  nan_camera.mutable_camera()->mutable_eye()->set_x(std::nan(""));
+  nan_camera.mutable_camera()->mutable_target()->set_x(0);
+  expect_update_error(*stub, nan_camera, grpc::StatusCode::INVALID_ARGUMENT, "camera");
+  v1::ClientUpdate unknown_probe;
+  unknown_probe.set_probe("no-such-probe");
+  expect_update_error(*stub, unknown_probe, grpc::StatusCode::NOT_FOUND, "no-such-probe");
+  v1::ClientUpdate again = testing::attach_private();
+  expect_update_error(*stub, again, grpc::StatusCode::INVALID_ARGUMENT, "attached already");
+}
+
+TEST(BadInput, MalformedBytesOnInteractEndItWithInvalidArgumentNotACleanEnd) {
+  TestServer server;
+  grpc::GenericStub generic(server.channel());
+  grpc::ClientContext ctx;
+  testing::set_deadline(ctx, 20);
+  grpc::CompletionQueue cq;
+  auto call = generic.PrepareCall(&ctx, "/hvcast.v1.HvcastService/Interact", &cq);
+  void* tag = nullptr;
+  bool ok = false;
+  call->StartCall(reinterpret_cast<void*>(1));
+  ASSERT_TRUE(cq.Next(&tag, &ok) && ok);
+  const std::string garbage = "\xff\xff\xff\xff\x0f not a protobuf";
+  grpc::Slice slice(garbage);
+  grpc::ByteBuffer bytes(&slice, 1);
+  call->Write(bytes, reinterpret_cast<void*>(2));
+  ASSERT_TRUE(cq.Next(&tag, &ok));
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(3));
+  while (cq.Next(&tag, &ok) && tag != reinterpret_cast<void*>(3)) {
+  }
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_NE(status.error_message().find("not a hvcast.v1.ClientUpdate"), std::string::npos);
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {
+  }
 }
 
 TEST(BadInput, SharedSessionTokensAreChecked) {
@@ -211,7 +279,8 @@ TEST(BadInput, LimitsAnswerWithResourceExhausted) {
   auto s = interact_once(*stub, {testing::attach_private()});
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(s.error_message().find("sessions"), std::string::npos);
-  // Updates beyond the rate end the stream that floods.
+  // Updates beyond the rate are dropped with an error event (one a second at most); the stream
+  // that floods goes on.
   v1::ClientUpdate u;
   *u.mutable_camera() = framing();
   for (int i = 0; i < 200; ++i) {
@@ -219,11 +288,16 @@ TEST(BadInput, LimitsAnswerWithResourceExhausted) {
     if (!first->Write(u)) break;
   }
   first->WritesDone();
+  std::vector<v1::UpdateError> errors;
   while (first->Read(&e)) {
+    if (e.has_error()) errors.push_back(e.error());
   }
   s = first->Finish();
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_NE(s.error_message().find("updates per second"), std::string::npos);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  ASSERT_GE(errors.size(), 1u);
+  EXPECT_LE(errors.size(), 2u);  // one a second
+  EXPECT_EQ(errors[0].code(), static_cast<int>(grpc::StatusCode::RESOURCE_EXHAUSTED));
+  EXPECT_NE(errors[0].message().find("updates per second"), std::string::npos);
 }
 
 TEST(BadInput, ApiTokenIsRequiredWhenConfigured) {

@@ -160,3 +160,103 @@ TEST(RequestDefaults, AZeroSideOrAnUnknownEnumIsRefusedNamingTheField) {
 
 }  // namespace
 }  // namespace hvc
+
+namespace hvc {
+namespace {
+
+v1::SessionTokens create_shared(v1::HvcastService::Stub& stub) {
+  grpc::ClientContext ctx;
+  v1::CreateSessionRequest create;
+  create.set_scene("hcn-hnc");
+  *create.mutable_image() = small_image();
+  v1::SessionTokens tokens;
+  const grpc::Status s = stub.CreateSession(&ctx, create, &tokens);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  return tokens;
+}
+
+v1::ClientUpdate join(const v1::SessionTokens& t, const std::string& token,
+                      bool take_over = false) {
+  v1::ClientUpdate u;
+  u.set_client_sequence(1);
+  u.mutable_attach()->set_session_id(t.session_id());
+  u.mutable_attach()->set_token(token);
+  u.mutable_attach()->set_take_over(take_over);
+  return u;
+}
+
+TEST(SharedSessions, ASecondPresenterIsRefusedUnlessItTakesOverAndThenTheFirstIsDemotedAndTold) {
+  TestServer server;
+  auto stub = server.stub();
+  const v1::SessionTokens t = create_shared(*stub);
+  StreamReader first, viewer;
+  first.open(*stub, join(t, t.presenter_token()));
+  ASSERT_TRUE(first.wait_for([&] { return first.frames > 0; }));
+  viewer.open(*stub, join(t, t.viewer_token()));
+  ASSERT_TRUE(viewer.wait_for([&] { return viewer.frames > 0; }));
+
+  StreamReader second;
+  second.open(*stub, join(t, t.presenter_token()));
+  second.close();
+  EXPECT_EQ(second.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(second.status.error_message().find("take_over"), std::string::npos);
+
+  StreamReader taker;
+  taker.open(*stub, join(t, t.presenter_token(), true));
+  ASSERT_TRUE(taker.wait_for([&] { return taker.frames > 0; }));
+  // The first presenter now watches: told so, and its camera updates no longer drive.
+  ASSERT_TRUE(first.wait_for([&] {
+    std::lock_guard<std::mutex> lock(first.mutex);
+    return !first.roles.empty() && first.roles.back() == "viewer";
+  }));
+  taker.close();  // the presenter leaves: the viewers are told
+  ASSERT_TRUE(viewer.wait_for([&] {
+    std::lock_guard<std::mutex> lock(viewer.mutex);
+    return std::count(viewer.roles.begin(), viewer.roles.end(), "viewer") >= 3;
+  }));
+  viewer.close();
+  first.close();
+  EXPECT_TRUE(viewer.status.ok()) << viewer.status.error_message();
+}
+
+TEST(SharedSessions, SessionsNobodyJoinsExpireFastAndCountAgainstTheirCreator) {
+  server::ServerConfig config;
+  config.unattached_session_ms = 300;
+  config.max_unattached_per_client = 2;
+  TestServer server(config);
+  auto stub = server.stub();
+  create_shared(*stub);
+  create_shared(*stub);
+  grpc::ClientContext ctx;
+  v1::CreateSessionRequest create;
+  create.set_scene("hcn-hnc");
+  v1::SessionTokens tokens;
+  const grpc::Status third = stub->CreateSession(&ctx, create, &tokens);
+  EXPECT_EQ(third.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(third.error_message().find("not been joined"), std::string::npos);
+  // Unjoined, they end soon and free their slots; an interactive stream still gets in at once.
+  StreamReader r;
+  r.open(*stub, testing::attach_private());
+  ASSERT_TRUE(r.wait_for([&] { return r.frames > 0; }));
+  r.close();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  grpc::ClientContext again;
+  EXPECT_TRUE(stub->CreateSession(&again, create, &tokens).ok());
+}
+
+TEST(Echo, AnEnormousNameComesBackAsNotFoundWithABoundedPrefix) {
+  TestServer server;
+  auto stub = server.stub();
+  v1::FrameRequest req;
+  req.set_scene(std::string(8000, 'x'));
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  v1::Frame f;
+  const grpc::Status s = stub->RenderFrame(&ctx, req, &f);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND) << s.error_message().size();
+  EXPECT_LT(s.error_message().size(), 400u);
+  EXPECT_NE(s.error_message().find("(8000 characters)"), std::string::npos) << s.error_message();
+}
+
+}  // namespace
+}  // namespace hvc
