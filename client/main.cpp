@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,7 +27,9 @@ namespace {
 namespace v1 = hvcast::v1;
 
 constexpr const char* kUsage =
-    "usage: hvcast-client [--server ADDR] [--api-token TOKEN] COMMAND [OPTIONS]\n"
+    "usage: hvcast-client [--server ADDR] [--api-token-file FILE | --api-token TOKEN]\n"
+    "                     [--tls-ca PEM [--tls-cert PEM --tls-key PEM] [--tls-server-name N]]\n"
+    "                     COMMAND [OPTIONS]\n"
     "commands:\n"
     "  list                                  the scenes the server serves\n"
     "  describe SCENE                        time range, atoms, probes, effects, field ranges\n"
@@ -41,7 +44,11 @@ constexpr const char* kUsage =
     "  present --session ID --token T [--seconds D] [--orbit-deg-per-s D] [--play RATE]\n"
     "  join   --session ID --token T [--seconds D] [--out DIR]   watch and save what arrives\n"
     "  stats                                 the server's counters\n"
-    "ADDR defaults to 127.0.0.1:50051; quality is draft, interactive, final or reference.\n";
+    "ADDR defaults to 127.0.0.1:50051; quality is draft, interactive, final or reference.\n"
+    "The token is the first line of --api-token-file, else $HVCAST_API_TOKEN, else --api-token.\n"
+    "--tls-ca speaks TLS to a server whose certificate that CA signed (--tls-cert/--tls-key: a\n"
+    "client certificate, where the server asks for one; --tls-server-name: the name the\n"
+    "certificate carries, where ADDR is an IP address).\n";
 
 struct Args {
   std::map<std::string, std::string> values;
@@ -139,14 +146,52 @@ void progress(int done, int total) {
   if (done == total) std::fputc('\n', stderr);
 }
 
+std::string read_text_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) die(std::string(what) + ": cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (ss.str().empty()) die(std::string(what) + ": " + path + " is empty");
+  return ss.str();
+}
+
+struct Connection {
+  std::string address = "127.0.0.1:50051", token, token_file;
+  std::string tls_ca, tls_cert, tls_key, tls_server_name;  // files, and the name to check
+
+  std::string resolved_token() const {
+    if (!token_file.empty()) {
+      std::string t = read_text_file(token_file, "--api-token-file");
+      return t.substr(0, t.find_first_of("\r\n"));
+    }
+    if (const char* env = std::getenv("HVCAST_API_TOKEN"); env != nullptr && *env != '\0')
+      return env;
+    return token;
+  }
+  std::shared_ptr<grpc::ChannelCredentials> credentials() const {
+    if (tls_ca.empty()) {
+      if (!tls_cert.empty() || !tls_key.empty()) die("--tls-cert and --tls-key need --tls-ca");
+      return grpc::InsecureChannelCredentials();
+    }
+    if (tls_cert.empty() != tls_key.empty()) die("--tls-cert and --tls-key go together");
+    grpc::SslCredentialsOptions options;
+    options.pem_root_certs = read_text_file(tls_ca, "--tls-ca");
+    if (!tls_cert.empty()) {
+      options.pem_cert_chain = read_text_file(tls_cert, "--tls-cert");
+      options.pem_private_key = read_text_file(tls_key, "--tls-key");
+    }
+    return grpc::SslCredentials(options);
+  }
+};
+
 class Client {
  public:
-  Client(const std::string& address, std::string token) : token_(std::move(token)) {
+  explicit Client(const Connection& c) : token_(c.resolved_token()) {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(64 << 20);
     args.SetMaxSendMessageSize(16 << 20);
-    stub_ = v1::HvcastService::NewStub(
-        grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+    if (!c.tls_server_name.empty()) args.SetSslTargetNameOverride(c.tls_server_name);
+    stub_ = v1::HvcastService::NewStub(grpc::CreateCustomChannel(c.address, c.credentials(), args));
   }
   void prepare(grpc::ClientContext& ctx, int deadline_s = 0) const {
     if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
@@ -442,7 +487,15 @@ int cmd_stats(Client& c) {
 
 int main(int argc, char** argv) {
   Args a;
-  std::string server = "127.0.0.1:50051", token;
+  Connection connection;
+  const std::map<std::string, std::string*> connection_flags = {
+      {"server", &connection.address},
+      {"api-token", &connection.token},
+      {"api-token-file", &connection.token_file},
+      {"tls-ca", &connection.tls_ca},
+      {"tls-cert", &connection.tls_cert},
+      {"tls-key", &connection.tls_key},
+      {"tls-server-name", &connection.tls_server_name}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -457,10 +510,8 @@ int main(int argc, char** argv) {
         continue;
       }
       if (i + 1 >= argc) die(arg + " needs a value");
-      if (key == "server") {
-        server = argv[++i];
-      } else if (key == "api-token") {
-        token = argv[++i];
+      if (const auto it = connection_flags.find(key); it != connection_flags.end()) {
+        *it->second = argv[++i];
       } else {
         a.values[key] = argv[++i];
       }
@@ -472,7 +523,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  Client c(server, token);
+  Client c(connection);
   const std::string& cmd = a.positional[0];
   if (cmd == "list") return cmd_list(c);
   if (cmd == "describe") return cmd_describe(c, a);

@@ -11,6 +11,7 @@ packages=(
   libopus-dev libogg-dev opus-tools
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev googletest
+  openssl
 )
 
 missing=()

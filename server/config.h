@@ -40,6 +40,9 @@ struct ServerConfig {
   // default. A frame over it is refused with RESOURCE_EXHAUSTED.
   double max_frame_samples = 0;
   std::string api_token;  // non-empty: every call needs "authorization: Bearer TOKEN"
+  // TLS: PEM files of the server's certificate chain and private key (both, or neither: plain
+  // text). With a client CA as well, clients must present a certificate it signed.
+  std::string tls_cert_file, tls_key_file, tls_client_ca_file;
   std::size_t max_resident_bytes_per_scene = std::size_t(2) << 30;
   bool pool_buffers = true;  // reuse frame buffers (off only to measure what the pool saves)
   bool planar_jpeg = true;   // 4:2:0 frames as YUV planes from the backend (off: RGB, to measure)

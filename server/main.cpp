@@ -14,10 +14,16 @@ constexpr const char* kUsage =
     "usage: hvcast-server [--listen ADDR] [--backend cpu|cuda|auto] [--scenes DIR]\n"
     "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
     "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
-    "                     [--render-workers N] [--api-token TOKEN] [--log-level debug|info|warn]\n"
+    "                     [--render-workers N] [--batch-workers N] [--max-frame-gsamples G]\n"
+    "                     [--api-token-file FILE | --api-token TOKEN]\n"
+    "                     [--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]]\n"
+    "                     [--log-level debug|info|warn]\n"
     "  Serves the built-in scenes (and the *.json scene files of DIR) on ADDR\n"
     "  (default 127.0.0.1:50051). CUDA where a GPU exists, else the CPU backend (auto).\n"
-    "  With --api-token, every call needs 'authorization: Bearer TOKEN' metadata.\n"
+    "  With a token, every call needs 'authorization: Bearer TOKEN' metadata; the token is the\n"
+    "  first line of --api-token-file, else $HVCAST_API_TOKEN, else --api-token (which ps shows).\n"
+    "  --tls-cert/--tls-key serve TLS; --tls-client-ca also requires client certificates.\n"
+    "  --max-frame-gsamples: frames whose cost bound is higher are refused (0: the backend's).\n"
     "  SIGINT/SIGTERM end every stream with UNAVAILABLE and stop.\n";
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -27,7 +33,7 @@ void on_signal(int) { g_stop = 1; }
 
 int main(int argc, char** argv) {
   hvc::server::ServerConfig config;
-  std::string level = "info";
+  std::string level = "info", token_flag, token_file;
   hvc::ArgCursor args(argc, argv);
   auto parse = [&]() -> hvc::Status {
     while (!args.done()) {
@@ -67,14 +73,32 @@ int main(int argc, char** argv) {
       } else if (flag == "--render-workers") {
         HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 64));
         config.render_workers = static_cast<int>(n);
+      } else if (flag == "--batch-workers") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 64));
+        config.batch_workers = static_cast<int>(n);
+      } else if (flag == "--max-frame-gsamples") {
+        HVC_ASSIGN_OR_RETURN(const double g, hvc::parse_number_arg(flag, v));
+        if (!(g >= 0.0 && g <= 1e6)) {
+          return hvc::invalid_argument("--max-frame-gsamples must be in [0, 1e6]");
+        }
+        config.max_frame_samples = g * 1e9;
       } else if (flag == "--api-token") {
-        config.api_token = v;
+        token_flag = v;
+      } else if (flag == "--api-token-file") {
+        token_file = v;
+      } else if (flag == "--tls-cert") {
+        config.tls_cert_file = v;
+      } else if (flag == "--tls-key") {
+        config.tls_key_file = v;
+      } else if (flag == "--tls-client-ca") {
+        config.tls_client_ca_file = v;
       } else if (flag == "--log-level") {
         level = v;
       } else {
         return hvc::invalid_argument("unknown option '" + flag + "'");
       }
     }
+    HVC_ASSIGN_OR_RETURN(config.api_token, hvc::server::resolve_api_token(token_flag, token_file));
     return hvc::ok_status();
   };
   if (const hvc::Status s = parse(); !s.ok()) {

@@ -5,10 +5,61 @@
 #include <grpcpp/server_builder.h>
 
 #include <chrono>
+#include <cstdlib>
+
+#include "core/image/image_io.h"
 
 #include "core/util/log.h"
 
 namespace hvc::server {
+
+namespace {
+
+StatusOr<std::string> read_pem(const std::string& path, const char* what) {
+  auto bytes = read_binary_file(path);
+  if (!bytes.ok()) return bytes.status().with_context(what);
+  if (bytes->empty()) return invalid_argument(std::string(what) + " " + path + " is empty");
+  return std::string(bytes->begin(), bytes->end());
+}
+
+}  // namespace
+
+StatusOr<std::shared_ptr<grpc::ServerCredentials>> server_credentials(const ServerConfig& config) {
+  const bool cert = !config.tls_cert_file.empty(), key = !config.tls_key_file.empty();
+  if (!cert && !key) {
+    if (!config.tls_client_ca_file.empty()) {
+      return invalid_argument("--tls-client-ca needs --tls-cert and --tls-key");
+    }
+    return grpc::InsecureServerCredentials();
+  }
+  if (cert != key) return invalid_argument("TLS needs both --tls-cert and --tls-key");
+  grpc::SslServerCredentialsOptions options;
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  HVC_ASSIGN_OR_RETURN(pair.cert_chain, read_pem(config.tls_cert_file, "--tls-cert"));
+  HVC_ASSIGN_OR_RETURN(pair.private_key, read_pem(config.tls_key_file, "--tls-key"));
+  options.pem_key_cert_pairs.push_back(std::move(pair));
+  if (!config.tls_client_ca_file.empty()) {
+    HVC_ASSIGN_OR_RETURN(options.pem_root_certs,
+                         read_pem(config.tls_client_ca_file, "--tls-client-ca"));
+    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(options);
+}
+
+StatusOr<std::string> resolve_api_token(const std::string& flag, const std::string& file) {
+  if (!file.empty()) {
+    auto bytes = read_binary_file(file);
+    if (!bytes.ok()) return bytes.status().with_context("--api-token-file");
+    std::string token(bytes->begin(), bytes->end());
+    token = token.substr(0, token.find_first_of("\r\n"));
+    if (token.empty()) return invalid_argument("--api-token-file " + file + ": no token on line 1");
+    return token;
+  }
+  if (const char* env = std::getenv("HVCAST_API_TOKEN"); env != nullptr && *env != '\0') {
+    return std::string(env);
+  }
+  return flag;
+}
 
 StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig& config,
                                                               Backend& backend) {
@@ -17,8 +68,9 @@ StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig
   HVC_RETURN_IF_ERROR(r->service_->start());
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  HVC_ASSIGN_OR_RETURN(auto credentials, server_credentials(config));
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config.listen, grpc::InsecureServerCredentials(), &r->port_);
+  builder.AddListeningPort(config.listen, credentials, &r->port_);
   builder.RegisterService(r->service_.get());
   // Frames above gRPC's 4 MiB default need explicit limits.
   builder.SetMaxReceiveMessageSize(config.max_message_bytes);
@@ -33,7 +85,15 @@ StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig
   if (!r->server_ || r->port_ == 0) {
     return unavailable("cannot listen on '" + config.listen + "' (address in use or invalid)");
   }
-  log::get("server")->info("listening on {} (port {})", config.listen, r->port_);
+  // Health answers for the whole server ("") and for the service by name, as standard probes
+  // (grpc_health_probe -service=..., Kubernetes' grpc probes) ask.
+  if (auto* health = r->server_->GetHealthCheckService(); health != nullptr) {
+    health->SetServingStatus(hvcast::v1::HvcastService::service_full_name(), true);
+  }
+  log::get("server")->info("listening on {} (port {}){}", config.listen, r->port_,
+                           config.tls_cert_file.empty()        ? ", plain text"
+                           : config.tls_client_ca_file.empty() ? ", TLS"
+                                                               : ", TLS with client certificates");
   return r;
 }
 
@@ -42,6 +102,9 @@ RunningServer::~RunningServer() { shutdown(500); }
 void RunningServer::shutdown(int grace_ms) {
   if (stopped_) return;
   stopped_ = true;
+  if (auto* health = server_->GetHealthCheckService(); health != nullptr) {
+    health->SetServingStatus(false);  // every service, "" included, answers NOT_SERVING now
+  }
   service_->begin_shutdown();
   server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(grace_ms));
   server_->Wait();

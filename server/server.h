@@ -3,6 +3,7 @@
 // (which listen on a port the OS picks).
 #pragma once
 
+#include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server.h>
 
 #include <memory>
@@ -10,6 +11,14 @@
 #include "server/service.h"
 
 namespace hvc::server {
+
+// The credentials the config asks for: plain text, or TLS from its PEM files (an unreadable or
+// missing file is an error naming it).
+StatusOr<std::shared_ptr<grpc::ServerCredentials>> server_credentials(const ServerConfig& config);
+
+// An API token from where a deployment keeps it: the file's first line when `file` is given,
+// else $HVCAST_API_TOKEN, else `flag` (a flag shows in ps; a file or the environment does not).
+StatusOr<std::string> resolve_api_token(const std::string& flag, const std::string& file);
 
 class RunningServer {
  public:

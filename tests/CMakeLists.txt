@@ -62,6 +62,7 @@ add_executable(hvcast_server_tests
   server/service_test.cpp
   server/bad_input_test.cpp
   server/hardening_test.cpp
+  server/tls_test.cpp
   client/client_cli_test.cpp
 )
 add_dependencies(hvcast_server_tests hvcast-client)

@@ -41,9 +41,13 @@ class TestServer {
   server::RunningServer& server() { return *server_; }
 
   std::shared_ptr<grpc::Channel> channel(const grpc::ChannelArguments& extra = {}) const {
+    return channel(grpc::InsecureChannelCredentials(), extra);
+  }
+  std::shared_ptr<grpc::Channel> channel(std::shared_ptr<grpc::ChannelCredentials> credentials,
+                                         const grpc::ChannelArguments& extra = {}) const {
     grpc::ChannelArguments args = extra;
     args.SetMaxReceiveMessageSize(64 << 20);
-    return grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), args);
+    return grpc::CreateCustomChannel(address_, credentials, args);
   }
   std::unique_ptr<hvcast::v1::HvcastService::Stub> stub(
       const grpc::ChannelArguments& extra = {}) const {

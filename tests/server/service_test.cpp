@@ -315,24 +315,40 @@ TEST(Service, ShutdownEndsOpenStreamsWithUnavailable) {
   EXPECT_EQ(r.status.error_code(), grpc::StatusCode::UNAVAILABLE) << r.status.error_message();
 }
 
-TEST(Service, HealthCheckingAnswersServing) {
-  TestServer server;
+// grpc.health.v1.Health/Check for one service name, spoken as raw protobuf
+// (HealthCheckRequest{service: name}); returns the call's status and the reply's bytes.
+std::pair<grpc::Status, std::string> health_check(TestServer& server, const std::string& service) {
   grpc::GenericStub generic(server.channel());
   grpc::ClientContext ctx;
   set_deadline(ctx, 10);
-  const std::string empty_request;  // grpc.health.v1.HealthCheckRequest{service: ""}
-  grpc::Slice slice(empty_request);
+  std::string request_bytes;
+  if (!service.empty()) {
+    request_bytes = std::string("\x0a", 1) + char(service.size()) + service;
+  }
+  grpc::Slice slice(request_bytes);
   grpc::ByteBuffer request(&slice, 1), response;
   std::promise<grpc::Status> done;
   generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
                     [&](grpc::Status s) { done.set_value(s); });
   const grpc::Status s = done.get_future().get();
-  ASSERT_TRUE(s.ok()) << s.error_message();
-  std::vector<grpc::Slice> slices;
-  ASSERT_TRUE(response.Dump(&slices).ok());
   std::string bytes;
-  for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
-  EXPECT_EQ(bytes, std::string("\x08\x01", 2));  // status: SERVING
+  std::vector<grpc::Slice> slices;
+  if (s.ok() && response.Dump(&slices).ok()) {
+    for (const auto& sl : slices)
+      bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  }
+  return {s, bytes};
+}
+
+TEST(Service, HealthCheckingAnswersServingForTheServerAndForTheServiceByName) {
+  TestServer server;
+  for (const std::string name : {"", "hvcast.v1.HvcastService"}) {
+    const auto [status, bytes] = health_check(server, name);
+    ASSERT_TRUE(status.ok()) << "'" << name << "': " << status.error_message();
+    EXPECT_EQ(bytes, std::string("\x08\x01", 2)) << name;  // status: SERVING
+  }
+  EXPECT_EQ(health_check(server, "no.such.Service").first.error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 // Server reflection (grpcurl's way in), spoken as raw protobuf over a generic stream so the test
