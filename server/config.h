@@ -43,9 +43,15 @@ struct ServerConfig {
   // TLS: PEM files of the server's certificate chain and private key (both, or neither: plain
   // text). With a client CA as well, clients must present a certificate it signed.
   std::string tls_cert_file, tls_key_file, tls_client_ca_file;
-  std::size_t max_resident_bytes_per_scene = std::size_t(2) << 30;
-  bool pool_buffers = true;  // reuse frame buffers (off only to measure what the pool saves)
-  bool planar_jpeg = true;   // 4:2:0 frames as YUV planes from the backend (off: RGB, to measure)
+  // What one scene's evaluator may cache, and what all scenes together may hold (their series
+  // plus that cache bound each); past it, idle client scenes are unloaded, least recently used
+  // first, else a load is refused.
+  std::size_t max_resident_bytes_per_scene = std::size_t(1) << 30;
+  std::size_t max_scene_bytes_total = std::size_t(8) << 30;
+  int max_scenes_per_client = 8;   // scenes one client host may hold loaded
+  int scene_idle_unload_s = 3600;  // a client scene nobody used this long is unloaded
+  bool pool_buffers = true;        // reuse frame buffers (off only to measure what the pool saves)
+  bool planar_jpeg = true;  // 4:2:0 frames as YUV planes from the backend (off: RGB, to measure)
 };
 
 }  // namespace hvc::server

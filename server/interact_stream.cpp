@@ -100,6 +100,12 @@ class InteractReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, g
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     outbox_.push_control(std::move(e));
   }
+  void offer_error(const hvcast::v1::UpdateError& error) override {
+    OutEvent e;
+    *e.message.mutable_error() = error;
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    outbox_.push_control(std::move(e));
+  }
   void demote(const std::string& why) override {
     driver_ = false;
     notice("viewer", why);
@@ -182,13 +188,11 @@ class InteractReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, g
   }
 
   void error_event(std::uint64_t client_sequence, const grpc::Status& s) {
-    OutEvent e;
-    auto* err = e.message.mutable_error();
-    err->set_client_sequence(client_sequence);
-    err->set_code(static_cast<int>(s.error_code()));
-    err->set_message(s.error_message());
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    outbox_.push_control(std::move(e));
+    hvcast::v1::UpdateError err;
+    err.set_client_sequence(client_sequence);
+    err.set_code(static_cast<int>(s.error_code()));
+    err.set_message(s.error_message());
+    offer_error(err);
   }
 
   // One error event a second at most, however fast updates are dropped.

@@ -1,5 +1,6 @@
 #include "server/scene_registry.h"
 
+#include <chrono>
 #include <filesystem>
 
 #include "core/util/json_message.h"
@@ -14,7 +15,7 @@ SceneRegistry::SceneRegistry(Backend& backend, const ServerConfig& config)
 
 Status SceneRegistry::load_startup_scenes() {
   HVC_ASSIGN_OR_RETURN(Scene builtin, load_builtin_scene("hcn-hnc"));
-  HVC_RETURN_IF_ERROR(add(std::move(builtin), true, false).status());
+  HVC_RETURN_IF_ERROR(add(std::move(builtin), true, false, "").status());
   if (config_.scenes_dir.empty()) return ok_status();
   std::error_code ec;
   if (!fs::is_directory(config_.scenes_dir, ec)) {
@@ -31,7 +32,29 @@ Status SceneRegistry::load_startup_scenes() {
   return ok_status();
 }
 
-StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::find(const std::string& name) const {
+namespace {
+
+std::int64_t steady_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// A scene's series fields (doubles, density and ESP per frame) and what its evaluator may cache.
+std::size_t scene_charge(const Scene& scene, std::size_t cache_bound) {
+  std::size_t bytes = cache_bound;
+  for (int i = 0; i < scene.series->frame_count(); ++i) {
+    const SeriesFrame& f = scene.series->frame(i);
+    bytes += (f.density.values.size() + f.esp.values.size()) * sizeof(double);
+  }
+  return bytes;
+}
+
+std::string mib(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+}  // namespace
+
+StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::find(const std::string& name) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = scenes_.find(name);
   if (it == scenes_.end()) {
@@ -39,11 +62,13 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::find(const std::string& na
     for (const auto& [n, s] : scenes_) known += (known.empty() ? "" : ", ") + n;
     return not_found("no scene " + quote_input(name) + " (scenes: " + known + ")");
   }
+  it->second->last_used_us = steady_us();
   return it->second;
 }
 
-std::vector<std::shared_ptr<ServedScene>> SceneRegistry::all() const {
+std::vector<std::shared_ptr<ServedScene>> SceneRegistry::all() {
   std::lock_guard<std::mutex> lock(mutex_);
+  make_room_locked(0, "");  // the idle sweep
   std::vector<std::shared_ptr<ServedScene>> out;
   for (const auto& [n, s] : scenes_) out.push_back(s);
   return out;
@@ -73,7 +98,8 @@ StatusOr<std::string> SceneRegistry::confined_path(const std::string& name) cons
 }
 
 StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_file(const std::string& name,
-                                                                bool replace) {
+                                                                bool replace,
+                                                                const std::string& owner) {
   HVC_ASSIGN_OR_RETURN(const std::string path, confined_path(name));
   if (!fs::is_regular_file(path))
     return not_found("no scene file " + quote_input(name) + " in the folder");
@@ -84,7 +110,7 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_file(const std::strin
                             std::to_string(config_.max_scene_bytes) + " bytes");
   }
   HVC_ASSIGN_OR_RETURN(Scene scene, load_scene_file(path));
-  return add(std::move(scene), false, replace);
+  return add(std::move(scene), false, replace, owner);
 }
 
 namespace {
@@ -106,18 +132,20 @@ Status check_client_series(const std::string& series) {
 }  // namespace
 
 StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_json(const std::string& json,
-                                                                bool replace) {
+                                                                bool replace,
+                                                                const std::string& owner) {
   if (json.size() > config_.max_scene_bytes) {
     return invalid_argument("scene JSON is " + std::to_string(json.size()) +
                             " bytes, over the limit of " + std::to_string(config_.max_scene_bytes));
   }
   hvcast::v1::Scene spec;
   HVC_RETURN_IF_ERROR(parse_json_message(json, spec, "scene JSON"));
-  return load_spec(spec, replace);
+  return load_spec(spec, replace, owner);
 }
 
 StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_spec(const hvcast::v1::Scene& spec,
-                                                                bool replace) {
+                                                                bool replace,
+                                                                const std::string& owner) {
   if (spec.ByteSizeLong() > config_.max_scene_bytes) {
     return invalid_argument("scene is larger than " + std::to_string(config_.max_scene_bytes) +
                             " bytes");
@@ -131,32 +159,108 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_spec(const hvcast::v1
                                " needs a scene folder on the server; use builtin:hcn-hnc");
   }
   HVC_ASSIGN_OR_RETURN(Scene scene, load_scene_spec(spec, origin));
-  return add(std::move(scene), false, replace);
+  return add(std::move(scene), false, replace, owner);
 }
 
-StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool builtin, bool replace) {
+StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool builtin, bool replace,
+                                                          const std::string& owner) {
   if (scene.name.empty()) return invalid_argument("scene has no name");
   auto served = std::make_shared<ServedScene>();
   served->scene = std::make_shared<const Scene>(std::move(scene));
   served->renderer = std::make_unique<SceneRenderer>(served->scene, backend_,
                                                      config_.max_resident_bytes_per_scene);
   served->builtin = builtin;
+  served->owner = owner;
+  served->charge_bytes = scene_charge(*served->scene, config_.max_resident_bytes_per_scene);
+  served->last_used_us = steady_us();
+  const std::string& name = served->scene->name;
   std::lock_guard<std::mutex> lock(mutex_);
-  auto it = scenes_.find(served->scene->name);
+  auto it = scenes_.find(name);
   if (it != scenes_.end()) {
-    if (it->second->builtin) {
-      return failed_precondition("scene '" + served->scene->name + "' is built in");
-    }
+    if (it->second->builtin) return failed_precondition("scene '" + name + "' is built in");
     if (!replace) {
-      return failed_precondition("scene '" + served->scene->name +
+      return failed_precondition("scene '" + name +
                                  "' is loaded already (set replace to reload it)");
     }
   }
+  if (!owner.empty()) {
+    int held = 0;
+    for (const auto& [n, s] : scenes_) held += s->owner == owner && n != name;
+    if (held >= config_.max_scenes_per_client) {
+      return resource_exhausted("LoadScene: you have " + std::to_string(held) +
+                                " scenes loaded, the most one client may hold; unload one "
+                                "(UnloadScene) first");
+    }
+  }
+  if (!make_room_locked(served->charge_bytes, name)) {
+    return resource_exhausted("LoadScene: scene '" + name + "' needs " + mib(served->charge_bytes) +
+                              " and the server's scenes hold " + mib(charged_locked()) +
+                              " of its " + mib(config_.max_scene_bytes_total) +
+                              " with no idle scene left to unload");
+  }
   // Sessions on a replaced scene keep their shared_ptr to the old one until they end.
-  scenes_[served->scene->name] = served;
-  log::get("scenes")->info("serving scene '{}'{}", served->scene->name,
-                           builtin ? " (built in)" : "");
+  scenes_[name] = served;
+  log::get("scenes")->info("serving scene '{}'{} ({})", name, builtin ? " (built in)" : "",
+                           mib(served->charge_bytes));
   return served;
+}
+
+std::size_t SceneRegistry::charged_locked() const {
+  std::size_t total = 0;
+  for (const auto& [n, s] : scenes_) total += s->charge_bytes;
+  return total;
+}
+
+std::size_t SceneRegistry::charged_bytes() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return charged_locked();
+}
+
+bool SceneRegistry::make_room_locked(std::size_t needed, const std::string& replacing) {
+  // Idle: a client scene no session or frame in flight holds (the registry's is the only
+  // reference).
+  auto idle = [](const std::shared_ptr<ServedScene>& s) {
+    return !s->builtin && !s->owner.empty() && s.use_count() == 1;
+  };
+  const std::int64_t now = steady_us();
+  const std::int64_t idle_limit_us = std::int64_t(config_.scene_idle_unload_s) * 1000000;
+  for (auto it = scenes_.begin(); it != scenes_.end();) {
+    if (idle(it->second) && now - it->second->last_used_us > idle_limit_us) {
+      log::get("scenes")->info("unloaded scene '{}': unused for {} s", it->first,
+                               config_.scene_idle_unload_s);
+      it = scenes_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  auto fits = [&] {
+    std::size_t total = needed;
+    for (const auto& [n, s] : scenes_)
+      if (n != replacing) total += s->charge_bytes;
+    return total <= config_.max_scene_bytes_total;
+  };
+  while (!fits()) {
+    auto oldest = scenes_.end();
+    for (auto it = scenes_.begin(); it != scenes_.end(); ++it) {
+      if (it->first == replacing || !idle(it->second)) continue;
+      if (oldest == scenes_.end() || it->second->last_used_us < oldest->second->last_used_us)
+        oldest = it;
+    }
+    if (oldest == scenes_.end()) return false;
+    log::get("scenes")->info("unloaded idle scene '{}' to make room", oldest->first);
+    scenes_.erase(oldest);
+  }
+  return true;
+}
+
+Status SceneRegistry::unload(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = scenes_.find(name);
+  if (it == scenes_.end()) return not_found("UnloadScene: no scene " + quote_input(name));
+  if (it->second->builtin) return failed_precondition("UnloadScene: '" + name + "' is built in");
+  scenes_.erase(it);
+  log::get("scenes")->info("unloaded scene '{}'", name);
+  return ok_status();
 }
 
 }  // namespace hvc::server

@@ -3,6 +3,8 @@
 // volumes (rendered once per time step, whatever the number of viewers).
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -18,6 +20,12 @@ struct ServedScene {
   std::shared_ptr<const Scene> scene;
   std::unique_ptr<SceneRenderer> renderer;
   bool builtin = false;
+  // Who loaded it through LoadScene (client_host); empty for the built-in and startup scenes,
+  // which are never unloaded on their own.
+  std::string owner;
+  // What it may hold: its series' fields plus the evaluator's cache bound.
+  std::size_t charge_bytes = 0;
+  std::atomic<std::int64_t> last_used_us{0};  // steady clock, updated by find()
 };
 
 class SceneRegistry {
@@ -28,19 +36,37 @@ class SceneRegistry {
   // skipped: one broken file must not keep the server from starting).
   Status load_startup_scenes();
 
-  StatusOr<std::shared_ptr<ServedScene>> find(const std::string& name) const;
-  std::vector<std::shared_ptr<ServedScene>> all() const;
+  StatusOr<std::shared_ptr<ServedScene>> find(const std::string& name);
+  std::vector<std::shared_ptr<ServedScene>> all();
 
+  // Client loads, each charged to `owner` (a client_host; empty for the server's own). Memory
+  // is bounded across scenes (ServerConfig::max_scene_bytes_total): a load that does not fit
+  // first unloads idle client scenes (no session on them), least recently used first, and is
+  // refused with RESOURCE_EXHAUSTED where they do not make room; one owner holds at most
+  // max_scenes_per_client scenes.
   // A file inside the scene folder: relative, no '..', no links out of it.
-  StatusOr<std::shared_ptr<ServedScene>> load_file(const std::string& name, bool replace);
+  StatusOr<std::shared_ptr<ServedScene>> load_file(const std::string& name, bool replace,
+                                                   const std::string& owner = "");
   // JSON text or a message from a client; a relative series manifest resolves in the scene
   // folder and must stay inside it.
-  StatusOr<std::shared_ptr<ServedScene>> load_json(const std::string& json, bool replace);
-  StatusOr<std::shared_ptr<ServedScene>> load_spec(const hvcast::v1::Scene& spec, bool replace);
+  StatusOr<std::shared_ptr<ServedScene>> load_json(const std::string& json, bool replace,
+                                                   const std::string& owner = "");
+  StatusOr<std::shared_ptr<ServedScene>> load_spec(const hvcast::v1::Scene& spec, bool replace,
+                                                   const std::string& owner = "");
+  // Stops serving a loaded scene (built-in ones are refused); sessions on it keep it until they
+  // end.
+  Status unload(const std::string& name);
+  // Bytes charged by the scenes served now.
+  std::size_t charged_bytes();
 
  private:
   StatusOr<std::string> confined_path(const std::string& name) const;
-  StatusOr<std::shared_ptr<ServedScene>> add(Scene scene, bool builtin, bool replace);
+  StatusOr<std::shared_ptr<ServedScene>> add(Scene scene, bool builtin, bool replace,
+                                             const std::string& owner);
+  // Drops client scenes idle past scene_idle_unload_s, then, while `needed` more bytes do not
+  // fit, the least recently used idle ones. Returns whether `needed` fits. Call with mutex_.
+  bool make_room_locked(std::size_t needed, const std::string& replacing);
+  std::size_t charged_locked() const;
 
   Backend& backend_;
   const ServerConfig& config_;

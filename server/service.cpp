@@ -195,15 +195,16 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::LoadScene(grpc::CallbackServerConte
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
   StatusOr<std::shared_ptr<ServedScene>> loaded =
       invalid_argument("LoadScene: give file, json or scene");
+  const std::string owner = client_host(ctx->peer());
   switch (request->source_case()) {
     case hvcast::v1::LoadSceneRequest::kFile:
-      loaded = scenes_.load_file(request->file(), request->replace());
+      loaded = scenes_.load_file(request->file(), request->replace(), owner);
       break;
     case hvcast::v1::LoadSceneRequest::kJson:
-      loaded = scenes_.load_json(request->json(), request->replace());
+      loaded = scenes_.load_json(request->json(), request->replace(), owner);
       break;
     case hvcast::v1::LoadSceneRequest::kScene:
-      loaded = scenes_.load_spec(request->scene(), request->replace());
+      loaded = scenes_.load_spec(request->scene(), request->replace(), owner);
       break;
     default:
       break;
@@ -211,6 +212,13 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::LoadScene(grpc::CallbackServerConte
   if (!loaded.ok()) return finish(ctx, to_grpc(loaded.status()));
   describe(**loaded, response);
   return finish(ctx, grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* HvcastServiceImpl::UnloadScene(
+    grpc::CallbackServerContext* ctx, const hvcast::v1::UnloadSceneRequest* request,
+    hvcast::v1::UnloadSceneResponse*) {
+  if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
+  return finish(ctx, to_grpc(scenes_.unload(request->scene())));
 }
 
 grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerContext* ctx,

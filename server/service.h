@@ -20,12 +20,13 @@ namespace api = hvcast::v1;
 using ServiceBase = api::HvcastService::WithCallbackMethod_ListScenes<
     api::HvcastService::WithCallbackMethod_DescribeScene<
         api::HvcastService::WithCallbackMethod_LoadScene<
-            api::HvcastService::WithCallbackMethod_RenderFrame<
-                api::HvcastService::WithCallbackMethod_RenderSequence<
-                    api::HvcastService::WithCallbackMethod_CreateSession<
-                        api::HvcastService::WithRawCallbackMethod_Interact<
-                            api::HvcastService::WithCallbackMethod_GetStats<
-                                api::HvcastService::Service>>>>>>>>;
+            api::HvcastService::WithCallbackMethod_UnloadScene<
+                api::HvcastService::WithCallbackMethod_RenderFrame<
+                    api::HvcastService::WithCallbackMethod_RenderSequence<
+                        api::HvcastService::WithCallbackMethod_CreateSession<
+                            api::HvcastService::WithRawCallbackMethod_Interact<
+                                api::HvcastService::WithCallbackMethod_GetStats<
+                                    api::HvcastService::Service>>>>>>>>>;
 
 class HvcastServiceImpl final : public ServiceBase {
  public:
@@ -45,6 +46,9 @@ class HvcastServiceImpl final : public ServiceBase {
   grpc::ServerUnaryReactor* LoadScene(grpc::CallbackServerContext* ctx,
                                       const hvcast::v1::LoadSceneRequest* request,
                                       hvcast::v1::SceneDescription* response) override;
+  grpc::ServerUnaryReactor* UnloadScene(grpc::CallbackServerContext* ctx,
+                                        const hvcast::v1::UnloadSceneRequest* request,
+                                        hvcast::v1::UnloadSceneResponse* response) override;
   grpc::ServerUnaryReactor* RenderFrame(grpc::CallbackServerContext* ctx,
                                         const hvcast::v1::FrameRequest* request,
                                         hvcast::v1::Frame* response) override;

@@ -1,5 +1,7 @@
 #include "server/session.h"
 
+#include "server/grpc_status.h"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -202,10 +204,12 @@ void Session::deliver(std::uint64_t sequence, StatusOr<std::shared_ptr<EncodedFr
       // Shutting down: the streams end with the same status.
     } else if (!frame.ok()) {
       log::get("session")->warn("session {}: frame failed: {}", id_, frame.status().to_string());
-      hvcast::v1::SessionNotice n;
-      n.set_session_id(id_);
-      n.set_message("frame failed: " + frame.status().message());
-      for (FrameSink* s : sinks_) s->offer_notice(n);
+      // The streams are told (an error event, the stream goes on) rather than left waiting.
+      hvcast::v1::UpdateError e;
+      e.set_client_sequence(update_sequence_);
+      e.set_code(static_cast<int>(to_grpc(frame.status()).error_code()));
+      e.set_message("frame failed: " + frame.status().message());
+      for (FrameSink* s : sinks_) s->offer_error(e);
     } else if (sequence < delivered_) {
       ++metrics_.frames_skipped;  // a newer frame overtook it in the encoders
     } else {

@@ -46,6 +46,8 @@ class FrameSink {
   virtual void offer_frame(const std::shared_ptr<const EncodedFrame>& frame) = 0;
   virtual void offer_audio(const std::shared_ptr<const StampedAudio>& audio) = 0;
   virtual void offer_notice(const hvcast::v1::SessionNotice& notice) = 0;
+  // Something the session could not do for the client (a frame that failed to render).
+  virtual void offer_error(const hvcast::v1::UpdateError& error) = 0;
   // Another stream took over as presenter: this one watches from now on.
   virtual void demote(const std::string& why) = 0;
   // True when a frame offered now would be sent without replacing one still waiting.

@@ -2,9 +2,13 @@
 // refused up front, and the API says what its defaults are. Against a real server over gRPC.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <future>
+#include <set>
+#include <sstream>
 #include <thread>
 
+#include "core/data/builtin.h"
 #include "server/server_support.h"
 
 namespace hvc {
@@ -256,6 +260,120 @@ TEST(Echo, AnEnormousNameComesBackAsNotFoundWithABoundedPrefix) {
   EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND) << s.error_message().size();
   EXPECT_LT(s.error_message().size(), 400u);
   EXPECT_NE(s.error_message().find("(8000 characters)"), std::string::npos) << s.error_message();
+}
+
+}  // namespace
+}  // namespace hvc
+
+namespace hvc {
+namespace {
+
+// The built-in scene's JSON under another name (its series stays builtin:hcn-hnc).
+std::string scene_json(const std::string& name) {
+  std::ifstream in(builtin_data_dir() + "/scenes/hcn-hnc.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string json = text.str();
+  json.replace(json.find("\"hcn-hnc\""), 9, "\"" + name + "\"");
+  return json;
+}
+
+grpc::Status load(v1::HvcastService::Stub& stub, const std::string& name) {
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 30);
+  v1::LoadSceneRequest req;
+  req.set_json(scene_json(name));
+  v1::SceneDescription d;
+  return stub.LoadScene(&ctx, req, &d);
+}
+
+grpc::Status unload(v1::HvcastService::Stub& stub, const std::string& name) {
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  v1::UnloadSceneRequest req;
+  req.set_scene(name);
+  v1::UnloadSceneResponse r;
+  return stub.UnloadScene(&ctx, req, &r);
+}
+
+std::set<std::string> served(v1::HvcastService::Stub& stub) {
+  grpc::ClientContext ctx;
+  v1::ListScenesResponse list;
+  EXPECT_TRUE(stub.ListScenes(&ctx, {}, &list).ok());
+  std::set<std::string> names;
+  for (const auto& s : list.scenes()) names.insert(s.name());
+  return names;
+}
+
+TEST(SceneMemory, LoadsAreBoundedIdleScenesGoFirstAndScenesUnload) {
+  server::ServerConfig config;
+  config.max_resident_bytes_per_scene = 16 << 20;
+  // The built-in series is 11 frames of two 57x49x45 fields in doubles: room for it and two more.
+  const std::size_t charge = 11u * 2 * 57 * 49 * 45 * sizeof(double) + (16 << 20);
+  config.max_scene_bytes_total = charge * 3 + charge / 2;
+  TestServer server(config);
+  auto stub = server.stub();
+  ASSERT_TRUE(load(*stub, "a").ok());
+  ASSERT_TRUE(load(*stub, "b").ok());
+  StreamReader on_a;  // a is in use from now on
+  on_a.open(*stub, testing::attach_private("a"));
+  ASSERT_TRUE(on_a.wait_for([&] { return on_a.frames > 0; }));
+  // c does not fit: b, idle, is unloaded for it; a, in use, stays.
+  ASSERT_TRUE(load(*stub, "c").ok());
+  EXPECT_EQ(served(*stub), (std::set<std::string>{"hcn-hnc", "a", "c"}));
+  StreamReader on_c;
+  on_c.open(*stub, testing::attach_private("c"));
+  ASSERT_TRUE(on_c.wait_for([&] { return on_c.frames > 0; }));
+  // Nothing idle is left to unload: refused, saying what it needs and what is held.
+  const grpc::Status d = load(*stub, "d");
+  EXPECT_EQ(d.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(d.error_message().find("MiB"), std::string::npos) << d.error_message();
+
+  // Unloading a scene in use: the session on it goes on until it ends.
+  EXPECT_TRUE(unload(*stub, "a").ok());
+  const int before = on_a.frames;
+  ASSERT_TRUE(on_a.stream->Write(camera_update(2, 100)));
+  EXPECT_TRUE(on_a.wait_for([&] { return on_a.frames > before; }));
+  EXPECT_EQ(served(*stub), (std::set<std::string>{"hcn-hnc", "c"}));
+  EXPECT_EQ(unload(*stub, "hcn-hnc").error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(unload(*stub, "nope").error_code(), grpc::StatusCode::NOT_FOUND);
+  on_a.close();
+  on_c.close();
+}
+
+TEST(SceneMemory, AFrameThatCannotBeRenderedReachesTheClientAsAnErrorEvent) {
+  server::ServerConfig config;
+  config.max_resident_bytes_per_scene = 1 << 20;  // under what the built-in scene's frame needs
+  TestServer server(config);
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 20);
+  auto stream = stub->Interact(&ctx);
+  ASSERT_TRUE(stream->Write(testing::attach_private()));
+  v1::ServerEvent e;
+  bool told = false;
+  while (!told && stream->Read(&e)) {
+    told = e.has_error() && e.error().code() == int(grpc::StatusCode::RESOURCE_EXHAUSTED) &&
+           e.error().message().find("frame failed") != std::string::npos;
+  }
+  EXPECT_TRUE(told);
+  stream->WritesDone();
+  while (stream->Read(&e)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST(SceneMemory, OneClientHoldsAtMostItsQuotaOfScenes) {
+  server::ServerConfig config;
+  config.max_scenes_per_client = 1;
+  TestServer server(config);
+  auto stub = server.stub();
+  ASSERT_TRUE(load(*stub, "mine").ok());
+  const grpc::Status second = load(*stub, "another");
+  EXPECT_EQ(second.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(second.error_message().find("UnloadScene"), std::string::npos);
+  ASSERT_TRUE(unload(*stub, "mine").ok());
+  EXPECT_TRUE(load(*stub, "another").ok());
 }
 
 }  // namespace
