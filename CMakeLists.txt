@@ -12,6 +12,17 @@ endif()
 
 option(HVCAST_WITH_CUDA "Build the CUDA backend where a CUDA compiler is found" ON)
 option(HVCAST_BUILD_TESTS "Build the GoogleTest suites" ON)
+# The libFuzzer targets (tests/fuzz/; scripts/fuzz.sh): with clang, every file instrumented for
+# coverage and built with AddressSanitizer and UBSan.
+option(HVCAST_FUZZ "Build the fuzz targets (clang only)" OFF)
+if(HVCAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HVCAST_FUZZ needs clang (libFuzzer); see scripts/fuzz.sh")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/HvcastCuda.cmake)
 include(cmake/HvcastWarnings.cmake)
@@ -39,6 +50,8 @@ add_subdirectory(client)
 if(HVCAST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(HVCAST_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 message(STATUS "hvcast: CUDA backend ${HVCAST_HAVE_CUDA} (architectures: ${CMAKE_CUDA_ARCHITECTURES})")

@@ -9,7 +9,16 @@ set -- --listen "$HVCAST_LISTEN" --backend "$HVCAST_BACKEND" \
 if [ -n "$HVCAST_SCENES" ] && [ -d "$HVCAST_SCENES" ]; then
   set -- --scenes "$HVCAST_SCENES" "$@"
 fi
-if [ -n "$HVCAST_API_TOKEN" ]; then
-  set -- --api-token "$HVCAST_API_TOKEN" "$@"
+# The token stays in the environment (the server reads $HVCAST_API_TOKEN; a flag would show in
+# ps); a mounted secret file is named by HVCAST_API_TOKEN_FILE.
+if [ -n "$HVCAST_API_TOKEN_FILE" ]; then
+  set -- --api-token-file "$HVCAST_API_TOKEN_FILE" "$@"
+fi
+# TLS from mounted PEM files; a client CA makes client certificates required.
+if [ -n "$HVCAST_TLS_CERT" ]; then
+  set -- --tls-cert "$HVCAST_TLS_CERT" --tls-key "$HVCAST_TLS_KEY" "$@"
+  if [ -n "$HVCAST_TLS_CLIENT_CA" ]; then
+    set -- --tls-client-ca "$HVCAST_TLS_CLIENT_CA" "$@"
+  fi
 fi
 exec /opt/hvcast/bin/hvcast-server "$@"

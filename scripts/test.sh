@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds, and runs the whole test suite (fails when a test fails).
+# Installs what is needed, builds, and runs the whole test suite and the fuzzers (fails when a
+# test fails or a fuzzer finds a crash).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
+# The fuzz targets, each for a bounded time (clang-14 with libFuzzer, ASan and UBSan), first, so
+# that ctest's summary is the run's last word.
+FUZZ_SECONDS=${FUZZ_SECONDS:-30} bash scripts/fuzz.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"

@@ -20,3 +20,7 @@ hvcast_warnings(hvcast-server)
 add_executable(hvcast-bench-stream tools/bench_stream.cpp)
 target_link_libraries(hvcast-bench-stream PRIVATE hvcast::server)
 hvcast_warnings(hvcast-bench-stream)
+
+add_executable(hvcast-soak tools/soak.cpp)
+target_link_libraries(hvcast-soak PRIVATE hvcast::server)
+hvcast_warnings(hvcast-soak)

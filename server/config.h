@@ -24,6 +24,7 @@ struct ServerConfig {
   int max_sessions = 256;                 // live sessions, private and shared
   int max_viewers = 512;                  // streams joined to one shared session
   int unattached_session_ms = 10000;      // a shared session nobody joins ends after this
+  int shared_idle_ms = 60000;             // one whose streams all left ends after this
   int max_unattached_per_client = 4;      // shared sessions of one client not joined yet
   int max_message_bytes = 64 << 20;       // gRPC send/receive limit (frames need > 4 MiB)
   double max_updates_per_second = 2000;   // per stream; more is RESOURCE_EXHAUSTED

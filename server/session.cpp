@@ -13,7 +13,6 @@ namespace hvc::server {
 namespace {
 constexpr auto kAudioPacket = std::chrono::milliseconds(20);
 constexpr int kAudioLead = 3;  // packets sent ahead of the wall clock (client jitter buffer)
-constexpr auto kSharedIdleLimit = std::chrono::seconds(60);
 }  // namespace
 
 std::string random_token() {
@@ -421,8 +420,10 @@ void SessionManager::schedule_loop() {
         continue;
       }
       const auto idle = it->second.session->idle_since();
-      if (idle != Session::Clock::time_point::max() && now - idle > kSharedIdleLimit) {
-        log::get("session")->info("shared session {} ended: idle for a minute", it->first);
+      if (idle != Session::Clock::time_point::max() &&
+          now - idle > std::chrono::milliseconds(config_.shared_idle_ms)) {
+        log::get("session")->info("shared session {} ended: nobody attached for {} s", it->first,
+                                  config_.shared_idle_ms / 1000);
         it = shared_.erase(it);
         continue;
       }

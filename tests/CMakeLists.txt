@@ -57,19 +57,24 @@ add_dependencies(hvcast_core_tests hvcast-inspect hvcast-render hvcast-sonify)
 hvcast_warnings(hvcast_core_tests)
 gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)
 
+add_subdirectory(fuzz)
+
 # End-to-end tests of the streaming service over real gRPC (loopback ports the OS picks).
 add_executable(hvcast_server_tests
   server/service_test.cpp
   server/bad_input_test.cpp
   server/hardening_test.cpp
   server/tls_test.cpp
+  fuzz/replay_test.cpp
   client/client_cli_test.cpp
 )
-add_dependencies(hvcast_server_tests hvcast-client)
-target_link_libraries(hvcast_server_tests PRIVATE hvcast::server hvcast::oggopus GTest::gtest_main)
+add_dependencies(hvcast_server_tests hvcast-client hvcast-soak)
+target_link_libraries(hvcast_server_tests PRIVATE hvcast::server hvcast::oggopus hvcast_fuzz_bodies
+  GTest::gtest_main)
 target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_server_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  HVCAST_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-client>")
+  HVCAST_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-client>"
+  HVCAST_SERVER_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-soak>")
 hvcast_warnings(hvcast_server_tests)
 gtest_discover_tests(hvcast_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -24,6 +24,10 @@ struct ToolRun {
 inline std::string tool_exe(const std::string& name) {
   const std::filesystem::path built = std::filesystem::path(HVCAST_TOOLS_DIR) / name;
   if (std::filesystem::exists(built)) return built.string();
+#ifdef HVCAST_SERVER_TOOLS_DIR
+  const std::filesystem::path server_tool = std::filesystem::path(HVCAST_SERVER_TOOLS_DIR) / name;
+  if (std::filesystem::exists(server_tool)) return server_tool.string();
+#endif
   return (executable_dir() / name).string();
 }
 

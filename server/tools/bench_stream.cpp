@@ -30,105 +30,16 @@
 #include "core/util/cli_args.h"
 #include "core/util/log.h"
 #include "server/server.h"
+#include "server/tools/stream_client.h"
 
 namespace {
 
 namespace v1 = hvcast::v1;
-using Clock = std::chrono::steady_clock;
-
-std::int64_t now_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
-      .count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
-}
-
-v1::Camera orbit_camera(double azimuth) {
-  v1::Camera c;
-  c.set_frame_scene(true);
-  c.set_azimuth_deg(azimuth);
-  c.set_elevation_deg(25);
-  return c;
-}
-
-struct ClientResult {
-  int frames = 0;
-  double seconds = 0;
-  std::vector<double> latency_ms;
-  std::uint64_t skipped = 0;
-  bool ok = true;
-  std::string error;
-  double fps() const { return seconds > 0 ? frames / seconds : 0; }
-};
-
-// One Interact stream: attaches, sends camera updates at `rate` Hz (0: none) for `seconds`, and
-// counts what arrives.
-ClientResult run_client(std::shared_ptr<grpc::Channel> channel, const v1::Attach& attach,
-                        double rate, double seconds) {
-  ClientResult r;
-  auto stub = v1::HvcastService::NewStub(channel);
-  grpc::ClientContext ctx;
-  auto stream = stub->Interact(&ctx);
-  v1::ClientUpdate first;
-  first.set_client_sequence(1);
-  *first.mutable_attach() = attach;
-  if (!stream->Write(first)) {
-    r.ok = false;
-    r.error = stream->Finish().error_message();
-    return r;
-  }
-  const auto start = Clock::now();
-  const auto end = start + std::chrono::duration<double>(seconds);
-  std::thread writer([&] {
-    std::uint64_t seq = 1;
-    auto next = Clock::now();
-    const auto period = std::chrono::nanoseconds(rate > 0 ? static_cast<long long>(1e9 / rate) : 0);
-    while (Clock::now() < end) {
-      if (rate > 0) {
-        v1::ClientUpdate u;
-        u.set_client_sequence(++seq);
-        u.set_client_time_us(now_us());
-        *u.mutable_camera() =
-            orbit_camera(20.0 + 30.0 * std::chrono::duration<double>(Clock::now() - start).count());
-        if (!stream->Write(u)) break;
-        next += period;
-        std::this_thread::sleep_until(next);
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-    }
-    stream->WritesDone();
-  });
-  v1::ServerEvent e;
-  std::uint64_t last = 0;
-  const auto measure_from = start + std::chrono::milliseconds(300);  // warm-up excluded
-  int frames_after = 0;
-  while (stream->Read(&e)) {
-    if (!e.has_frame()) continue;
-    const auto now = Clock::now();
-    if (now >= measure_from && now <= end) ++frames_after;
-    const auto& f = e.frame();
-    r.skipped = f.frames_skipped();
-    if (f.update_sequence() > last && f.update_client_time_us() > 0) {
-      last = f.update_sequence();
-      if (now >= measure_from)
-        r.latency_ms.push_back(double(now_us() - f.update_client_time_us()) / 1e3);
-    }
-  }
-  writer.join();
-  const grpc::Status s = stream->Finish();
-  if (!s.ok()) {
-    r.ok = false;
-    r.error = s.error_message();
-  }
-  r.frames = frames_after;
-  r.seconds = std::chrono::duration<double>(end - measure_from).count();
-  return r;
-}
+using hvc::streamtest::ClientResult;
+using hvc::streamtest::now_us;
+using hvc::streamtest::orbit_camera;
+using hvc::streamtest::percentile;
+using hvc::streamtest::run_client;
 
 std::vector<int> parse_list(const std::string& text) {
   std::vector<int> out;

@@ -10,6 +10,7 @@
 
 #include "core/data/builtin.h"
 #include "server/server_support.h"
+#include "tool_runner.h"
 
 namespace hvc {
 namespace {
@@ -374,6 +375,22 @@ TEST(SceneMemory, OneClientHoldsAtMostItsQuotaOfScenes) {
   EXPECT_NE(second.error_message().find("UnloadScene"), std::string::npos);
   ASSERT_TRUE(unload(*stub, "mine").ok());
   EXPECT_TRUE(load(*stub, "another").ok());
+}
+
+}  // namespace
+}  // namespace hvc
+
+namespace hvc {
+namespace {
+
+// The soak tool, briefly: churning and misbehaving clients leave nothing behind and memory comes
+// back under its bound (the frame-rate judgement is the tool's figure, not a timed test here).
+TEST(Soak, ABriefSoakLeavesNoSessionOrStreamBehindAndStaysInItsMemoryBound) {
+  const auto run = testing::run_tool(
+      "hvcast-soak", "--backend cpu --seconds 8 --window 4 --good 2 --churn 4 --min-fps-ratio 0");
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("cleanup: 0 sessions, 0 streams left"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("PASS"), std::string::npos) << run.out;
 }
 
 }  // namespace

@@ -1,0 +1,160 @@
+#include "fuzz/fuzz_bodies.h"
+
+#include <memory>
+#include <string>
+
+#include "core/audio/probe_sonifier.h"
+#include "core/field/cube_io.h"
+#include "core/scene/scene.h"
+#include "core/util/json_message.h"
+#include "core/util/log.h"
+#include "server/request_mapping.h"
+#include "server/session.h"
+
+namespace hvc::fuzz {
+namespace {
+
+// What every input reuses: the built-in scene, and one session on it with no stream attached
+// (so an update changes its view and nothing renders).
+struct Fixture {
+  std::shared_ptr<const Scene> scene;
+  std::unique_ptr<Backend> backend;
+  std::shared_ptr<server::ServedScene> served;
+  server::ServerConfig config;
+  server::Metrics metrics;
+  std::unique_ptr<server::BufferPool> pool;
+  std::unique_ptr<server::FramePipeline> pipeline;
+  std::shared_ptr<server::Session> session;
+
+  Fixture() {
+    log::init("off");
+    auto loaded = load_builtin_scene("hcn-hnc");
+    if (!loaded.ok()) std::abort();  // the fuzzers run from the source tree
+    scene = std::make_shared<const Scene>(*std::move(loaded));
+    backend = make_cpu_backend();
+    served = std::make_shared<server::ServedScene>();
+    served->scene = scene;
+    served->renderer = std::make_unique<SceneRenderer>(scene, *backend);
+    pool = std::make_unique<server::BufferPool>(metrics, 0);
+    pipeline = std::make_unique<server::FramePipeline>(1, 1, 1, metrics, *pool);
+    server::SessionView view;
+    view.camera = *server::camera_from_proto([] {
+      hvcast::v1::Camera c;
+      c.set_frame_scene(true);
+      return c;
+    }(), *scene);
+    session = std::make_shared<server::Session>("fuzz", false, served, view, *pipeline, metrics,
+                                                config);
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+template <typename Message>
+bool parse(const std::uint8_t* data, std::size_t size, Message& m) {
+  return m.ParseFromArray(data, static_cast<int>(size));
+}
+
+void check_frame(const hvcast::v1::FrameRequest& r) {
+  Fixture& f = fixture();
+  server::ImageSettings image;
+  auto req = server::render_request_from_proto(r, *f.scene, f.config, image);
+  if (req.ok()) {
+    (void)server::check_frame_cost(*f.scene, req->width, req->height, req->quality, f.config,
+                                   BackendKind::kCpu);
+  }
+}
+
+void check_sequence(const hvcast::v1::SequenceRequest& r) {
+  Fixture& f = fixture();
+  (void)server::check_time(*f.scene, r.time_from(), "time_from");
+  (void)server::check_time(*f.scene, r.time_to(), "time_to");
+  (void)server::camera_from_proto(r.camera(), *f.scene);
+  auto image = server::image_of(r, server::RequestUse::kStill, f.config);
+  if (image.ok()) {
+    (void)server::check_frame_cost(*f.scene, image->width, image->height, image->quality,
+                                   f.config, BackendKind::kCpu);
+  }
+  (void)server::effects_from_proto(r.effects());
+  if (!r.audio_probe().empty()) (void)find_or_parse_probe(*f.scene, r.audio_probe());
+}
+
+void check_update(const hvcast::v1::ClientUpdate& u) {
+  Fixture& f = fixture();
+  if (u.has_attach()) {
+    const auto& a = u.attach();
+    (void)server::check_time(*f.scene, a.time(), "attach.time");
+    (void)server::camera_from_proto(a.camera(), *f.scene, "attach.camera");
+    (void)server::session_image_from_proto(a.has_image() ? &a.image() : nullptr, *f.scene,
+                                           f.config, BackendKind::kCpu, "attach.image");
+    if (!a.probe().empty()) (void)find_or_parse_probe(*f.scene, a.probe());
+    return;
+  }
+  (void)f.session->apply(u);
+}
+
+}  // namespace
+
+void cube_reader(const std::uint8_t* data, std::size_t size) {
+  CubeReadOptions options;
+  options.max_bytes = std::size_t(64) << 20;  // a fuzzer's memory, not a real file's
+  (void)read_cube_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.cube",
+                       options);
+}
+
+void scene_json(const std::uint8_t* data, std::size_t size) {
+  hvcast::v1::Scene spec;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  if (!parse_json_message(text, spec, "fuzz.json").ok()) return;
+  (void)compile_scene(spec, fixture().scene->series);
+}
+
+void request(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  const std::uint8_t which = data[0] % 6;
+  ++data;
+  --size;
+  switch (which) {
+    case 0: {
+      hvcast::v1::FrameRequest r;
+      if (parse(data, size, r)) check_frame(r);
+      break;
+    }
+    case 1: {
+      hvcast::v1::SequenceRequest r;
+      if (parse(data, size, r)) check_sequence(r);
+      break;
+    }
+    case 2: {
+      hvcast::v1::CreateSessionRequest r;
+      if (parse(data, size, r)) {
+        Fixture& f = fixture();
+        (void)server::check_time(*f.scene, r.time());
+        (void)server::camera_from_proto(r.camera(), *f.scene);
+        (void)server::session_image_from_proto(r.has_image() ? &r.image() : nullptr, *f.scene,
+                                               f.config, BackendKind::kCpu);
+      }
+      break;
+    }
+    case 3: {
+      hvcast::v1::ClientUpdate u;
+      if (parse(data, size, u)) check_update(u);
+      break;
+    }
+    case 4: {
+      hvcast::v1::LoadSceneRequest r;
+      if (parse(data, size, r) && r.has_scene()) (void)compile_scene(r.scene(), fixture().scene->series);
+      break;
+    }
+    default: {
+      hvcast::v1::UnloadSceneRequest r;
+      if (parse(data, size, r)) (void)quote_input(r.scene());
+      break;
+    }
+  }
+}
+
+}  // namespace hvc::fuzz
