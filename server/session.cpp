@@ -36,14 +36,14 @@ Session::Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene
 }
 
 SessionView Session::view() const {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   return view_;
 }
 
 Status Session::apply(const hvcast::v1::ClientUpdate& u) {
   const Scene& scene = *scene_->scene;
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     switch (u.update_case()) {
       case hvcast::v1::ClientUpdate::kCamera: {
         HVC_ASSIGN_OR_RETURN(view_.camera, camera_from_proto(u.camera(), scene));
@@ -89,7 +89,7 @@ Status Session::apply(const hvcast::v1::ClientUpdate& u) {
 }
 
 Status Session::set_audio_probe(const std::string& probe) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   if (probe.empty()) {
     audio_.reset();
     audio_probe_.clear();
@@ -106,13 +106,13 @@ Status Session::set_audio_probe(const std::string& probe) {
 }
 
 void Session::add_sink(FrameSink* sink) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   sinks_.push_back(sink);
   dirty_ = true;  // a newcomer gets a frame at once
 }
 
 void Session::remove_sink(FrameSink* sink) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   sinks_.erase(std::remove(sinks_.begin(), sinks_.end(), sink), sinks_.end());
   if (sinks_.empty()) idle_since_ = Clock::now();
 }
@@ -124,35 +124,43 @@ void Session::announce_presenter(bool present, const std::string& message,
   n.set_role("viewer");
   n.set_message(message);
   n.set_presenter_present(present);
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   for (FrameSink* s : sinks_)
     if (s != except) s->offer_notice(n);
 }
 
 int Session::sink_count() const {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(sinks_.size());
 }
 
 Session::Clock::time_point Session::idle_since() const {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   return sinks_.empty() ? idle_since_ : Clock::time_point::max();
 }
 
 void Session::end_all(const grpc::Status& status) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   for (FrameSink* s : sinks_) s->end(status);
 }
 
 void Session::maybe_render() {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  FramePipeline::Job job;
+  if (!next_job(job)) return;
+  // Outside the session's lock: a pipeline that is stopping completes the job at once, and its
+  // completion takes the lock.
+  pipeline_.submit(std::move(job));
+}
+
+bool Session::next_job(FramePipeline::Job& job) {
+  std::lock_guard<std::mutex> lock(mutex_);
   // A few frames in the pipeline at most: one rendering while the previous ones encode (JPEG
   // encoding of a 1080p frame takes longer than its ray cast on a GPU).
   // One frame rendering at a time per session (more would only queue behind it and add
   // latency); up to pipeline_depth in the pipeline when encoders are the bottleneck.
-  if (rendering_ > 0 || in_flight_ >= config_.pipeline_depth || sinks_.empty()) return;
+  if (rendering_ > 0 || in_flight_ >= config_.pipeline_depth || sinks_.empty()) return false;
   if (!std::any_of(sinks_.begin(), sinks_.end(), [](FrameSink* s) { return s->wants_frame(); })) {
-    return;
+    return false;
   }
   const ImageSettings& image = view_.image;
   const QualityPreset moving = image.quality_given ? image.quality : QualityPreset::kInteractive;
@@ -165,10 +173,9 @@ void Session::maybe_render() {
     quality = QualityPreset::kFinal;
     refined_ = true;
   } else {
-    return;
+    return false;
   }
   dirty_ = false;
-  FramePipeline::Job job;
   job.scene = scene_;
   job.request.time = view_.time;
   job.request.camera = view_.camera;
@@ -184,7 +191,7 @@ void Session::maybe_render() {
   ++rendering_;
   job.rendered = [self = shared_from_this()] {
     {
-      std::lock_guard<std::recursive_mutex> guard(self->mutex_);
+      std::lock_guard<std::mutex> guard(self->mutex_);
       --self->rendering_;
     }
     self->maybe_render();
@@ -192,12 +199,21 @@ void Session::maybe_render() {
   job.done = [self = shared_from_this(), sequence](StatusOr<std::shared_ptr<EncodedFrame>> f) {
     self->deliver(sequence, std::move(f));
   };
-  pipeline_.submit(std::move(job));
+  return true;
+}
+
+void Session::sink_ready() {
+  posted_ |= kPostedSinkReady;
+  if (wake_) wake_();
+}
+
+void Session::run_posted() {
+  if (posted_.exchange(0) & kPostedSinkReady) maybe_render();
 }
 
 void Session::deliver(std::uint64_t sequence, StatusOr<std::shared_ptr<EncodedFrame>> frame) {
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     --in_flight_;
     if (!frame.ok() && frame.status().code() == StatusCode::kUnavailable) {
       // Shutting down: the streams end with the same status.
@@ -222,7 +238,7 @@ void Session::deliver(std::uint64_t sequence, StatusOr<std::shared_ptr<EncodedFr
 
 void Session::tick(Clock::time_point now) {
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     const double dt = std::chrono::duration<double>(now - last_tick_).count();
     last_tick_ = now;
     if (view_.play_rate != 0.0 && dt > 0.0) {
@@ -292,6 +308,7 @@ StatusOr<std::shared_ptr<Session>> SessionManager::create_private(
   HVC_RETURN_IF_ERROR(check_capacity());
   auto s = std::make_shared<Session>(random_token(), false, std::move(scene), std::move(view),
                                      pipeline_, metrics_, config_);
+  s->set_wake([this] { post_wake(); });
   private_[s->id()] = s;
   return s;
 }
@@ -321,6 +338,7 @@ StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
   entry.created = Session::Clock::now();
   entry.session = std::make_shared<Session>(random_token(), true, std::move(scene), std::move(view),
                                             pipeline_, metrics_, config_);
+  entry.session->set_wake([this] { post_wake(); });
   entry.presenter_token = random_token();
   entry.viewer_token = random_token();
   hvcast::v1::SessionTokens t;
@@ -404,23 +422,33 @@ void SessionManager::stop(const grpc::Status& status) {
   for (auto& s : all) s->end_all(status);
 }
 
+void SessionManager::post_wake() {
+  posted_ = true;
+  wake_.notify_one();
+}
+
+// Posted events at once, wall-clock work (playback, refinement, audio, expiry) every 4 ms.
 void SessionManager::schedule_loop() {
+  constexpr auto kTick = std::chrono::milliseconds(4);
+  auto next_tick = Session::Clock::now();
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stopping_) {
-    wake_.wait_for(lock, std::chrono::milliseconds(4));
+    wake_.wait_until(lock, next_tick, [&] { return stopping_ || posted_.load(); });
     if (stopping_) break;
+    posted_ = false;
+    const auto now = Session::Clock::now();
+    const bool tick = now >= next_tick;
     std::vector<std::shared_ptr<Session>> all;
     for (auto& [id, s] : private_) all.push_back(s);
-    const auto now = Session::Clock::now();
     for (auto it = shared_.begin(); it != shared_.end();) {
-      if (!it->second.joined &&
+      if (tick && !it->second.joined &&
           now - it->second.created > std::chrono::milliseconds(config_.unattached_session_ms)) {
         log::get("session")->info("shared session {} ended: nobody joined it", it->first);
         it = shared_.erase(it);
         continue;
       }
       const auto idle = it->second.session->idle_since();
-      if (idle != Session::Clock::time_point::max() &&
+      if (tick && idle != Session::Clock::time_point::max() &&
           now - idle > std::chrono::milliseconds(config_.shared_idle_ms)) {
         log::get("session")->info("shared session {} ended: nobody attached for {} s", it->first,
                                   config_.shared_idle_ms / 1000);
@@ -431,7 +459,11 @@ void SessionManager::schedule_loop() {
       ++it;
     }
     lock.unlock();
-    for (auto& s : all) s->tick(now);
+    for (auto& s : all) s->run_posted();
+    if (tick) {
+      for (auto& s : all) s->tick(now);
+      next_tick = now + kTick;
+    }
     lock.lock();
   }
 }

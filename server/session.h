@@ -12,9 +12,11 @@
 // - audio packets (20 ms) are produced on the wall clock for sessions with a probe.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -87,8 +89,13 @@ class Session : public std::enable_shared_from_this<Session> {
   int sink_count() const;
   // Tells every sink but `except` (which may be null) that a presenter came or went.
   void announce_presenter(bool present, const std::string& message, const FrameSink* except);
-  // A sink finished a write: it may want the next frame.
-  void sink_ready() { maybe_render(); }
+  // A sink finished a write: it may want the next frame. Posted, not run here: a write's
+  // completion can come on the thread that offered the frame, inside the session's own work, so
+  // the session is never re-entered; the scheduler runs what was posted (run_posted) at once.
+  void sink_ready();
+  void run_posted();
+  // What the session calls to have the scheduler run its posted events soon.
+  void set_wake(std::function<void()> wake) { wake_ = std::move(wake); }
   // Wall-clock work: playback, refinement, audio. Called every few milliseconds.
   void tick(Clock::time_point now);
   void end_all(const grpc::Status& status);
@@ -96,6 +103,8 @@ class Session : public std::enable_shared_from_this<Session> {
 
  private:
   void maybe_render();
+  // The next frame's job where one is due (under the lock); submitted by maybe_render after.
+  bool next_job(FramePipeline::Job& job);
   void deliver(std::uint64_t render_sequence, StatusOr<std::shared_ptr<EncodedFrame>> frame);
 
   const std::string id_;
@@ -105,9 +114,14 @@ class Session : public std::enable_shared_from_this<Session> {
   Metrics& metrics_;
   const ServerConfig& config_;
 
-  // Recursive: a sink's write completion may re-enter the session (sink_ready) on the thread that
-  // offered it the frame.
-  mutable std::recursive_mutex mutex_;
+  static constexpr unsigned kPostedSinkReady = 1;
+  std::atomic<unsigned> posted_{0};  // events for run_posted
+  std::function<void()> wake_;       // set once, before any sink attaches
+
+  // Guards the state below. Never held while the session calls back into itself (posted
+  // events, maybe_render's submission outside it); held while offering to sinks, which lock
+  // their own after it (the one lock order: session, then stream).
+  mutable std::mutex mutex_;
   SessionView view_;
   std::vector<FrameSink*> sinks_;
   bool dirty_ = true;                            // state changed since the last frame submitted
@@ -169,6 +183,7 @@ class SessionManager {
     FrameSink* presenter = nullptr;  // the presenting stream, while one is attached
   };
   void schedule_loop();
+  void post_wake();  // a session posted an event
   Status check_capacity() const;
 
   FramePipeline& pipeline_;
@@ -178,6 +193,7 @@ class SessionManager {
   std::map<std::string, std::shared_ptr<Session>> private_;
   std::map<std::string, Shared> shared_;
   bool stopping_ = false;
+  std::atomic<bool> posted_{false};
   std::condition_variable wake_;
   std::thread scheduler_;
 };
