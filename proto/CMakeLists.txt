@@ -3,6 +3,7 @@ set(HVCAST_PROTOS
   hvcast/v1/series.proto
   hvcast/v1/scene.proto
   hvcast/v1/service.proto
+  grpc/reflection/v1/reflection.proto
 )
 
 find_program(HVCAST_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)

@@ -6,6 +6,7 @@ add_library(hvcast_server STATIC
   session.cpp
   service.cpp
   interact_stream.cpp
+  reflection_v1.cpp
   server.cpp
 )
 add_library(hvcast::server ALIAS hvcast_server)

@@ -72,6 +72,11 @@ StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig
   grpc::ServerBuilder builder;
   builder.AddListeningPort(config.listen, credentials, &r->port_);
   builder.RegisterService(r->service_.get());
+  // Reflection v1 beside the plugin's v1alpha, listing what this server serves.
+  r->reflection_v1_ = std::make_unique<ReflectionV1>(std::vector<std::string>{
+      hvcast::v1::HvcastService::service_full_name(), "grpc.health.v1.Health",
+      "grpc.reflection.v1alpha.ServerReflection", "grpc.reflection.v1.ServerReflection"});
+  builder.RegisterService(r->reflection_v1_.get());
   // Frames above gRPC's 4 MiB default need explicit limits.
   builder.SetMaxReceiveMessageSize(config.max_message_bytes);
   builder.SetMaxSendMessageSize(config.max_message_bytes);

@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "server/reflection_v1.h"
 #include "server/service.h"
 
 namespace hvc::server {
@@ -34,6 +35,7 @@ class RunningServer {
 
  private:
   std::unique_ptr<HvcastServiceImpl> service_;
+  std::unique_ptr<ReflectionV1> reflection_v1_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   bool stopped_ = false;

@@ -10,9 +10,12 @@
 
 #include <grpcpp/generic/generic_stub.h>
 
+#include <google/protobuf/descriptor.pb.h>
 #include "core/audio/ogg_opus.h"
 #include "core/audio/opus_codec.h"
+
 #include "core/backend/backends.h"
+#include "grpc/reflection/v1/reflection.grpc.pb.h"
 #include "server/server_support.h"
 
 namespace hvc {
@@ -354,6 +357,36 @@ TEST(Service, HealthCheckingAnswersServingForTheServerAndForTheServiceByName) {
 // Server reflection (grpcurl's way in), spoken as raw protobuf over a generic stream so the test
 // needs no copy of reflection.proto: ServerReflectionRequest{list_services: ""} is field 7, an
 // empty string; the answer lists the services by full name.
+TEST(Service, ReflectionV1ListsTheServicesAndDescribesThemFromTheirFiles) {
+  TestServer server;
+  auto stub = grpc::reflection::v1::ServerReflection::NewStub(server.channel());
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  auto stream = stub->ServerReflectionInfo(&ctx);
+  grpc::reflection::v1::ServerReflectionRequest list, symbol, missing;
+  list.set_list_services("");
+  symbol.set_file_containing_symbol("hvcast.v1.HvcastService");
+  missing.set_file_containing_symbol("no.such.Thing");
+  grpc::reflection::v1::ServerReflectionResponse r;
+  ASSERT_TRUE(stream->Write(list) && stream->Read(&r));
+  std::set<std::string> names;
+  for (const auto& service : r.list_services_response().service()) names.insert(service.name());
+  EXPECT_TRUE(names.count("hvcast.v1.HvcastService") && names.count("grpc.health.v1.Health") &&
+              names.count("grpc.reflection.v1.ServerReflection"));
+  ASSERT_TRUE(stream->Write(symbol) && stream->Read(&r));
+  std::set<std::string> files;
+  for (const auto& bytes : r.file_descriptor_response().file_descriptor_proto()) {
+    google::protobuf::FileDescriptorProto file;
+    ASSERT_TRUE(file.ParseFromString(bytes));
+    files.insert(file.name());
+  }
+  EXPECT_TRUE(files.count("hvcast/v1/service.proto") && files.count("hvcast/v1/scene.proto"));
+  ASSERT_TRUE(stream->Write(missing) && stream->Read(&r));
+  EXPECT_EQ(r.error_response().error_code(), static_cast<int>(grpc::StatusCode::NOT_FOUND));
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
 TEST(Service, ReflectionListsTheServiceAndHealth) {
   TestServer server;
   grpc::GenericStub generic(server.channel());
