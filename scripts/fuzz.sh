@@ -10,12 +10,7 @@ cd "$(dirname "$0")/.."
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(cube_reader scene_json request)
 seconds=${FUZZ_SECONDS:-30}
-bash scripts/setup-debian.sh
-if ! command -v clang++-14 >/dev/null; then
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends clang-14
-fi
+bash scripts/setup-debian.sh fuzz
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
   -DCMAKE_CXX_COMPILER=clang++-14 -DHVCAST_WITH_CUDA=OFF -DHVCAST_BUILD_TESTS=OFF \
   -DHVCAST_FUZZ=ON > build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }

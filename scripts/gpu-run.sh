@@ -6,7 +6,7 @@
 #   bench.log      the card, then every benchmark (SDF, render, streaming)
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
 #   memcheck.log   compute-sanitizer memcheck over the CUDA tests (memcheck part)
-#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,memcheck,bench,cpubench,stream,pool,accuracy]
+#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,memcheck,quick,bench,cpubench,stream,pool,accuracy]
 # (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
 # on the GPU host)
 set -uo pipefail
@@ -89,6 +89,22 @@ if has stream; then
       --viewers "${VIEWERS:-50,200,500}" --encode-threads 14
   fi
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
+fi
+
+if has quick; then
+  # The short batch for a scarce machine: the texture default and nvJPEG against their baselines,
+  # and the graph cache under memcheck.
+  run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 20
+  for from in gpu yuv; do
+    run "$bin/hvcast-bench-stream" single --backend cuda --size 1920x1080 --seconds 3 \
+      --encode-threads 12 --jpeg-from $from
+  done
+  run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \
+    --clients 100,200 --encode-threads 14 --jpeg-from gpu
+  timeout 120 compute-sanitizer --tool memcheck "$bin/hvcast_core_tests" --gtest_brief=1 \
+    --gtest_filter='LightSweep*:RenderOutputs*' > "$out/memcheck.log" 2>&1 || status=1
+  grep -E 'ERROR SUMMARY|API error|PASSED|FAILED' "$out/memcheck.log" | sort | uniq -c | head
+  grep -E '^=====|speed-up|textures|one client|sessions sustained|not sustained' "$out/bench.log"
 fi
 
 if has accuracy; then

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that hvcast needs to build, test and run.
+# Installs every Debian 12 package that hvcast needs to build, test and run; with the argument
+# "fuzz", also clang-14 for the fuzz targets (scripts/fuzz.sh).
 # Runs as root (CI does); elsewhere it uses sudo. Packages already present are not touched,
 # so a second run costs nothing; a fresh machine gets `apt-get update` first.
 set -euo pipefail
@@ -13,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev googletest
   openssl
 )
+[ "${1:-}" = fuzz ] && packages+=(clang-14)
 
 missing=()
 for p in "${packages[@]}"; do
