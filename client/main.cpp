@@ -42,6 +42,7 @@ constexpr const char* kUsage =
     "         [--audio] [--out DIR]   a scripted orbit; prints fps and latency p50/p99\n"
     "  create [--scene S] [--size WxH] [--time T]   a shared session; prints its id and tokens\n"
     "  present --session ID --token T [--seconds D] [--orbit-deg-per-s D] [--play RATE]\n"
+    "         [--take-over]   (take the session over from a presenter already attached)\n"
     "  join   --session ID --token T [--seconds D] [--out DIR]   watch and save what arrives\n"
     "  stats                                 the server's counters\n"
     "ADDR defaults to 127.0.0.1:50051; quality is draft, interactive, final or reference.\n"
@@ -407,6 +408,10 @@ int run_stream(Client& c, const Args& a, const v1::Attach& attach, bool drive, b
     } else if (event.has_notice()) {
       std::fprintf(stderr, "server: [%s] %s (session %s)\n", event.notice().role().c_str(),
                    event.notice().message().c_str(), event.notice().session_id().c_str());
+    } else if (event.has_error()) {
+      std::fprintf(stderr, "server refused update %llu (code %d): %s\n",
+                   static_cast<unsigned long long>(event.error().client_sequence()),
+                   event.error().code(), event.error().message().c_str());
     }
     if (!drive &&
         std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds)) {
@@ -463,6 +468,7 @@ int cmd_join(Client& c, const Args& a, bool present) {
   v1::Attach attach;
   attach.set_session_id(a.get("session"));
   attach.set_token(a.get("token"));
+  attach.set_take_over(present && a.has("take-over"));
   return run_stream(c, a, attach, present, !present);
 }
 
@@ -472,9 +478,10 @@ int cmd_stats(Client& c) {
   v1::ServerStats s;
   if (auto st = c.stub().GetStats(&ctx, {}, &s); !st.ok()) return fail(st);
   std::printf(
-      "backend %s\nframes rendered %llu, sent %llu, skipped %llu; audio packets %llu\n"
+      "backend %s\nJPEG by %s\nframes rendered %llu, sent %llu, skipped %llu; audio packets %llu\n"
       "render %.1f ms, encode %.1f ms in all; clients %d, sessions %d (%d shared); refused %llu\n",
-      s.backend().c_str(), static_cast<unsigned long long>(s.frames_rendered()),
+      s.backend().c_str(), s.jpeg_encoder().c_str(),
+      static_cast<unsigned long long>(s.frames_rendered()),
       static_cast<unsigned long long>(s.frames_sent()),
       static_cast<unsigned long long>(s.frames_skipped()),
       static_cast<unsigned long long>(s.audio_packets_sent()), s.render_ms_total(),
@@ -504,7 +511,7 @@ int main(int argc, char** argv) {
     }
     if (arg.rfind("--", 0) == 0) {
       const std::string key = arg.substr(2);
-      const bool is_switch = key == "audio";
+      const bool is_switch = key == "audio" || key == "take-over";
       if (is_switch) {
         a.values[key] = "1";
         continue;
