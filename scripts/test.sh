@@ -3,6 +3,8 @@
 # test fails or a fuzzer finds a crash).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Every path the docs and comments name exists, and no README links outside the repository.
+python3 scripts/check-paths.py
 bash scripts/build.sh
 # The fuzz targets, each for a bounded time (clang-14 with libFuzzer, ASan and UBSan), first, so
 # that ctest's summary is the run's last word.

@@ -49,7 +49,7 @@ QualitySettings quality_settings(QualityPreset preset) {
       break;
     case QualityPreset::kReference:
       // Fine enough that halving the step again changes the image by less than 8-bit rounding
-      // (tests/core/render/convergence_test.cpp); no skipping, so nothing rests on the SDF bound.
+      // (tests/core/render/renderer_test.cpp); no skipping, so nothing rests on the SDF bound.
       q.step_voxels = 0.0625f;
       q.termination = 1e-4f;
       q.skip_empty = false;

@@ -1,4 +1,4 @@
-// Writes the request target's seed corpus (tests/fuzz/corpus/request/): one valid request of
+// Writes the request target's seed corpus (tests/data/fuzz/request/): one valid request of
 // each kind the body reads, as the selector byte and the message's protobuf bytes, so the fuzzer
 // starts from inputs that get past parsing. Run: hvcast-fuzz-seeds DIR.
 #include <cstdio>
