@@ -12,7 +12,7 @@ packages=(
   libopus-dev libogg-dev opus-tools
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev googletest
-  openssl
+  openssl python3
 )
 [ "${1:-}" = fuzz ] && packages+=(clang-14)
 

@@ -3,9 +3,9 @@
 # test fails or a fuzzer finds a crash).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/build.sh
 # Every path the docs and comments name exists, and no README links outside the repository.
 python3 scripts/check-paths.py
-bash scripts/build.sh
 # The fuzz targets, each for a bounded time (clang-14 with libFuzzer, ASan and UBSan), first, so
 # that ctest's summary is the run's last word.
 FUZZ_SECONDS=${FUZZ_SECONDS:-30} bash scripts/fuzz.sh
