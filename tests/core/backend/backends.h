@@ -2,7 +2,10 @@
 // exists (tests say when it does not).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/backend/backend.h"
@@ -44,5 +47,56 @@ inline std::vector<std::unique_ptr<Backend>> render_paths() {
   }
   return out;
 }
+
+// The render paths by name, for tests parameterised over them (TEST_P): every name is
+// instantiated on every machine, and a path this build or machine cannot run shows as a skip
+// with the reason rather than disappearing.
+inline const std::vector<std::string>& render_path_names() {
+  static const std::vector<std::string> names{"cpu", "cpu_avx2", "cpu_one_ray", "cuda"};
+  return names;
+}
+
+// The backend a path name stands for: "cpu" the CPU's default, "cpu_avx2" and "cpu_one_ray" its
+// other paths where they differ from the default, "cuda" the CUDA backend (software filter, the
+// CPU's arithmetic). Or why it cannot run here.
+inline StatusOr<std::unique_ptr<Backend>> backend_named(const std::string& name) {
+  if (name == "cuda") {
+    if (!cuda_compiled()) return unavailable("this build has no CUDA backend");
+    if (cuda_device_count() == 0) return unavailable("no CUDA device: it runs on the GPU machine");
+    return make_backend(BackendKind::kCuda, cuda_software_filter());
+  }
+  const std::string best = make_cpu_backend()->describe();
+  if (name == "cpu") return make_cpu_backend();
+  BackendOptions options;
+  options.cpu_packets = name == "cpu_avx2" ? CpuPackets::kAvx2 : CpuPackets::kOff;
+  auto other = make_cpu_backend(options);
+  if (other->describe() == best) {
+    return unavailable(name + " is this CPU's default path (" + best + "), tested as cpu");
+  }
+  if (name == "cpu_avx2" && other->describe().find("AVX2") == std::string::npos) {
+    return unavailable("this CPU has no AVX2");
+  }
+  return StatusOr<std::unique_ptr<Backend>>(std::move(other));
+}
+
+// A fixture whose parameter is a render path's name; SetUp skips, saying why, where it cannot
+// run. Instantiate with HVC_ON_EVERY_RENDER_PATH(Fixture).
+class OnEveryRenderPath : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    auto b = backend_named(GetParam());
+    if (!b.ok()) GTEST_SKIP() << b.status().message();
+    backend_ = std::move(b).value();
+  }
+  Backend& backend() { return *backend_; }
+
+ private:
+  std::unique_ptr<Backend> backend_;
+};
+
+#define HVC_ON_EVERY_RENDER_PATH(Fixture)                                            \
+  INSTANTIATE_TEST_SUITE_P(Paths, Fixture,                                           \
+                           ::testing::ValuesIn(::hvc::testing::render_path_names()), \
+                           [](const auto& info) { return info.param; })
 
 }  // namespace hvc::testing
