@@ -38,13 +38,15 @@ struct Fixture {
     pool = std::make_unique<server::BufferPool>(metrics, 0);
     pipeline = std::make_unique<server::FramePipeline>(1, 1, 1, metrics, *pool);
     server::SessionView view;
-    view.camera = *server::camera_from_proto([] {
-      hvcast::v1::Camera c;
-      c.set_frame_scene(true);
-      return c;
-    }(), *scene);
-    session = std::make_shared<server::Session>("fuzz", false, served, view, *pipeline, metrics,
-                                                config);
+    view.camera = *server::camera_from_proto(
+        [] {
+          hvcast::v1::Camera c;
+          c.set_frame_scene(true);
+          return c;
+        }(),
+        *scene);
+    session =
+        std::make_shared<server::Session>("fuzz", false, served, view, *pipeline, metrics, config);
   }
 };
 
@@ -75,8 +77,8 @@ void check_sequence(const hvcast::v1::SequenceRequest& r) {
   (void)server::camera_from_proto(r.camera(), *f.scene);
   auto image = server::image_of(r, server::RequestUse::kStill, f.config);
   if (image.ok()) {
-    (void)server::check_frame_cost(*f.scene, image->width, image->height, image->quality,
-                                   f.config, BackendKind::kCpu);
+    (void)server::check_frame_cost(*f.scene, image->width, image->height, image->quality, f.config,
+                                   BackendKind::kCpu);
   }
   (void)server::effects_from_proto(r.effects());
   if (!r.audio_probe().empty()) (void)find_or_parse_probe(*f.scene, r.audio_probe());
@@ -88,8 +90,8 @@ void check_update(const hvcast::v1::ClientUpdate& u) {
     const auto& a = u.attach();
     (void)server::check_time(*f.scene, a.time(), "attach.time");
     (void)server::camera_from_proto(a.camera(), *f.scene, "attach.camera");
-    (void)server::session_image_from_proto(a.has_image() ? &a.image() : nullptr, *f.scene,
-                                           f.config, BackendKind::kCpu, "attach.image");
+    (void)server::session_image_from_proto(a.has_image() ? &a.image() : nullptr, *f.scene, f.config,
+                                           BackendKind::kCpu, "attach.image");
     if (!a.probe().empty()) (void)find_or_parse_probe(*f.scene, a.probe());
     return;
   }
@@ -146,7 +148,8 @@ void request(const std::uint8_t* data, std::size_t size) {
     }
     case 4: {
       hvcast::v1::LoadSceneRequest r;
-      if (parse(data, size, r) && r.has_scene()) (void)compile_scene(r.scene(), fixture().scene->series);
+      if (parse(data, size, r) && r.has_scene())
+        (void)compile_scene(r.scene(), fixture().scene->series);
       break;
     }
     default: {

@@ -43,9 +43,7 @@ TEST(FuzzReplay, TheCubeReadersSeedsAndFoundInputsRunClean) {
 TEST(FuzzReplay, TheSceneJsonSeedsAndFoundInputsRunClean) {
   replay_target("scene_json", fuzz::scene_json);
 }
-TEST(FuzzReplay, TheRequestSeedsAndFoundInputsRunClean) {
-  replay_target("request", fuzz::request);
-}
+TEST(FuzzReplay, TheRequestSeedsAndFoundInputsRunClean) { replay_target("request", fuzz::request); }
 
 }  // namespace
 }  // namespace hvc
