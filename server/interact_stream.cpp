@@ -239,17 +239,10 @@ class InteractReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, g
       return ok_status();
     }
     HVC_ASSIGN_OR_RETURN(auto served, service_.scenes().find(a.scene()));
-    SessionView view;
     const Scene& scene = *served->scene;
-    HVC_RETURN_IF_ERROR(check_time(scene, a.time(), "attach.time"));
-    view.time = a.time();
-    hvcast::v1::Camera camera = a.camera();
-    if (!a.has_camera()) camera.set_frame_scene(true);
-    HVC_ASSIGN_OR_RETURN(view.camera, camera_from_proto(camera, scene, "attach.camera"));
-    HVC_ASSIGN_OR_RETURN(
-        view.image,
-        session_image_from_proto(a.has_image() ? &a.image() : nullptr, scene, service_.config(),
-                                 served->renderer->backend().kind(), "attach.image"));
+    HVC_ASSIGN_OR_RETURN(const SessionView view,
+                         session_view_from_proto(a, scene, service_.config(),
+                                                 served->renderer->backend().kind(), "attach."));
     HVC_ASSIGN_OR_RETURN(auto s, service_.sessions().create_private(served, view));
     if (a.audio() || !a.probe().empty()) {
       std::string probe = a.probe();

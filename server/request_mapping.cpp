@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/audio/probe_sonifier.h"
 #include "core/field/volume_layout.h"
 
 namespace hvc::server {
@@ -177,7 +178,7 @@ hvcast::v1::Quality quality_to_proto(QualityPreset q) {
 
 StatusOr<RenderRequest> render_request_from_proto(const hvcast::v1::FrameRequest& request,
                                                   const Scene& scene, const ServerConfig& config,
-                                                  ImageSettings& image) {
+                                                  BackendKind backend, ImageSettings& image) {
   RenderRequest r;
   HVC_RETURN_IF_ERROR(check_time(scene, request.time()));
   r.time = request.time();
@@ -186,9 +187,74 @@ StatusOr<RenderRequest> render_request_from_proto(const hvcast::v1::FrameRequest
   r.width = image.width;
   r.height = image.height;
   r.quality = image.quality;
+  HVC_RETURN_IF_ERROR(check_frame_cost(scene, r.width, r.height, r.quality, config, backend));
   HVC_ASSIGN_OR_RETURN(r.effects, effects_from_proto(request.effects()));
   r.priority = WorkPriority::kBatch;
   return r;
+}
+
+StatusOr<SequencePlan> sequence_from_proto(const hvcast::v1::SequenceRequest& request,
+                                           const Scene& scene, const ServerConfig& config,
+                                           BackendKind backend) {
+  HVC_RETURN_IF_ERROR(check_time(scene, request.time_from(), "time_from"));
+  HVC_RETURN_IF_ERROR(check_time(scene, request.time_to(), "time_to"));
+  if (request.frame_count() < 1 || request.frame_count() > config.max_sequence_frames) {
+    return invalid_argument("frame_count must be in 1.." +
+                            std::to_string(config.max_sequence_frames));
+  }
+  if (!(std::fabs(request.orbit_deg()) <= 3600.0)) {
+    return invalid_argument("orbit_deg must be in [-3600, 3600] degrees");
+  }
+  hvcast::v1::Camera camera = request.camera();
+  if (!request.has_camera()) camera.set_frame_scene(true);
+  HVC_ASSIGN_OR_RETURN(const CameraSpec start, camera_from_proto(camera, scene));
+  HVC_ASSIGN_OR_RETURN(const ImageSettings image, image_of(request, RequestUse::kStill, config));
+  HVC_RETURN_IF_ERROR(
+      check_frame_cost(scene, image.width, image.height, image.quality, config, backend));
+  HVC_ASSIGN_OR_RETURN(const auto effects, effects_from_proto(request.effects()));
+  SequencePlan plan;
+  plan.jpeg = image.jpeg;
+  if (!request.audio_probe().empty()) {
+    if (!(request.audio_seconds() > 0.0 && request.audio_seconds() <= 600.0)) {
+      return invalid_argument("audio_seconds must be in (0, 600] with an audio_probe");
+    }
+    auto probe = find_or_parse_probe(scene, request.audio_probe());
+    if (!probe.ok()) return probe.status().with_context("audio_probe");
+    plan.audio_probe = *probe;
+  }
+  const int n = request.frame_count();
+  for (int i = 0; i < n; ++i) {
+    const double w = n > 1 ? double(i) / double(n - 1) : 0.0;
+    RenderRequest r;
+    r.time = request.time_from() + (request.time_to() - request.time_from()) * w;
+    r.camera = orbit(start, request.orbit_deg() * w, 0.0);
+    r.width = image.width;
+    r.height = image.height;
+    r.quality = image.quality;
+    r.effects = effects;
+    r.priority = WorkPriority::kBatch;
+    plan.frames.push_back(r);
+  }
+  return plan;
+}
+
+StatusOr<SessionView> session_view_from_parts(double time, const hvcast::v1::Camera* camera,
+                                              const hvcast::v1::ImageOptions* image,
+                                              const Scene& scene, const ServerConfig& config,
+                                              BackendKind backend, const std::string& prefix) {
+  SessionView view;
+  HVC_RETURN_IF_ERROR(check_time(scene, time, (prefix + "time").c_str()));
+  view.time = time;
+  hvcast::v1::Camera framed;
+  if (camera != nullptr) {
+    framed = *camera;
+  } else {
+    framed.set_frame_scene(true);
+  }
+  HVC_ASSIGN_OR_RETURN(view.camera, camera_from_proto(framed, scene, (prefix + "camera").c_str()));
+  HVC_ASSIGN_OR_RETURN(view.image, session_image_from_proto(image, scene, config, backend,
+                                                            (prefix + "image").c_str()));
+  return view;
 }
 
 }  // namespace hvc::server

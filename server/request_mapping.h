@@ -2,6 +2,11 @@
 // ("camera.eye", "image.width", "time") so a client knows what to fix.
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/audio/probe.h"
 #include "core/image/image_io.h"
 #include "core/render/renderer.h"
 #include "hvcast/v1/service.pb.h"
@@ -56,9 +61,55 @@ double frame_sample_bound(const Scene& scene, int width, int height, QualityPres
 Status check_frame_cost(const Scene& scene, int width, int height, QualityPreset quality,
                         const ServerConfig& config, BackendKind backend);
 
-// A whole frame request (batch priority: it yields to live sessions).
+// A whole frame request (batch priority: it yields to live sessions), its cost checked against
+// the server's limit for `backend`.
 StatusOr<RenderRequest> render_request_from_proto(const hvcast::v1::FrameRequest& request,
                                                   const Scene& scene, const ServerConfig& config,
-                                                  ImageSettings& image);
+                                                  BackendKind backend, ImageSettings& image);
+
+// A RenderSequence request as the frames it renders (batch priority, time swept and camera
+// orbited over them), with the JPEG settings and the audio probe where one is asked for; every
+// field checked, the cost of its frames too.
+struct SequencePlan {
+  std::vector<RenderRequest> frames;
+  JpegOptions jpeg;
+  std::optional<ProbeTarget> audio_probe;  // with audio_seconds in (0, 600]
+};
+StatusOr<SequencePlan> sequence_from_proto(const hvcast::v1::SequenceRequest& request,
+                                           const Scene& scene, const ServerConfig& config,
+                                           BackendKind backend);
+
+// What one interactive view is: scene time, camera, image, effects, play rate.
+struct SessionView {
+  double time = 0.0;
+  CameraSpec camera;
+  ImageSettings image;
+  std::optional<hvcast::v1::Effects> effects;
+  double play_rate = 0.0;
+  bool loop = false;
+};
+
+// A session's first view from a CreateSessionRequest or an Attach: its time, its camera (the
+// scene framed where none is given) and its image (session_image_from_proto). `prefix` names
+// the message in errors ("attach.").
+template <typename Message>
+StatusOr<SessionView> session_view_from_proto(const Message& m, const Scene& scene,
+                                              const ServerConfig& config, BackendKind backend,
+                                              const std::string& prefix = "");
+
+// The template's body, over the message's parts.
+StatusOr<SessionView> session_view_from_parts(double time, const hvcast::v1::Camera* camera,
+                                              const hvcast::v1::ImageOptions* image,
+                                              const Scene& scene, const ServerConfig& config,
+                                              BackendKind backend, const std::string& prefix);
+
+template <typename Message>
+StatusOr<SessionView> session_view_from_proto(const Message& m, const Scene& scene,
+                                              const ServerConfig& config, BackendKind backend,
+                                              const std::string& prefix) {
+  return session_view_from_parts(m.time(), m.has_camera() ? &m.camera() : nullptr,
+                                 m.has_image() ? &m.image() : nullptr, scene, config, backend,
+                                 prefix);
+}
 
 }  // namespace hvc::server

@@ -1,10 +1,10 @@
 #include "server/scene_registry.h"
 
-#include <chrono>
 #include <filesystem>
 
 #include "core/util/json_message.h"
 #include "core/util/log.h"
+#include "server/frame_pipeline.h"
 
 namespace hvc::server {
 
@@ -34,12 +34,6 @@ Status SceneRegistry::load_startup_scenes() {
 
 namespace {
 
-std::int64_t steady_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 // A scene's series fields (doubles, density and ESP per frame) and what its evaluator may cache.
 std::size_t scene_charge(const Scene& scene, std::size_t cache_bound) {
   std::size_t bytes = cache_bound;
@@ -62,13 +56,13 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::find(const std::string& na
     for (const auto& [n, s] : scenes_) known += (known.empty() ? "" : ", ") + n;
     return not_found("no scene " + quote_input(name) + " (scenes: " + known + ")");
   }
-  it->second->last_used_us = steady_us();
+  it->second->last_used_us = steady_now_us();
   return it->second;
 }
 
 std::vector<std::shared_ptr<ServedScene>> SceneRegistry::all() {
   std::lock_guard<std::mutex> lock(mutex_);
-  make_room_locked(0, "");  // the idle sweep
+  unload_idle_locked();
   std::vector<std::shared_ptr<ServedScene>> out;
   for (const auto& [n, s] : scenes_) out.push_back(s);
   return out;
@@ -172,7 +166,7 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool buil
   served->builtin = builtin;
   served->owner = owner;
   served->charge_bytes = scene_charge(*served->scene, config_.max_resident_bytes_per_scene);
-  served->last_used_us = steady_us();
+  served->last_used_us = steady_now_us();
   const std::string& name = served->scene->name;
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = scenes_.find(name);
@@ -216,13 +210,16 @@ std::size_t SceneRegistry::charged_bytes() {
   return charged_locked();
 }
 
-bool SceneRegistry::make_room_locked(std::size_t needed, const std::string& replacing) {
-  // Idle: a client scene no session or frame in flight holds (the registry's is the only
-  // reference).
-  auto idle = [](const std::shared_ptr<ServedScene>& s) {
-    return !s->builtin && !s->owner.empty() && s.use_count() == 1;
-  };
-  const std::int64_t now = steady_us();
+namespace {
+// Idle: a client scene no session or frame in flight holds (the registry's is the only
+// reference).
+bool idle(const std::shared_ptr<ServedScene>& s) {
+  return !s->builtin && !s->owner.empty() && s.use_count() == 1;
+}
+}  // namespace
+
+void SceneRegistry::unload_idle_locked() {
+  const std::int64_t now = steady_now_us();
   const std::int64_t idle_limit_us = std::int64_t(config_.scene_idle_unload_s) * 1000000;
   for (auto it = scenes_.begin(); it != scenes_.end();) {
     if (idle(it->second) && now - it->second->last_used_us > idle_limit_us) {
@@ -233,6 +230,10 @@ bool SceneRegistry::make_room_locked(std::size_t needed, const std::string& repl
       ++it;
     }
   }
+}
+
+bool SceneRegistry::make_room_locked(std::size_t needed, const std::string& replacing) {
+  unload_idle_locked();
   auto fits = [&] {
     std::size_t total = needed;
     for (const auto& [n, s] : scenes_)

@@ -63,8 +63,10 @@ class SceneRegistry {
   StatusOr<std::string> confined_path(const std::string& name) const;
   StatusOr<std::shared_ptr<ServedScene>> add(Scene scene, bool builtin, bool replace,
                                              const std::string& owner);
-  // Drops client scenes idle past scene_idle_unload_s, then, while `needed` more bytes do not
-  // fit, the least recently used idle ones. Returns whether `needed` fits. Call with mutex_.
+  // Drops client scenes idle past scene_idle_unload_s. Call with mutex_.
+  void unload_idle_locked();
+  // That, then, while `needed` more bytes do not fit, the least recently used idle client
+  // scenes. Returns whether `needed` fits. Call with mutex_.
   bool make_room_locked(std::size_t needed, const std::string& replacing);
   std::size_t charged_locked() const;
 

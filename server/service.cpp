@@ -231,13 +231,11 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
     return finish(ctx, to_grpc(served.status().with_context("scene")));
   }
   ImageSettings image;
-  auto req = render_request_from_proto(*request, *(*served)->scene, config_, image);
-  Status cost = req.ok() ? check_frame_cost(*(*served)->scene, req->width, req->height,
-                                            req->quality, config_, backend_.kind())
-                         : req.status();
-  if (!cost.ok()) {
+  auto req =
+      render_request_from_proto(*request, *(*served)->scene, config_, backend_.kind(), image);
+  if (!req.ok()) {
     ++metrics_.requests_refused;
-    return finish(ctx, to_grpc(cost));
+    return finish(ctx, to_grpc(req.status()));
   }
   auto* reactor = ctx->DefaultReactor();
   FramePipeline::Job job;
@@ -263,20 +261,9 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::CreateSession(
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
   auto served = scenes_.find(request->scene());
   if (!served.ok()) return finish(ctx, to_grpc(served.status().with_context("scene")));
-  SessionView view;
-  if (auto s = check_time(*(*served)->scene, request->time()); !s.ok())
-    return finish(ctx, to_grpc(s));
-  view.time = request->time();
-  hvcast::v1::Camera camera = request->camera();
-  if (!request->has_camera()) camera.set_frame_scene(true);
-  auto cam = camera_from_proto(camera, *(*served)->scene);
-  if (!cam.ok()) return finish(ctx, to_grpc(cam.status()));
-  view.camera = *cam;
-  auto image = session_image_from_proto(request->has_image() ? &request->image() : nullptr,
-                                        *(*served)->scene, config_, backend_.kind());
-  if (!image.ok()) return finish(ctx, to_grpc(image.status()));
-  view.image = *image;
-  auto tokens = sessions_->create_shared(*served, view, client_host(ctx->peer()));
+  auto view = session_view_from_proto(*request, *(*served)->scene, config_, backend_.kind());
+  if (!view.ok()) return finish(ctx, to_grpc(view.status()));
+  auto tokens = sessions_->create_shared(*served, *view, client_host(ctx->peer()));
   if (!tokens.ok()) return finish(ctx, to_grpc(tokens.status()));
   *response = *tokens;
   return finish(ctx, grpc::Status::OK);
@@ -450,59 +437,15 @@ grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* HvcastServiceImpl::RenderSeq
   if (auto s = authorize(ctx); !s.ok()) return refuse(s);
   auto served = scenes_.find(request->scene());
   if (!served.ok()) return refuse(to_grpc(served.status().with_context("scene")));
-  const Scene& scene = *(*served)->scene;
-  if (auto s = check_time(scene, request->time_from(), "time_from"); !s.ok())
-    return refuse(to_grpc(s));
-  if (auto s = check_time(scene, request->time_to(), "time_to"); !s.ok()) return refuse(to_grpc(s));
-  if (request->frame_count() < 1 || request->frame_count() > config_.max_sequence_frames) {
-    return refuse(
-        grpc_error(grpc::StatusCode::INVALID_ARGUMENT,
-                   "frame_count must be in 1.." + std::to_string(config_.max_sequence_frames)));
-  }
-  if (!(std::fabs(request->orbit_deg()) <= 3600.0)) {
-    return refuse(grpc_error(grpc::StatusCode::INVALID_ARGUMENT,
-                             "orbit_deg must be in [-3600, 3600] degrees"));
-  }
-  hvcast::v1::Camera camera = request->camera();
-  if (!request->has_camera()) camera.set_frame_scene(true);
-  auto cam = camera_from_proto(camera, scene);
-  if (!cam.ok()) return refuse(to_grpc(cam.status()));
-  auto image = image_of(*request, RequestUse::kStill, config_);
-  if (!image.ok()) return refuse(to_grpc(image.status()));
-  if (auto s = check_frame_cost(scene, image->width, image->height, image->quality, config_,
-                                backend_.kind());
-      !s.ok()) {
-    return refuse(to_grpc(s));
-  }
-  auto effects = effects_from_proto(request->effects());
-  if (!effects.ok()) return refuse(to_grpc(effects.status()));
+  auto plan = sequence_from_proto(*request, *(*served)->scene, config_, backend_.kind());
+  if (!plan.ok()) return refuse(to_grpc(plan.status()));
   std::unique_ptr<AudioStream> audio;
-  if (!request->audio_probe().empty()) {
-    if (!(request->audio_seconds() > 0.0 && request->audio_seconds() <= 600.0)) {
-      return refuse(grpc_error(grpc::StatusCode::INVALID_ARGUMENT,
-                               "audio_seconds must be in (0, 600] with an audio_probe"));
-    }
-    auto probe = find_or_parse_probe(scene, request->audio_probe());
-    if (!probe.ok()) return refuse(to_grpc(probe.status().with_context("audio_probe")));
-    auto stream = AudioStream::create((*served)->scene, *probe);
+  if (plan->audio_probe) {
+    auto stream = AudioStream::create((*served)->scene, *plan->audio_probe);
     if (!stream.ok()) return refuse(to_grpc(stream.status()));
     audio = std::move(stream).value();
   }
-  std::vector<RenderRequest> frames;
-  const int n = request->frame_count();
-  for (int i = 0; i < n; ++i) {
-    const double w = n > 1 ? double(i) / double(n - 1) : 0.0;
-    RenderRequest r;
-    r.time = request->time_from() + (request->time_to() - request->time_from()) * w;
-    r.camera = orbit(*cam, request->orbit_deg() * w, 0.0);
-    r.width = image->width;
-    r.height = image->height;
-    r.quality = image->quality;
-    r.effects = *effects;
-    r.priority = WorkPriority::kBatch;
-    frames.push_back(r);
-  }
-  return new SequenceReactor(*this, *served, std::move(frames), image->jpeg, std::move(audio),
+  return new SequenceReactor(*this, *served, std::move(plan->frames), plan->jpeg, std::move(audio),
                              request->audio_seconds(), request->time_from(), request->time_to());
 }
 

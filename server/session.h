@@ -58,15 +58,6 @@ class FrameSink {
   virtual void end(const grpc::Status& status) = 0;
 };
 
-struct SessionView {
-  double time = 0.0;
-  CameraSpec camera;
-  ImageSettings image;
-  std::optional<hvcast::v1::Effects> effects;
-  double play_rate = 0.0;
-  bool loop = false;
-};
-
 class Session : public std::enable_shared_from_this<Session> {
  public:
   using Clock = std::chrono::steady_clock;

@@ -214,7 +214,7 @@ class SweepGraph {
         current_ = it->second;
         return ok_status();
       }
-      // Same shape yet refused (not expected): instantiate afresh, and say so once.
+      // Same shape yet refused (not expected): say so, and instantiate afresh.
       cudaGetLastError();
       log_backend_warning("the light sweep's graph update was refused (result " +
                           std::to_string(static_cast<int>(info.result)) + "); instantiating");

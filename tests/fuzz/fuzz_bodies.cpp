@@ -60,38 +60,12 @@ bool parse(const std::uint8_t* data, std::size_t size, Message& m) {
   return m.ParseFromArray(data, static_cast<int>(size));
 }
 
-void check_frame(const hvcast::v1::FrameRequest& r) {
-  Fixture& f = fixture();
-  server::ImageSettings image;
-  auto req = server::render_request_from_proto(r, *f.scene, f.config, image);
-  if (req.ok()) {
-    (void)server::check_frame_cost(*f.scene, req->width, req->height, req->quality, f.config,
-                                   BackendKind::kCpu);
-  }
-}
-
-void check_sequence(const hvcast::v1::SequenceRequest& r) {
-  Fixture& f = fixture();
-  (void)server::check_time(*f.scene, r.time_from(), "time_from");
-  (void)server::check_time(*f.scene, r.time_to(), "time_to");
-  (void)server::camera_from_proto(r.camera(), *f.scene);
-  auto image = server::image_of(r, server::RequestUse::kStill, f.config);
-  if (image.ok()) {
-    (void)server::check_frame_cost(*f.scene, image->width, image->height, image->quality, f.config,
-                                   BackendKind::kCpu);
-  }
-  (void)server::effects_from_proto(r.effects());
-  if (!r.audio_probe().empty()) (void)find_or_parse_probe(*f.scene, r.audio_probe());
-}
-
+// The server's own request mappings (server/request_mapping.h), as its RPCs call them.
 void check_update(const hvcast::v1::ClientUpdate& u) {
   Fixture& f = fixture();
   if (u.has_attach()) {
     const auto& a = u.attach();
-    (void)server::check_time(*f.scene, a.time(), "attach.time");
-    (void)server::camera_from_proto(a.camera(), *f.scene, "attach.camera");
-    (void)server::session_image_from_proto(a.has_image() ? &a.image() : nullptr, *f.scene, f.config,
-                                           BackendKind::kCpu, "attach.image");
+    (void)server::session_view_from_proto(a, *f.scene, f.config, BackendKind::kCpu, "attach.");
     if (!a.probe().empty()) (void)find_or_parse_probe(*f.scene, a.probe());
     return;
   }
@@ -122,22 +96,25 @@ void request(const std::uint8_t* data, std::size_t size) {
   switch (which) {
     case 0: {
       hvcast::v1::FrameRequest r;
-      if (parse(data, size, r)) check_frame(r);
+      server::ImageSettings image;
+      if (parse(data, size, r)) {
+        (void)server::render_request_from_proto(r, *fixture().scene, fixture().config,
+                                                BackendKind::kCpu, image);
+      }
       break;
     }
     case 1: {
       hvcast::v1::SequenceRequest r;
-      if (parse(data, size, r)) check_sequence(r);
+      if (parse(data, size, r)) {
+        (void)server::sequence_from_proto(r, *fixture().scene, fixture().config, BackendKind::kCpu);
+      }
       break;
     }
     case 2: {
       hvcast::v1::CreateSessionRequest r;
       if (parse(data, size, r)) {
-        Fixture& f = fixture();
-        (void)server::check_time(*f.scene, r.time());
-        (void)server::camera_from_proto(r.camera(), *f.scene);
-        (void)server::session_image_from_proto(r.has_image() ? &r.image() : nullptr, *f.scene,
-                                               f.config, BackendKind::kCpu);
+        (void)server::session_view_from_proto(r, *fixture().scene, fixture().config,
+                                              BackendKind::kCpu);
       }
       break;
     }
