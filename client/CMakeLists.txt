@@ -1,6 +1,16 @@
-# hvcast-client: the thin client. It links the generated API and the Ogg writer only, never the
-# renderer.
+# The thin clients. They link the generated API and small libraries only, never the renderer.
+# hvcast::client_connection: the server address, API token and TLS flags every client shares.
+add_library(hvcast_client_connection STATIC connection.cpp)
+add_library(hvcast::client_connection ALIAS hvcast_client_connection)
+target_include_directories(hvcast_client_connection PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(hvcast_client_connection PUBLIC hvcast::proto hvcast::base)
+hvcast_warnings(hvcast_client_connection)
+
+# hvcast-client: the command-line client (and the Ogg writer, for saved audio).
 add_executable(hvcast-client main.cpp)
-target_link_libraries(hvcast-client PRIVATE hvcast::proto hvcast::oggopus Threads::Threads)
-target_include_directories(hvcast-client PRIVATE "${PROJECT_SOURCE_DIR}")
+target_link_libraries(hvcast-client PRIVATE hvcast::client_connection hvcast::oggopus
+  Threads::Threads)
 hvcast_warnings(hvcast-client)
+
+# hvcast-web: the browser client's gateway and page.
+add_subdirectory(web)

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "client/connection.h"
 #include "core/audio/ogg_opus.h"
 #include "hvcast/v1/service.grpc.pb.h"
 
@@ -27,9 +28,7 @@ namespace {
 namespace v1 = hvcast::v1;
 
 constexpr const char* kUsage =
-    "usage: hvcast-client [--server ADDR] [--api-token-file FILE | --api-token TOKEN]\n"
-    "                     [--tls-ca PEM [--tls-cert PEM --tls-key PEM] [--tls-server-name N]]\n"
-    "                     COMMAND [OPTIONS]\n"
+    "usage: hvcast-client [CONNECTION FLAGS] COMMAND [OPTIONS]\n"
     "commands:\n"
     "  list                                  the scenes the server serves\n"
     "  describe SCENE                        time range, atoms, probes, effects, field ranges\n"
@@ -45,11 +44,10 @@ constexpr const char* kUsage =
     "         [--take-over]   (take the session over from a presenter already attached)\n"
     "  join   --session ID --token T [--seconds D] [--out DIR]   watch and save what arrives\n"
     "  stats                                 the server's counters\n"
-    "ADDR defaults to 127.0.0.1:50051; quality is draft, interactive, final or reference.\n"
-    "The token is the first line of --api-token-file, else $HVCAST_API_TOKEN, else --api-token.\n"
-    "--tls-ca speaks TLS to a server whose certificate that CA signed (--tls-cert/--tls-key: a\n"
-    "client certificate, where the server asks for one; --tls-server-name: the name the\n"
-    "certificate carries, where ADDR is an IP address).\n";
+    "quality is draft, interactive, final or reference.\n"
+    "connection flags:\n";
+
+std::string usage() { return std::string(kUsage) + hvc::client::kConnectionUsage; }
 
 struct Args {
   std::map<std::string, std::string> values;
@@ -147,63 +145,18 @@ void progress(int done, int total) {
   if (done == total) std::fputc('\n', stderr);
 }
 
-std::string read_text_file(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) die(std::string(what) + ": cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (ss.str().empty()) die(std::string(what) + ": " + path + " is empty");
-  return ss.str();
-}
-
-struct Connection {
-  std::string address = "127.0.0.1:50051", token, token_file;
-  std::string tls_ca, tls_cert, tls_key, tls_server_name;  // files, and the name to check
-
-  std::string resolved_token() const {
-    if (!token_file.empty()) {
-      std::string t = read_text_file(token_file, "--api-token-file");
-      return t.substr(0, t.find_first_of("\r\n"));
-    }
-    if (const char* env = std::getenv("HVCAST_API_TOKEN"); env != nullptr && *env != '\0')
-      return env;
-    return token;
-  }
-  std::shared_ptr<grpc::ChannelCredentials> credentials() const {
-    if (tls_ca.empty()) {
-      if (!tls_cert.empty() || !tls_key.empty()) die("--tls-cert and --tls-key need --tls-ca");
-      return grpc::InsecureChannelCredentials();
-    }
-    if (tls_cert.empty() != tls_key.empty()) die("--tls-cert and --tls-key go together");
-    grpc::SslCredentialsOptions options;
-    options.pem_root_certs = read_text_file(tls_ca, "--tls-ca");
-    if (!tls_cert.empty()) {
-      options.pem_cert_chain = read_text_file(tls_cert, "--tls-cert");
-      options.pem_private_key = read_text_file(tls_key, "--tls-key");
-    }
-    return grpc::SslCredentials(options);
-  }
-};
-
+// The generated stub over the shared connection (client/connection.h).
 class Client {
  public:
-  explicit Client(const Connection& c) : token_(c.resolved_token()) {
-    grpc::ChannelArguments args;
-    args.SetMaxReceiveMessageSize(64 << 20);
-    args.SetMaxSendMessageSize(16 << 20);
-    if (!c.tls_server_name.empty()) args.SetSslTargetNameOverride(c.tls_server_name);
-    stub_ = v1::HvcastService::NewStub(grpc::CreateCustomChannel(c.address, c.credentials(), args));
-  }
+  explicit Client(hvc::client::OpenChannel channel)
+      : channel_(std::move(channel)), stub_(v1::HvcastService::NewStub(channel_.channel)) {}
   void prepare(grpc::ClientContext& ctx, int deadline_s = 0) const {
-    if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
-    if (deadline_s > 0) {
-      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(deadline_s));
-    }
+    channel_.prepare(ctx, deadline_s);
   }
   v1::HvcastService::Stub& stub() { return *stub_; }
 
  private:
-  std::string token_;
+  hvc::client::OpenChannel channel_;
   std::unique_ptr<v1::HvcastService::Stub> stub_;
 };
 
@@ -494,19 +447,11 @@ int cmd_stats(Client& c) {
 
 int main(int argc, char** argv) {
   Args a;
-  Connection connection;
-  const std::map<std::string, std::string*> connection_flags = {
-      {"server", &connection.address},
-      {"api-token", &connection.token},
-      {"api-token-file", &connection.token_file},
-      {"tls-ca", &connection.tls_ca},
-      {"tls-cert", &connection.tls_cert},
-      {"tls-key", &connection.tls_key},
-      {"tls-server-name", &connection.tls_server_name}};
+  hvc::client::ServerConnection connection;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
+      std::fputs(usage().c_str(), stdout);
       return 0;
     }
     if (arg.rfind("--", 0) == 0) {
@@ -517,20 +462,19 @@ int main(int argc, char** argv) {
         continue;
       }
       if (i + 1 >= argc) die(arg + " needs a value");
-      if (const auto it = connection_flags.find(key); it != connection_flags.end()) {
-        *it->second = argv[++i];
-      } else {
-        a.values[key] = argv[++i];
-      }
+      if (!connection.set(arg, argv[i + 1])) a.values[key] = argv[i + 1];
+      ++i;
     } else {
       a.positional.push_back(arg);
     }
   }
   if (a.positional.empty()) {
-    std::fputs(kUsage, stderr);
+    std::fputs(usage().c_str(), stderr);
     return 2;
   }
-  Client c(connection);
+  auto channel = hvc::client::open_channel(connection);
+  if (!channel.ok()) die(channel.status().message());
+  Client c(std::move(*channel));
   const std::string& cmd = a.positional[0];
   if (cmd == "list") return cmd_list(c);
   if (cmd == "describe") return cmd_describe(c, a);
@@ -541,5 +485,5 @@ int main(int argc, char** argv) {
   if (cmd == "present") return cmd_join(c, a, true);
   if (cmd == "join") return cmd_join(c, a, false);
   if (cmd == "stats") return cmd_stats(c);
-  die("unknown command '" + cmd + "'\n" + kUsage);
+  die("unknown command '" + cmd + "'\n" + usage());
 }

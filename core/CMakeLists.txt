@@ -4,13 +4,18 @@ add_library(hvcast_status STATIC util/status.cpp)
 target_include_directories(hvcast_status PUBLIC "${PROJECT_SOURCE_DIR}")
 hvcast_warnings(hvcast_status)
 
+# hvcast::base: what every program shares, thin clients included: number and command-line
+# parsing, the API token, protobuf JSON with located errors, a JSON writer.
+add_library(hvcast_base STATIC util/numbers.cpp util/cli_args.cpp util/api_token.cpp
+  util/json_message.cpp util/json_writer.cpp)
+add_library(hvcast::base ALIAS hvcast_base)
+target_include_directories(hvcast_base PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(hvcast_base PUBLIC hvcast_status protobuf::libprotobuf)
+hvcast_warnings(hvcast_base)
+
 add_library(hvcast_core STATIC
   util/text_source.cpp
-  util/numbers.cpp
   util/log.cpp
-  util/json_writer.cpp
-  util/json_message.cpp
-  util/cli_args.cpp
   field/grid.cpp
   field/scalar_field.cpp
   field/cube_io.cpp
@@ -45,7 +50,7 @@ target_link_libraries(hvcast_oggopus PUBLIC hvcast_status PkgConfig::OGG)
 hvcast_warnings(hvcast_oggopus)
 target_include_directories(hvcast_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(hvcast_core
-  PUBLIC hvcast::kernels hvcast::proto hvcast_status spdlog::spdlog Threads::Threads
+  PUBLIC hvcast::kernels hvcast::proto hvcast_status hvcast_base spdlog::spdlog Threads::Threads
   PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG PkgConfig::OPUS hvcast::oggopus)
 target_compile_definitions(hvcast_core
   PUBLIC HVCAST_HAVE_CUDA=$<IF:$<BOOL:${HVCAST_HAVE_CUDA}>,1,0>

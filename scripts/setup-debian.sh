@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that hvcast needs to build, test and run; with the argument
-# "fuzz", also clang-14 for the fuzz targets (scripts/fuzz.sh).
+# "fuzz", also clang-14 for the fuzz targets (scripts/fuzz.sh); with "browser", Chromium for the
+# browser client's tests (tests/client/web/browser/; Node.js and npm come with the machine:
+# Debian's npm package conflicts with them).
 # Runs as root (CI does); elsewhere it uses sudo. Packages already present are not touched,
 # so a second run costs nothing; a fresh machine gets `apt-get update` first.
 set -euo pipefail
@@ -10,11 +12,17 @@ packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libturbojpeg0-dev libjpeg62-turbo-dev libpng-dev zlib1g-dev
   libopus-dev libogg-dev opus-tools
-  libspdlog-dev libfmt-dev
+  libspdlog-dev libfmt-dev libboost-dev
   libgtest-dev libgmock-dev googletest
   openssl python3
 )
-[ "${1:-}" = fuzz ] && packages+=(clang-14)
+for extra in "$@"; do
+  case "$extra" in
+    fuzz) packages+=(clang-14) ;;
+    browser) packages+=(chromium fonts-dejavu-core) ;;
+    *) echo "setup-debian.sh: unknown set '$extra' (fuzz, browser)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
+# The browser client's tests: Debian's Chromium, and puppeteer-core at the lock file's version.
+bash scripts/setup-debian.sh browser
+(cd tests/client/web/browser && npm ci --no-audit --no-fund --loglevel=error)
 # Every path the docs and comments name exists, and no README links outside the repository.
 python3 scripts/check-paths.py
 # The fuzz targets, each for a bounded time (clang-14 with libFuzzer, ASan and UBSan), first, so

@@ -4,6 +4,7 @@
 #include <string>
 #include <thread>
 
+#include "core/util/api_token.h"
 #include "core/util/cli_args.h"
 #include "core/util/log.h"
 #include "server/server.h"
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
         return hvc::invalid_argument("unknown option '" + flag + "'");
       }
     }
-    HVC_ASSIGN_OR_RETURN(config.api_token, hvc::server::resolve_api_token(token_flag, token_file));
+    HVC_ASSIGN_OR_RETURN(config.api_token, hvc::resolve_api_token(token_flag, token_file));
     return hvc::ok_status();
   };
   if (const hvc::Status s = parse(); !s.ok()) {

@@ -46,21 +46,6 @@ StatusOr<std::shared_ptr<grpc::ServerCredentials>> server_credentials(const Serv
   return grpc::SslServerCredentials(options);
 }
 
-StatusOr<std::string> resolve_api_token(const std::string& flag, const std::string& file) {
-  if (!file.empty()) {
-    auto bytes = read_binary_file(file);
-    if (!bytes.ok()) return bytes.status().with_context("--api-token-file");
-    std::string token(bytes->begin(), bytes->end());
-    token = token.substr(0, token.find_first_of("\r\n"));
-    if (token.empty()) return invalid_argument("--api-token-file " + file + ": no token on line 1");
-    return token;
-  }
-  if (const char* env = std::getenv("HVCAST_API_TOKEN"); env != nullptr && *env != '\0') {
-    return std::string(env);
-  }
-  return flag;
-}
-
 StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig& config,
                                                               Backend& backend) {
   auto r = std::unique_ptr<RunningServer>(new RunningServer());

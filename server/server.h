@@ -17,10 +17,6 @@ namespace hvc::server {
 // missing file is an error naming it).
 StatusOr<std::shared_ptr<grpc::ServerCredentials>> server_credentials(const ServerConfig& config);
 
-// An API token from where a deployment keeps it: the file's first line when `file` is given,
-// else $HVCAST_API_TOKEN, else `flag` (a flag shows in ps; a file or the environment does not).
-StatusOr<std::string> resolve_api_token(const std::string& flag, const std::string& file);
-
 class RunningServer {
  public:
   // Starts listening; config.listen "HOST:0" picks a free port (see port()).

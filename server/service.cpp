@@ -8,7 +8,10 @@
 #include <thread>
 
 #include "core/chem/elements.h"
+#include "core/field/volume_layout.h"
+#include "core/render/camera.h"
 #include "core/util/log.h"
+#include "kernels/optics/colour_map.h"
 #include "server/grpc_status.h"
 #include "server/interact_stream.h"
 #include "server/stream_outbox.h"
@@ -127,6 +130,40 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::ListScenes(grpc::CallbackServerCont
 
 namespace {
 
+void describe_framing(const Scene& scene, hvcast::v1::Camera* out) {
+  const CameraSpec c = framing_camera(volume_layout(scene.series->grid()), 0.0, 0.0);
+  *out->mutable_eye() = to_proto(c.eye);
+  *out->mutable_target() = to_proto(c.target);
+  *out->mutable_up() = to_proto(c.up);
+  out->set_fov_deg(c.fov_deg);
+}
+
+// Sampled from the kernels' own map, so a client's legend is the renderer's colours.
+void describe_legend(const Scene& scene, hvcast::v1::ColourLegend* out) {
+  if (scene.transfer_function < 0) return;
+  const SceneTreeNode& tf_node = scene.nodes[scene.transfer_function];
+  const auto& tf = tf_node.spec.transfer_function();
+  const int colour = scene.find(tf.colour());
+  if (colour >= 0 && scene.nodes[colour].spec.has_field()) {
+    const bool esp = scene.nodes[colour].spec.field().quantity() == hvcast::v1::FieldLeaf::ESP;
+    out->set_quantity(esp ? "esp" : "density");
+    out->set_unit(esp ? "hartree/e" : "e/bohr^3");
+  }
+  out->set_min(tf.colour_min());
+  out->set_max(tf.colour_max());
+  constexpr int kStops = 9;
+  for (int i = 0; i < kStops; ++i) {
+    const double v = tf.colour_min() + (tf.colour_max() - tf.colour_min()) * i / (kStops - 1);
+    const Vec3f rgb = diverging_colour(static_cast<float>(v), static_cast<float>(tf.colour_min()),
+                                       static_cast<float>(tf.colour_max()));
+    auto* stop = out->add_stops();
+    stop->set_value(v);
+    stop->set_red(rgb.x);
+    stop->set_green(rgb.y);
+    stop->set_blue(rgb.z);
+  }
+}
+
 void describe(const ServedScene& served, hvcast::v1::SceneDescription* out) {
   const Scene& scene = *served.scene;
   out->set_name(scene.name);
@@ -175,6 +212,8 @@ void describe(const ServedScene& served, hvcast::v1::SceneDescription* out) {
   out->add_grid_dims(g.ny);
   out->add_grid_dims(g.nz);
   *out->mutable_spec() = scene.spec;
+  describe_framing(scene, out->mutable_framing());
+  describe_legend(scene, out->mutable_legend());
 }
 
 }  // namespace

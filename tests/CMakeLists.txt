@@ -6,6 +6,7 @@ add_executable(hvcast_core_tests
   core/util/status_test.cpp
   core/util/numbers_test.cpp
   core/util/json_message_test.cpp
+  core/util/api_token_test.cpp
   core/field/grid_test.cpp
   core/field/cube_reader_test.cpp
   core/field/cube_writer_test.cpp
@@ -78,3 +79,33 @@ target_compile_definitions(hvcast_server_tests PRIVATE
   HVCAST_SERVER_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-soak>")
 hvcast_warnings(hvcast_server_tests)
 gtest_discover_tests(hvcast_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# The browser client's gateway: wire format, outbox, page files, and end to end against a real
+# server (the page itself is tested in a real browser: tests/client/web/browser/).
+add_executable(hvcast_web_tests
+  client/web/wire_test.cpp
+  client/web/tab_outbox_test.cpp
+  client/web/page_assets_test.cpp
+  client/web/gateway_test.cpp
+)
+target_link_libraries(hvcast_web_tests PRIVATE hvcast::web hvcast::server GTest::gtest_main)
+target_include_directories(hvcast_web_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(hvcast_web_tests PRIVATE
+  HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+hvcast_warnings(hvcast_web_tests)
+gtest_discover_tests(hvcast_web_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# The page in Debian's Chromium (puppeteer-core from npm: `npm ci` in tests/client/web/browser,
+# which scripts/test.sh runs). Skips, saying why, where the browser or the package is missing.
+find_program(HVCAST_NODE node)
+set(browser_tests_dir "${CMAKE_CURRENT_SOURCE_DIR}/client/web/browser")
+if(HVCAST_NODE)
+  add_test(NAME BrowserClient.InChromium COMMAND "${HVCAST_NODE}" page.test.mjs
+    WORKING_DIRECTORY "${browser_tests_dir}")
+else()
+  add_test(NAME BrowserClient.InChromium
+    COMMAND sh -c "echo 'SKIP: the browser tests need Node.js (node), which is not on PATH'; exit 77")
+endif()
+set_tests_properties(BrowserClient.InChromium PROPERTIES
+  ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
+  SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

@@ -51,6 +51,56 @@ TEST(Service, ListsAndDescribesTheBuiltInScene) {
   EXPECT_EQ(d.fields_size(), 2);
 }
 
+TEST(Service, DescribeSceneGivesTheRenderersColourLegend) {
+  TestServer server;
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  v1::DescribeSceneRequest req;
+  req.set_scene("hcn-hnc");
+  v1::SceneDescription d;
+  ASSERT_TRUE(stub->DescribeScene(&ctx, req, &d).ok());
+  const auto& legend = d.legend();
+  EXPECT_EQ(legend.quantity(), "esp");
+  EXPECT_EQ(legend.unit(), "hartree/e");
+  EXPECT_DOUBLE_EQ(legend.min(), -0.05);  // the scene's transfer function
+  EXPECT_DOUBLE_EQ(legend.max(), 0.05);
+  ASSERT_EQ(legend.stops_size(), 9);
+  const auto& negative = legend.stops(0);
+  const auto& middle = legend.stops(4);
+  const auto& positive = legend.stops(8);
+  EXPECT_DOUBLE_EQ(negative.value(), -0.05);
+  EXPECT_GT(negative.red(), 2 * negative.blue()) << "negative ESP is red";
+  EXPECT_GT(positive.blue(), 2 * positive.red()) << "positive ESP is blue";
+  EXPECT_NEAR(middle.red(), middle.blue(), 1e-6) << "zero is neutral";
+  EXPECT_GT(middle.green(), 0.8);
+}
+
+TEST(Service, TheFramingCameraRendersAsFrameSceneDoes) {
+  TestServer server;
+  auto stub = server.stub();
+  grpc::ClientContext ctx;
+  v1::DescribeSceneRequest describe;
+  describe.set_scene("hcn-hnc");
+  v1::SceneDescription d;
+  ASSERT_TRUE(stub->DescribeScene(&ctx, describe, &d).ok());
+  ASSERT_TRUE(d.has_framing());
+  auto render = [&](const v1::Camera& camera) {
+    v1::FrameRequest req;
+    req.set_scene("hcn-hnc");
+    *req.mutable_camera() = camera;
+    *req.mutable_image() = small_image(64, 48, v1::INTERACTIVE);
+    grpc::ClientContext c;
+    set_deadline(c, 30);
+    v1::Frame f;
+    EXPECT_TRUE(stub->RenderFrame(&c, req, &f).ok());
+    return f.jpeg();
+  };
+  const std::string explicit_camera = render(d.framing());
+  EXPECT_FALSE(explicit_camera.empty());
+  EXPECT_EQ(explicit_camera, render(framing(0, 0)))
+      << "a client orbiting from SceneDescription.framing starts where frame_scene does";
+}
+
 TEST(Service, RenderFrameReturnsAJpegThatShowsTheMolecule) {
   TestServer server;
   auto stub = server.stub();

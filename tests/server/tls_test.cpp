@@ -120,17 +120,5 @@ TEST(Tls, MissingOrHalfGivenFilesAreErrorsNamingTheFlag) {
   EXPECT_NE(creds.status().message().find("both"), std::string::npos);
 }
 
-TEST(ApiToken, ComesFromAFileOrTheEnvironmentBeforeTheFlag) {
-  TempDir dir;
-  const std::string file = dir.write("token", "from-file\nsecond line\n");
-  EXPECT_EQ(*server::resolve_api_token("from-flag", file), "from-file");
-  setenv("HVCAST_API_TOKEN", "from-env", 1);
-  EXPECT_EQ(*server::resolve_api_token("from-flag", ""), "from-env");
-  unsetenv("HVCAST_API_TOKEN");
-  EXPECT_EQ(*server::resolve_api_token("from-flag", ""), "from-flag");
-  EXPECT_FALSE(server::resolve_api_token("", dir.file("missing")).ok());
-  EXPECT_FALSE(server::resolve_api_token("", dir.write("empty", "\n")).ok());
-}
-
 }  // namespace
 }  // namespace hvc

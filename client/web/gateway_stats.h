@@ -1,0 +1,39 @@
+// The gateway's counters, shared by its tabs (atomics: tabs update them from their strands and
+// gRPC threads), and the time frames spend inside the gateway, from the server's last byte to
+// the tab's socket, over the most recent frames.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace hvc::web {
+
+class GatewayStats {
+ public:
+  std::atomic<int> tabs_open{0};
+  std::atomic<std::uint64_t> tabs_total{0}, tabs_refused{0};
+  std::atomic<std::uint64_t> frames_forwarded{0}, frames_dropped{0};
+  std::atomic<std::uint64_t> audio_forwarded{0}, audio_dropped{0};
+  std::atomic<std::uint64_t> updates_forwarded{0}, updates_refused{0};
+  std::atomic<std::uint64_t> bytes_to_tabs{0};
+
+  // received_us to written_us of one frame (steady clock).
+  void record_frame_delay(std::int64_t microseconds);
+
+  // The counters, the delay's p50/p99 over the last frames, and the process's CPU time per
+  // forwarded frame, as a JSON object.
+  std::string json() const;
+
+ private:
+  static constexpr std::size_t kDelaySamples = 4096;
+  mutable std::mutex delay_mutex_;
+  std::array<std::int64_t, kDelaySamples> delays_{};
+  std::size_t delay_count_ = 0;  // ever recorded; the ring holds the last kDelaySamples
+};
+
+std::int64_t steady_now_us();
+
+}  // namespace hvc::web

@@ -1,0 +1,256 @@
+#include "client/web/http_session.h"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
+#include <chrono>
+
+#include "client/web/page_assets.h"
+#include "client/web/tab_bridge.h"
+#include "client/web/wire.h"
+#include "core/util/json_message.h"
+#include "core/util/json_writer.h"
+
+namespace hvc::web {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace v1 = hvcast::v1;
+
+namespace {
+
+constexpr std::size_t kMaxBodyBytes = 64 * 1024;
+constexpr int kUnaryDeadlineSeconds = 15;
+
+HttpResponse response(http::status status, const HttpRequest& request, std::string content_type,
+                      std::string body) {
+  HttpResponse res{status, request.version()};
+  res.set(http::field::server, "hvcast-web");
+  res.set(http::field::content_type, content_type);
+  res.set(http::field::cache_control, "no-cache");
+  res.set("X-Content-Type-Options", "nosniff");
+  res.keep_alive(request.keep_alive());
+  res.body() = std::move(body);
+  res.prepare_payload();
+  return res;
+}
+
+HttpResponse error_response(int http_status, int grpc_code, const HttpRequest& request,
+                            std::string_view message) {
+  JsonWriter w;
+  w.begin_object().key("error").value(message).key("code").value(grpc_code).end_object();
+  return response(static_cast<http::status>(http_status), request, "application/json", w.str());
+}
+
+HttpResponse json_response(const HttpRequest& request, std::string json) {
+  return response(http::status::ok, request, "application/json", std::move(json));
+}
+
+}  // namespace
+
+int http_status_for(int grpc_code) {
+  switch (static_cast<grpc::StatusCode>(grpc_code)) {
+    case grpc::StatusCode::OK:
+      return 200;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::OUT_OF_RANGE:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return 400;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return 401;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return 403;
+    case grpc::StatusCode::NOT_FOUND:
+      return 404;
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::ABORTED:
+      return 409;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return 429;
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return 501;
+    case grpc::StatusCode::UNAVAILABLE:
+      return 503;
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return 504;
+    default:
+      return 500;
+  }
+}
+
+bool origin_allowed(std::string_view origin, std::string_view host,
+                    const std::vector<std::string>& allowed) {
+  if (origin.empty()) return true;
+  if (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)) {
+    return true;
+  }
+  for (const auto& a : allowed) {
+    if (origin == a) return true;
+  }
+  return false;
+}
+
+HttpSession::HttpSession(asio::ip::tcp::socket socket, std::shared_ptr<GatewayContext> gateway)
+    : stream_(std::move(socket)), gateway_(std::move(gateway)) {}
+
+void HttpSession::run() {
+  asio::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read_request(); });
+}
+
+void HttpSession::read_request() {
+  parser_.emplace();
+  parser_->body_limit(kMaxBodyBytes);
+  stream_.expires_after(std::chrono::seconds(30));
+  http::async_read(
+      stream_, buffer_, *parser_,
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+}
+
+void HttpSession::on_read(beast::error_code ec) {
+  if (ec == http::error::end_of_stream) {
+    stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_send, ec);
+    return;
+  }
+  if (ec) {
+    if (ec != beast::error::timeout && ec != asio::error::operation_aborted &&
+        ec != asio::error::connection_reset) {
+      // A malformed request gets a readable answer before the connection closes.
+      HttpRequest none;
+      none.version(11);
+      none.keep_alive(false);
+      send(error_response(400, 3, none, "bad HTTP request: " + ec.message()));
+    }
+    return;
+  }
+  HttpRequest request = parser_->release();
+  if (beast::websocket::is_upgrade(request)) {
+    upgrade(std::move(request));
+    return;
+  }
+  route(std::move(request));
+}
+
+void HttpSession::upgrade(HttpRequest request) {
+  if (request.target() != "/ws") {
+    send(error_response(404, 5, request, "WebSocket tabs open at /ws"));
+    return;
+  }
+  const auto origin = request[http::field::origin];
+  const auto host = request[http::field::host];
+  if (!origin_allowed(std::string_view(origin.data(), origin.size()),
+                      std::string_view(host.data(), host.size()),
+                      gateway_->config.allowed_origins)) {
+    ++gateway_->stats.tabs_refused;
+    send(error_response(403, 7, request,
+                        "a page from " + std::string(origin) +
+                            " may not open tabs here (hvcast-web --allow-origin)"));
+    return;
+  }
+  if (gateway_->stats.tabs_open.load() >= gateway_->config.max_tabs) {
+    ++gateway_->stats.tabs_refused;
+    send(error_response(503, 8, request,
+                        "the gateway has " + std::to_string(gateway_->config.max_tabs) +
+                            " tabs open already (hvcast-web --max-tabs)"));
+    return;
+  }
+  std::make_shared<TabBridge>(std::move(stream_), gateway_)->start(std::move(request));
+}
+
+template <typename Request, typename Response, typename Start>
+void HttpSession::unary(const HttpRequest& http_request, Request request, Start start) {
+  struct Call {
+    grpc::ClientContext ctx;
+    Request request;
+    Response response;
+    HttpRequest http;
+  };
+  auto call = std::make_shared<Call>();
+  call->request = std::move(request);
+  call->http.version(http_request.version());
+  call->http.keep_alive(http_request.keep_alive());
+  gateway_->channel.prepare(call->ctx, kUnaryDeadlineSeconds);
+  start(&call->ctx, &call->request, &call->response,
+        [self = shared_from_this(), call](grpc::Status s) {
+          HttpResponse res =
+              s.ok() ? json_response(call->http, to_json(call->response))
+                     : error_response(http_status_for(int(s.error_code())), int(s.error_code()),
+                                      call->http, s.error_message());
+          asio::post(self->stream_.get_executor(),
+                     [self, res = std::move(res)]() mutable { self->send(std::move(res)); });
+        });
+}
+
+void HttpSession::route(HttpRequest request) {
+  const std::string target(request.target());
+  const std::string path = target.substr(0, target.find('?'));
+  auto* stub = gateway_->stub.get();
+  const bool get = request.method() == http::verb::get || request.method() == http::verb::head;
+  if (path == "/api/sessions") {
+    if (request.method() != http::verb::post) {
+      send(error_response(405, 12, request, "POST a CreateSessionRequest to /api/sessions"));
+      return;
+    }
+    v1::CreateSessionRequest create;
+    if (auto s = parse_json_message(request.body(), create, "CreateSessionRequest"); !s.ok()) {
+      send(error_response(400, 3, request, s.message()));
+      return;
+    }
+    unary<v1::CreateSessionRequest, v1::SessionTokens>(
+        request, create, [stub](auto* ctx, auto* req, auto* res, auto done) {
+          stub->async()->CreateSession(ctx, req, res, std::move(done));
+        });
+    return;
+  }
+  if (!get) {
+    send(error_response(405, 12, request,
+                        std::string(request.method_string()) + " " + path + ": only GET here"));
+    return;
+  }
+  if (path == "/healthz") {
+    send(response(http::status::ok, request, "text/plain", "ok\n"));
+  } else if (path == "/api/stats") {
+    send(json_response(request, gateway_->stats.json()));
+  } else if (path == "/api/server-stats") {
+    unary<v1::StatsRequest, v1::ServerStats>(
+        request, {}, [stub](auto* ctx, auto* req, auto* res, auto done) {
+          stub->async()->GetStats(ctx, req, res, std::move(done));
+        });
+  } else if (path == "/api/scenes") {
+    unary<v1::ListScenesRequest, v1::ListScenesResponse>(
+        request, {}, [stub](auto* ctx, auto* req, auto* res, auto done) {
+          stub->async()->ListScenes(ctx, req, res, std::move(done));
+        });
+  } else if (path.rfind("/api/scenes/", 0) == 0) {
+    v1::DescribeSceneRequest describe;
+    describe.set_scene(path.substr(std::string("/api/scenes/").size()));
+    unary<v1::DescribeSceneRequest, v1::SceneDescription>(
+        request, describe, [stub](auto* ctx, auto* req, auto* res, auto done) {
+          stub->async()->DescribeScene(ctx, req, res, std::move(done));
+        });
+  } else if (auto file = find_page_file(path, gateway_->config.web_root)) {
+    send(response(http::status::ok, request, file->content_type, std::move(file->bytes)));
+  } else {
+    send(error_response(404, 5, request, "no such page: " + path));
+  }
+}
+
+void HttpSession::send(HttpResponse res) {
+  const bool keep_alive = res.keep_alive();
+  auto owned = std::make_shared<HttpResponse>(std::move(res));
+  http::async_write(
+      stream_, *owned,
+      [self = shared_from_this(), owned, keep_alive](beast::error_code ec, std::size_t) {
+        if (ec) return;
+        if (keep_alive) {
+          self->read_request();
+        } else {
+          self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_send, ec);
+        }
+      });
+}
+
+}  // namespace hvc::web

@@ -1,0 +1,56 @@
+// One HTTP connection to the gateway (keep-alive): the page's files, a small JSON API over the
+// server's unary calls, and the upgrade of /ws to a tab.
+//   GET  /, /index.html, /js/..., /style.css   the page
+//   GET  /api/scenes                            ListScenes
+//   GET  /api/scenes/NAME                       DescribeScene
+//   POST /api/sessions                          CreateSession (body: CreateSessionRequest JSON)
+//   GET  /api/stats                             the gateway's counters
+//   GET  /api/server-stats                      GetStats
+//   GET  /healthz                               200 "ok"
+//   GET  /ws                                    WebSocket: one tab (tab_bridge.h)
+// Errors are JSON {"error": MESSAGE, "code": GRPC_CODE} with the matching HTTP status.
+#pragma once
+
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/message.hpp>
+#include <boost/beast/http/parser.hpp>
+#include <boost/beast/http/string_body.hpp>
+#include <memory>
+#include <optional>
+
+#include "client/web/gateway_context.h"
+
+namespace hvc::web {
+
+using HttpRequest = boost::beast::http::request<boost::beast::http::string_body>;
+using HttpResponse = boost::beast::http::response<boost::beast::http::string_body>;
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(boost::asio::ip::tcp::socket socket, std::shared_ptr<GatewayContext> gateway);
+  void run();
+
+ private:
+  void read_request();
+  void on_read(boost::beast::error_code ec);
+  void route(HttpRequest request);
+  void upgrade(HttpRequest request);
+  template <typename Request, typename Response, typename Start>
+  void unary(const HttpRequest& http, Request request, Start start);
+  void send(HttpResponse response);
+
+  boost::beast::tcp_stream stream_;
+  std::shared_ptr<GatewayContext> gateway_;
+  boost::beast::flat_buffer buffer_;
+  std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+};
+
+// The gRPC status's HTTP counterpart (NOT_FOUND 404, INVALID_ARGUMENT 400, ...).
+int http_status_for(int grpc_code);
+// Whether a page from `origin` may open a tab on a gateway reached as `host` (the Host header):
+// the gateway's own origin, one of `allowed`, or no Origin header (not a browser).
+bool origin_allowed(std::string_view origin, std::string_view host,
+                    const std::vector<std::string>& allowed);
+
+}  // namespace hvc::web

@@ -1,0 +1,99 @@
+// hvcast-web: serves the browser client and bridges each tab to the hvcast server.
+//   hvcast-web --server 127.0.0.1:50051 --listen 127.0.0.1:8080
+// then open http://127.0.0.1:8080/?scene=hcn-hnc
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "client/web/gateway.h"
+#include "core/util/cli_args.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: hvcast-web [--listen HOST:PORT] [--web-root DIR] [--threads N] [--max-tabs N]\n"
+    "                  [--allow-origin ORIGIN]... [--log-level L] [CONNECTION FLAGS]\n"
+    "  --listen HOST:PORT   where browsers connect (127.0.0.1:8080; port 0 picks one)\n"
+    "  --web-root DIR       serve the page from DIR instead of the built-in copy\n"
+    "  --threads N          I/O threads (0: one per core)\n"
+    "  --max-tabs N         browser tabs at once (256)\n"
+    "  --allow-origin O     a page origin (scheme://host:port) that may open tabs, besides the\n"
+    "                       gateway's own\n"
+    "  --log-level L        trace, debug, info (the default), warn, error\n"
+    "Open http://HOST:PORT/?scene=hcn-hnc for a private session.\n"
+    "connection flags (to the hvcast server):\n";
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "hvcast-web: %s\n%s%s", message.c_str(), kUsage,
+               hvc::client::kConnectionUsage);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hvc::web::GatewayConfig config;
+  std::string log_level = "info";
+  hvc::ArgCursor args(argc, argv);
+  while (!args.done()) {
+    const std::string flag(args.flag());
+    if (flag == "--help" || flag == "-h") {
+      std::printf("%s%s", kUsage, hvc::client::kConnectionUsage);
+      return 0;
+    }
+    auto value = args.value();
+    if (!value.ok()) return usage_error(value.status().message());
+    const std::string v(*value);
+    if (config.server.set(flag, v)) continue;
+    if (flag == "--listen") {
+      config.listen = v;
+    } else if (flag == "--web-root") {
+      config.web_root = v;
+    } else if (flag == "--allow-origin") {
+      config.allowed_origins.push_back(v);
+    } else if (flag == "--log-level") {
+      log_level = v;
+    } else if (flag == "--threads" || flag == "--max-tabs") {
+      auto n = hvc::parse_integer_arg(flag, v, 0, 100000);
+      if (!n.ok()) return usage_error(n.status().message());
+      (flag == "--threads" ? config.threads : config.max_tabs) = static_cast<int>(*n);
+    } else {
+      return usage_error("unknown flag " + flag);
+    }
+  }
+  const auto level = spdlog::level::from_str(log_level);
+  if (level == spdlog::level::off && log_level != "off") {
+    return usage_error("--log-level: expected trace, debug, info, warn, error or off, got '" +
+                       log_level + "'");
+  }
+  spdlog::set_level(level);
+
+  // Signals are waited for on a thread of their own, so that stopping is ordinary code.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto gateway = hvc::web::Gateway::start(config);
+  if (!gateway.ok()) {
+    std::fprintf(stderr, "hvcast-web: %s\n", gateway.status().message().c_str());
+    return 1;
+  }
+  const auto listen = hvc::web::parse_listen_address(config.listen);
+  std::printf("hvcast-web: serving http://%s:%d/ for %s\n", listen->host.c_str(),
+              (*gateway)->port(), config.server.address.c_str());
+  std::fflush(stdout);
+  std::thread waiter([&] {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    spdlog::info("signal {}: stopping", signal);
+    (*gateway)->stop();
+  });
+  (*gateway)->wait();
+  waiter.join();
+  return 0;
+}

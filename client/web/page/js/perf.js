@@ -1,0 +1,47 @@
+// What the page measures of itself: frames drawn per second, and the latency from an update
+// leaving the page to the frame that reflects it being drawn into the canvas.
+export function percentile(values, p) {
+  if (!values.length) return 0;
+  const v = [...values].sort((a, b) => a - b);
+  return v[Math.min(v.length - 1, Math.round(p * (v.length - 1)))];
+}
+
+export class PagePerf {
+  constructor() {
+    this.drawTimes = [];   // ms, performance.now(), last 2 s
+    this.latencies = [];   // ms, last 500 updates
+    this.decodeMs = [];    // ms, createImageBitmap, last 500 frames
+    this.framesDrawn = 0;
+    this.recorder = null;  // {latencies, decodeMs, frames} while a benchmark records
+  }
+
+  frameDrawn(latencyMs, decodeMs) {
+    const now = performance.now();
+    ++this.framesDrawn;
+    this.drawTimes.push(now);
+    while (this.drawTimes.length && this.drawTimes[0] < now - 2000) this.drawTimes.shift();
+    this.decodeMs.push(decodeMs);
+    if (this.decodeMs.length > 500) this.decodeMs.shift();
+    if (latencyMs !== null) {
+      this.latencies.push(latencyMs);
+      if (this.latencies.length > 500) this.latencies.shift();
+    }
+    if (this.recorder) {
+      ++this.recorder.frames;
+      this.recorder.decodeMs.push(decodeMs);
+      if (latencyMs !== null) this.recorder.latencies.push(latencyMs);
+    }
+  }
+
+  fps() {
+    const now = performance.now();
+    const recent = this.drawTimes.filter((t) => t >= now - 1000);
+    return recent.length;
+  }
+
+  summary() {
+    return {fps: this.fps(), latency_p50_ms: percentile(this.latencies, 0.5),
+            latency_p99_ms: percentile(this.latencies, 0.99),
+            decode_p50_ms: percentile(this.decodeMs, 0.5), frames: this.framesDrawn};
+  }
+}

@@ -1,0 +1,60 @@
+// One browser tab: its WebSocket, bridged to one Interact stream of the server. Updates from the
+// page (JSON ClientUpdates) go to the stream in order; events from the stream go to the page
+// through a latest-frame-wins outbox. When the server ends the stream the page is told why
+// ({"closed": ...}) before its socket closes; when the page goes, the stream is cancelled.
+#pragma once
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/message.hpp>
+#include <boost/beast/http/string_body.hpp>
+#include <boost/beast/websocket/stream.hpp>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "client/web/gateway_context.h"
+#include "client/web/tab_outbox.h"
+
+namespace hvc::web {
+
+class TabBridge : public std::enable_shared_from_this<TabBridge> {
+ public:
+  TabBridge(boost::beast::tcp_stream stream, std::shared_ptr<GatewayContext> gateway);
+  ~TabBridge();
+
+  // Completes the WebSocket handshake of this upgrade request, then opens the stream.
+  void start(boost::beast::http::request<boost::beast::http::string_body> upgrade);
+  // Ends the tab from any thread (the gateway is stopping).
+  void cancel();
+
+ private:
+  class Call;
+
+  void on_accept(boost::beast::error_code ec);
+  void read_next();
+  void on_read(boost::beast::error_code ec);
+  void forward_update(const std::string& json);
+  void deliver(TabMessage message);
+  void write_next();
+  void on_write(boost::beast::error_code ec, std::size_t bytes);
+  void on_call_done(int grpc_code, const std::string& message);
+  void tab_gone();
+
+  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  std::shared_ptr<GatewayContext> gateway_;
+  std::string peer_;
+  boost::beast::flat_buffer read_buffer_;
+  TabOutbox outbox_;
+  std::optional<TabMessage> writing_;
+  bool closing_ = false;  // the stream ended: close once the outbox is drained
+  bool gone_ = false;     // the socket is closed or failed
+  bool counted_ = false;  // in stats.tabs_open
+
+  std::mutex call_mutex_;
+  Call* call_ = nullptr;  // null before the handshake and after the stream's OnDone
+};
+
+}  // namespace hvc::web
