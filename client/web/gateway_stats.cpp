@@ -22,6 +22,11 @@ void GatewayStats::record_frame_delay(std::int64_t microseconds) {
   ++delay_count_;
 }
 
+void GatewayStats::reset_frame_delays() {
+  std::lock_guard lock(delay_mutex_);
+  delay_count_ = 0;
+}
+
 namespace {
 
 double process_cpu_seconds() {

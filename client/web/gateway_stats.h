@@ -22,6 +22,8 @@ class GatewayStats {
 
   // received_us to written_us of one frame (steady clock).
   void record_frame_delay(std::int64_t microseconds);
+  // Forgets the delays recorded so far (a benchmark's round starts).
+  void reset_frame_delays();
 
   // The counters, the delay's p50/p99 over the last frames, and the process's CPU time per
   // forwarded frame, as a JSON object.

@@ -213,6 +213,7 @@ void HttpSession::route(HttpRequest request) {
   if (path == "/healthz") {
     send(response(http::status::ok, request, "text/plain", "ok\n"));
   } else if (path == "/api/stats") {
+    if (target.find("reset_delays=1") != std::string::npos) gateway_->stats.reset_frame_delays();
     send(json_response(request, gateway_->stats.json()));
   } else if (path == "/api/server-stats") {
     unary<v1::StatsRequest, v1::ServerStats>(

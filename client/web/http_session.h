@@ -4,7 +4,8 @@
 //   GET  /api/scenes                            ListScenes
 //   GET  /api/scenes/NAME                       DescribeScene
 //   POST /api/sessions                          CreateSession (body: CreateSessionRequest JSON)
-//   GET  /api/stats                             the gateway's counters
+//   GET  /api/stats[?reset_delays=1]            the gateway's counters (the frame delays since
+//                                               the last reset)
 //   GET  /api/server-stats                      GetStats
 //   GET  /healthz                               200 "ok"
 //   GET  /ws                                    WebSocket: one tab (tab_bridge.h)

@@ -87,19 +87,34 @@ function onFrame(header, jpeg) {
   decodeAndDraw(item);
 }
 
+// WebCodecs' ImageDecoder reads the bytes where they are; createImageBitmap needs a Blob, whose
+// read goes through the browser process (about 5 ms more per frame, measured in Chromium).
+async function decodeJpeg(bytes) {
+  if (typeof ImageDecoder !== 'undefined') {
+    const decoder = new ImageDecoder({data: bytes, type: 'image/jpeg'});
+    try {
+      return (await decoder.decode()).image;
+    } finally {
+      decoder.close();
+    }
+  }
+  return createImageBitmap(new Blob([bytes], {type: 'image/jpeg'}));
+}
+
 async function decodeAndDraw(item) {
   decoding = true;
   const t0 = performance.now();
   try {
-    const bitmap = await createImageBitmap(new Blob([item.jpeg], {type: 'image/jpeg'}));
+    const bitmap = await decodeJpeg(item.jpeg);
     const decodeMs = performance.now() - t0;
-    const s = Math.min(canvas.width / bitmap.width, canvas.height / bitmap.height);
-    const w = bitmap.width * s, h = bitmap.height * s;
+    const bw = bitmap.displayWidth ?? bitmap.width, bh = bitmap.displayHeight ?? bitmap.height;
+    const s = Math.min(canvas.width / bw, canvas.height / bh);
+    const w = bw * s, h = bh * s;
     context2d.fillStyle = '#000';
     context2d.fillRect(0, 0, canvas.width, canvas.height);
     context2d.drawImage(bitmap, (canvas.width - w) / 2, (canvas.height - h) / 2, w, h);
     bitmap.close();
-    frameShown(item.header, decodeMs);
+    frameShown(item.header, decodeMs, item.arrivedUs);
   } catch (e) {
     showError(`a frame could not be decoded: ${e.message}`);
   }
@@ -111,7 +126,7 @@ async function decodeAndDraw(item) {
   }
 }
 
-function frameShown(f, decodeMs) {
+function frameShown(f, decodeMs, arrivedUs) {
   const seq = Number(f.update_sequence ?? 0), sent = Number(f.update_client_time_us ?? 0);
   let latency = null;
   // Only this page's own updates are on this page's clock (a viewer's frames carry the
@@ -120,7 +135,7 @@ function frameShown(f, decodeMs) {
     state.lastUpdateSeen = seq;
     latency = (nowUs() - sent) / 1000;
   }
-  perf.frameDrawn(latency, decodeMs);
+  perf.frameDrawn(latency, decodeMs, (nowUs() - arrivedUs) / 1000);
   state.lastFrame = {...f, drawn_us: nowUs()};
   const t = f.scene_time ?? 0;
   $('scene-time').textContent =
@@ -354,7 +369,7 @@ async function describeScene() {
 // Scripted orbit at `rate` updates per second for `seconds`, as hvcast-client interact does:
 // the benchmark's figures on the page's own clock.
 async function benchmark({rate = 60, seconds = 10, warmupSeconds = 0.3} = {}) {
-  const recorder = {latencies: [], decodeMs: [], frames: 0};
+  const recorder = {latencies: [], decodeMs: [], inPageMs: [], frames: 0};
   const start = performance.now();
   const timer = setInterval(() => {
     const elapsed = (performance.now() - start) / 1000;
@@ -370,7 +385,9 @@ async function benchmark({rate = 60, seconds = 10, warmupSeconds = 0.3} = {}) {
           latency_p50_ms: percentile(recorder.latencies, 0.5),
           latency_p99_ms: percentile(recorder.latencies, 0.99), updates: recorder.latencies.length,
           decode_p50_ms: percentile(recorder.decodeMs, 0.5),
-          decode_p99_ms: percentile(recorder.decodeMs, 0.99)};
+          decode_p99_ms: percentile(recorder.decodeMs, 0.99),
+          in_page_p50_ms: percentile(recorder.inPageMs, 0.5),
+          in_page_p99_ms: percentile(recorder.inPageMs, 0.99)};
 }
 
 async function main() {

@@ -1,5 +1,6 @@
-// What the page measures of itself: frames drawn per second, and the latency from an update
-// leaving the page to the frame that reflects it being drawn into the canvas.
+// What the page measures of itself: frames drawn per second, the latency from an update
+// leaving the page to the frame that reflects it being drawn into the canvas, and the page's own
+// share of it (a frame's message arriving to its pixels in the canvas: decode and draw).
 export function percentile(values, p) {
   if (!values.length) return 0;
   const v = [...values].sort((a, b) => a - b);
@@ -15,7 +16,7 @@ export class PagePerf {
     this.recorder = null;  // {latencies, decodeMs, frames} while a benchmark records
   }
 
-  frameDrawn(latencyMs, decodeMs) {
+  frameDrawn(latencyMs, decodeMs, inPageMs) {
     const now = performance.now();
     ++this.framesDrawn;
     this.drawTimes.push(now);
@@ -29,6 +30,7 @@ export class PagePerf {
     if (this.recorder) {
       ++this.recorder.frames;
       this.recorder.decodeMs.push(decodeMs);
+      this.recorder.inPageMs.push(inPageMs);
       if (latencyMs !== null) this.recorder.latencies.push(latencyMs);
     }
   }

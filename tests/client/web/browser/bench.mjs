@@ -21,7 +21,7 @@ const arg = (name, fallback) => {
 };
 const SECONDS = Number(arg('seconds', 10));
 const ROUNDS = Number(arg('rounds', 2));
-const RATE = Number(arg('update-rate', 60));
+const RATES = arg('update-rates', '60,20').split(',').map(Number);
 const VIEWERS = arg('viewers', '10,50,100').split(',').map(Number);
 const SIZE = '640x480';
 
@@ -31,7 +31,7 @@ const cpu = () => {
   return `${model ?? os.arch()}, ${os.cpus().length} cores`;
 };
 
-async function grpcClient(address) {
+async function grpcClient(address, RATE) {
   const {stdout} = await run(binary('hvcast-client'), [
     '--server', address, 'interact', '--size', SIZE, '--seconds', String(SECONDS),
     '--update-rate', String(RATE), '--orbit-deg-per-s', '30']);
@@ -40,21 +40,22 @@ async function grpcClient(address) {
   return {fps, p50: Number(m[1]), p99: Number(m[2])};
 }
 
-async function stats(gateway) {
-  return (await fetch(`${gateway.url}api/stats`)).json();
+async function stats(gateway, reset = false) {
+  return (await fetch(`${gateway.url}api/stats${reset ? '?reset_delays=1' : ''}`)).json();
 }
 
-async function pageRound(browser, gateway) {
+async function pageRound(browser, gateway, RATE) {
   const page = await openPage(browser, `${gateway.url}?scene=hcn-hnc&size=${SIZE}&time=0.5`,
                               {width: 700, height: 620});
   await page.waitForFunction(() => window.hvcast?.state.lastFrame, {timeout: 20000});
   await sleep(500);
-  const before = await stats(gateway);
+  const before = await stats(gateway, true);
   const r = await page.evaluate((o) => window.hvcast.benchmark(o), {rate: RATE, seconds: SECONDS});
   const afterStats = await stats(gateway);
   await page.close();
   const frames = afterStats.frames_forwarded - before.frames_forwarded;
   return {fps: r.fps, p50: r.latency_p50_ms, p99: r.latency_p99_ms, decode: r.decode_p50_ms,
+          inPageP50: r.in_page_p50_ms, inPageP99: r.in_page_p99_ms,
           cpuPerFrameUs: frames > 0 ? ((afterStats.cpu_seconds - before.cpu_seconds) * 1e6) / frames : 0,
           delayP50: afterStats.frame_delay_p50_ms, delayP99: afterStats.frame_delay_p99_ms};
 }
@@ -105,29 +106,31 @@ const server = await startServer();
 const gateway = await startGateway(server.address);
 const browser = await launchBrowser();
 try {
-  console.log(`hvcast browser benchmark: CPU backend on ${cpu()}; ${SIZE}, ${RATE} updates/s, ` +
-              `${SECONDS} s per round, ${ROUNDS} rounds`);
-  const client = [], page = [];
-  for (let r = 0; r < ROUNDS; ++r) {
-    client.push(await grpcClient(server.address));
-    page.push(await pageRound(browser, gateway));
-  }
+  console.log(`hvcast browser benchmark: CPU backend on ${cpu()}; server, gateway and browser ` +
+              `on this machine; ${SIZE}, ${SECONDS} s per round, ${ROUNDS} rounds per rate`);
   const fmt = (x) => x.toFixed(1);
-  console.log('\nupdate -> frame latency, same run (ms; page: drawn into the canvas)');
-  console.log('round  client fps  p50    p99    | page fps  p50    p99    decode');
-  for (let r = 0; r < ROUNDS; ++r) {
-    const c = client[r], p = page[r];
-    console.log(`${r + 1}      ${fmt(c.fps).padEnd(10)}  ${fmt(c.p50).padEnd(6)} ${fmt(c.p99).padEnd(6)} |` +
-                ` ${fmt(p.fps).padEnd(8)}  ${fmt(p.p50).padEnd(6)} ${fmt(p.p99).padEnd(6)} ${fmt(p.decode)}`);
-  }
-  const addedP50 = median(page.map((p) => p.p50)) - median(client.map((c) => c.p50));
-  const addedP99 = median(page.map((p) => p.p99)) - median(client.map((c) => c.p99));
-  console.log(`the page adds (medians of rounds): p50 ${fmt(addedP50)} ms, p99 ${fmt(addedP99)} ms ` +
-              `(goal: p99 <= 5 ms)`);
-  console.log('\ngateway cost per frame (page rounds)');
-  for (const p of page) {
-    console.log(`  CPU ${p.cpuPerFrameUs.toFixed(0)} us per frame; inside the gateway p50 ` +
-                `${p.delayP50.toFixed(2)} ms, p99 ${p.delayP99.toFixed(2)} ms`);
+  for (const rate of RATES) {
+    const client = [], page = [];
+    for (let r = 0; r < ROUNDS; ++r) {
+      client.push(await grpcClient(server.address, rate));
+      page.push(await pageRound(browser, gateway, rate));
+    }
+    console.log(`\n${rate} updates/s: update -> frame latency, same run (ms; page: drawn into ` +
+                'the canvas; in page: message to pixels; gateway: server to tab socket)');
+    console.log('round  client fps  p50    p99    | page fps  p50    p99    | in page p50  p99' +
+                '    | gateway p50  p99   CPU/frame');
+    for (let r = 0; r < ROUNDS; ++r) {
+      const c = client[r], p = page[r];
+      console.log(`${r + 1}      ${fmt(c.fps).padEnd(10)}  ${fmt(c.p50).padEnd(6)} ` +
+                  `${fmt(c.p99).padEnd(6)} | ${fmt(p.fps).padEnd(8)}  ${fmt(p.p50).padEnd(6)} ` +
+                  `${fmt(p.p99).padEnd(6)} | ${fmt(p.inPageP50).padEnd(11)}  ` +
+                  `${fmt(p.inPageP99).padEnd(6)} | ${p.delayP50.toFixed(2).padEnd(11)}  ` +
+                  `${p.delayP99.toFixed(2).padEnd(5)} ${p.cpuPerFrameUs.toFixed(0)} us`);
+    }
+    const addedP50 = median(page.map((p) => p.p50)) - median(client.map((c) => c.p50));
+    const addedP99 = median(page.map((p) => p.p99)) - median(client.map((c) => c.p99));
+    console.log(`the page adds (medians of rounds): p50 ${fmt(addedP50)} ms, p99 ` +
+                `${fmt(addedP99)} ms (goal: p99 <= 5 ms)`);
   }
   console.log('\nviewer tabs fed by one gateway (one shared session, presenter orbiting at 30 Hz)');
   console.log('viewers  presenter fps  viewer fps min  median  gateway CPU  per frame  dropped');
