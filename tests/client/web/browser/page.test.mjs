@@ -116,6 +116,49 @@ describe('the browser client', () => {
     await page.close();
   });
 
+  test('a one-finger drag on a touch screen orbits too', async () => {
+    const page = await browser.newPage();
+    await page.setViewport({width: 800, height: 640, hasTouch: true, isMobile: true});
+    await page.goto(`${gateway.url}?scene=hcn-hnc&size=${SIZE}`);
+    await waitFor(page, () => window.hvcast?.state.lastFrame && window.hvcast.state.role);
+    const azimuth = await page.evaluate(() => window.hvcast.state.orbit.azimuth);
+    const box = await (await page.$('#frame')).boundingBox();
+    const x = box.x + box.width / 2, y = box.y + box.height / 2;
+    await page.touchscreen.touchStart(x, y);
+    for (let i = 1; i <= 8; ++i) await page.touchscreen.touchMove(x + 15 * i, y);
+    await page.touchscreen.touchEnd();
+    await waitFor(page, (a) => Math.abs(window.hvcast.state.orbit.azimuth - a) > 10, azimuth);
+    await page.close();
+  });
+
+  test('the sound stays in step with the picture while playing', async () => {
+    const page = await privatePage();
+    await page.click('#sound');
+    await page.click('#play');
+    await sleep(2500);
+    const s = await page.evaluate(() => ({heard: window.hvcast.audio.sceneTimeHeard(),
+                                         shown: window.hvcast.state.lastFrame.scene_time,
+                                         rate: window.hvcast.state.rate}));
+    assert.ok(s.heard !== null, 'sound plays');
+    const offsetS = Math.abs(s.heard - s.shown) / s.rate;
+    assert.ok(offsetS < 0.25, `sound ${offsetS.toFixed(3)} s of wall clock from the picture`);
+    assert.match(await page.$eval('#perf', (e) => e.textContent), /ms from picture/);
+    await page.click('#play');
+    await page.close();
+  });
+
+  test('a browser without WebCodecs is told there is no sound', async () => {
+    const page = await browser.newPage();
+    await page.evaluateOnNewDocument(() => { delete window.AudioDecoder; });
+    await page.goto(`${gateway.url}?scene=hcn-hnc&size=${SIZE}`);
+    await waitFor(page, () => window.hvcast?.state.lastFrame);
+    assert.match(await page.$eval('#audio-support', (e) => e.textContent), /no WebCodecs/);
+    await page.click('#sound');
+    await waitFor(page, () => !document.getElementById('banner').hidden);
+    assert.equal(await page.evaluate(() => window.hvcast.state.sound), false);
+    await page.close();
+  });
+
   test('a viewer tab sees the presenter\'s frames and hears the presenter\'s probe', async () => {
     const presenter = await privatePage();
     await presenter.click('#share');
