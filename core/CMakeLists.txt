@@ -22,7 +22,10 @@ add_library(hvcast_core STATIC
   chem/elements.cpp
   chem/molecule.cpp
   chem/atom_centres.cpp
+  chem/rigid_fit.cpp
+  series/world_grid.cpp
   series/field_series.cpp
+  series/path_maxima.cpp
   data/builtin.cpp
   scene/scene.cpp
   scene/evaluator.cpp

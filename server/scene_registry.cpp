@@ -34,14 +34,9 @@ Status SceneRegistry::load_startup_scenes() {
 
 namespace {
 
-// A scene's series fields (doubles, density and ESP per frame) and what its evaluator may cache.
+// A scene's series fields and what its evaluator may cache.
 std::size_t scene_charge(const Scene& scene, std::size_t cache_bound) {
-  std::size_t bytes = cache_bound;
-  for (int i = 0; i < scene.series->frame_count(); ++i) {
-    const SeriesFrame& f = scene.series->frame(i);
-    bytes += (f.density.values.size() + f.esp.values.size()) * sizeof(double);
-  }
-  return bytes;
+  return cache_bound + scene.series->memory_bytes();
 }
 
 std::string mib(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
@@ -196,6 +191,9 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool buil
   scenes_[name] = served;
   log::get("scenes")->info("serving scene '{}'{} ({})", name, builtin ? " (built in)" : "",
                            mib(served->charge_bytes));
+  for (const std::string& line : served->scene->series->report()) {
+    log::get("scenes")->info("scene '{}': {}", name, line);
+  }
   return served;
 }
 

@@ -13,6 +13,8 @@ add_executable(hvcast_core_tests
   core/chem/molecule_test.cpp
   core/chem/atom_centres_test.cpp
   core/series/field_series_test.cpp
+  core/series/world_grid_test.cpp
+  core/chem/rigid_fit_test.cpp
   core/backend/backend_test.cpp
   core/backend/distance_transform_test.cpp
   core/backend/light_sweep_test.cpp

@@ -26,7 +26,20 @@ constexpr std::array<double, 97> kCovalentRadius = {
     1.87, 1.87, 1.75, 1.70, 1.62, 1.51, 1.44, 1.41, 1.36, 1.36, 1.32, 1.45, 1.46, 1.48,
     1.40, 1.50, 1.50, 2.60, 2.21, 2.15, 2.06, 2.00, 1.96, 1.90, 1.87, 1.80, 1.69};
 
+// Z = 0..36.
+constexpr std::array<double, 37> kAtomicMass = {
+    0.0,    1.008,  4.0026, 6.94,   9.0122, 10.81,  12.011, 14.007, 15.999, 18.998,
+    20.180, 22.990, 24.305, 26.982, 28.085, 30.974, 32.06,  35.45,  39.95,  39.098,
+    40.078, 44.956, 47.867, 50.942, 51.996, 54.938, 55.845, 58.933, 58.693, 63.546,
+    65.38,  69.723, 72.630, 74.922, 78.971, 79.904, 83.798};
+
 }  // namespace
+
+double atomic_mass_dalton(int z) {
+  if (z <= 0) return 0.0;
+  if (z < static_cast<int>(kAtomicMass.size())) return kAtomicMass[static_cast<std::size_t>(z)];
+  return 2.0 * z;
+}
 
 std::string_view element_symbol(int z) {
   if (z < 0 || z > kMaxAtomicNumber) return "?";

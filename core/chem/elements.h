@@ -17,6 +17,10 @@ std::optional<int> atomic_number(std::string_view symbol);
 // table has none, 0 for Z = 0.
 double covalent_radius_angstrom(int z);
 
+// Standard atomic weight (IUPAC 2021 abridged), dalton, for Z = 1..36; 2 Z beyond (the weights
+// only rank atoms for alignment), 0 for Z = 0.
+double atomic_mass_dalton(int z);
+
 // Display colour of an element (Jmol's CPK palette), linear RGB in [0, 1]; pink for elements
 // the table lacks.
 struct ElementColour {

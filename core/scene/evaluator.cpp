@@ -184,8 +184,10 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
   switch (node.kind) {
     case NodeKind::kField: {
       const bool density = node.spec.field().quantity() == hvcast::v1::FieldLeaf::DENSITY;
-      HVC_ASSIGN_OR_RETURN(const ScalarField f, density ? scene_->series->density_at(request.time)
-                                                        : scene_->series->esp_at(request.time));
+      const TimeInterpolation how = scene_->time_interpolation;
+      HVC_ASSIGN_OR_RETURN(const ScalarField f, density
+                                                    ? scene_->series->density_at(request.time, how)
+                                                    : scene_->series->esp_at(request.time, how));
       v->values.assign(f.values.begin(), f.values.end());
       return std::shared_ptr<const NodeVolume>(v);
     }

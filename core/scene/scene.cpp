@@ -336,6 +336,16 @@ StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSerie
   auto sound = sound_params(spec.sound());
   if (!sound.ok()) return sound.status().with_context(where);
   scene.sound = *sound;
+  switch (spec.time_interpolation()) {
+    case hvcast::v1::Scene::CROSSFADE:
+      scene.time_interpolation = TimeInterpolation::kCrossfade;
+      break;
+    case hvcast::v1::Scene::MOTION_COMPENSATED_LINEAR:
+      scene.time_interpolation = TimeInterpolation::kMotionCompensatedLinear;
+      break;
+    default:
+      scene.time_interpolation = TimeInterpolation::kMotionCompensated;
+  }
   for (const SceneTreeNode& n : scene.nodes) {
     if (n.kind == NodeKind::kAtomSpheres && n.spec.atom_spheres().radius_scale() > 0) {
       scene.atom_radius_scale = n.spec.atom_spheres().radius_scale();

@@ -44,6 +44,7 @@ struct Scene {
   std::vector<ProbeTarget> probes;  // resolved against the series' molecule
   SoundParams sound;
   double atom_radius_scale = 0.5;  // of the atom-spheres node (probes are cast against them)
+  TimeInterpolation time_interpolation = TimeInterpolation::kMotionCompensated;
 
   int find(const std::string& id) const;
   // The probe with this id, or nullptr.

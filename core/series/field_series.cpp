@@ -1,12 +1,20 @@
 #include "core/series/field_series.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
+#include "core/chem/rigid_fit.h"
+#include "core/series/world_grid.h"
 #include "core/util/json_message.h"
 #include "hvcast/v1/series.pb.h"
+#include "kernels/field/motion_warp.h"
+#include "kernels/field/tricubic.h"
+#include "kernels/field/trilinear.h"
 
 namespace hvc {
 namespace {
@@ -31,7 +39,162 @@ Status check_atoms_match(const std::vector<Atom>& ref, const std::vector<Atom>& 
   return ok_status();
 }
 
+std::string format(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+void move_grid(Grid& g, const RigidMotion& m) {
+  g.geometry.origin = m.apply(g.geometry.origin);
+  g.geometry.axes = rotate_columns(m.rotation, g.geometry.axes);
+  g.geometry.inverse_axes = inverse(g.geometry.axes);
+}
+
+// Aligns each frame to its aligned neighbour toward the middle frame, which keeps its
+// orientation: a path of small steps never needs one large fit, and the turn accumulated toward
+// either end (the inertia frame a program reorients to turns as the reaction changes the shape)
+// is half what it would be from an end, which keeps the union of the boxes small.
+Status align_frames(std::vector<SeriesFrame>& frames, std::vector<std::string>& report) {
+  const int n = static_cast<int>(frames.size());
+  const int middle = n / 2;
+  auto align = [&](int i, int reference) -> Status {
+    SeriesFrame& f = frames[static_cast<std::size_t>(i)];
+    HVC_ASSIGN_OR_RETURN(
+        const RigidFit fit,
+        fit_rigid_motion(f.atoms, frames[static_cast<std::size_t>(reference)].atoms));
+    Vec3d before{}, after{};
+    for (const Atom& a : f.atoms) {
+      before = before + a.pos_bohr;
+      after = after + fit.motion.apply(a.pos_bohr);
+    }
+    const double moved = length(after - before) / double(std::max<std::size_t>(1, f.atoms.size()));
+    if (fit.motion.angle_deg() < 1e-4 && moved < 1e-6) return ok_status();
+    for (Atom& a : f.atoms) a.pos_bohr = fit.motion.apply(a.pos_bohr);
+    move_grid(f.density.grid, fit.motion);
+    move_grid(f.esp.grid, fit.motion);
+    report.push_back(frame_tag(i, f) +
+                     format(": aligned to frame %.0f, turned %.3f deg, atoms' centre moved "
+                            "%.4f bohr",
+                            double(reference), fit.motion.angle_deg(), moved) +
+                     format(" (mass-weighted RMSD after: %.4f bohr)", fit.rmsd_bohr));
+    return ok_status();
+  };
+  for (int i = middle + 1; i < n; ++i) HVC_RETURN_IF_ERROR(align(i, i - 1));
+  for (int i = middle - 1; i >= 0; --i) HVC_RETURN_IF_ERROR(align(i, i + 1));
+  return ok_status();
+}
+
+bool one_grid(const std::vector<SeriesFrame>& frames) {
+  for (const SeriesFrame& f : frames) {
+    if (!f.density.grid.same_as(frames.front().density.grid) ||
+        !f.esp.grid.same_as(frames.front().density.grid)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+Status resample_onto_world_grid(std::vector<SeriesFrame>& frames, std::size_t max_voxels,
+                                std::vector<std::string>& report) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<const Grid*> grids;
+  for (const SeriesFrame& f : frames) {
+    grids.push_back(&f.density.grid);
+    grids.push_back(&f.esp.grid);
+  }
+  HVC_ASSIGN_OR_RETURN(const WorldGridChoice world, choose_world_grid(grids, max_voxels));
+  const GridDims d = world.grid.dims;
+  report.push_back("world grid " + std::to_string(d.nx) + "x" + std::to_string(d.ny) + "x" +
+                   std::to_string(d.nz) +
+                   format(" at %.4f bohr, the union of every field's box", world.spacing_bohr) +
+                   (world.coarsened
+                        ? format(" (the finest spacing, %.4f bohr, would pass the bound of "
+                                 "%.0f points)",
+                                 world.finest_spacing_bohr, double(max_voxels))
+                        : ""));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    for (ScalarField* field : {&frames[i].density, &frames[i].esp}) {
+      if (field->grid.same_as(world.grid)) continue;
+      ResampleResult r = resample_field(*field, world.grid);
+      if (r.padded_share > 0) {
+        report.push_back(frame_tag(static_cast<int>(i), frames[i]) + " " + field->name +
+                         format(": %.2f%% of the world grid lies outside its box, padded with "
+                                "%.3g (the mean of its outermost layer)",
+                                100.0 * r.padded_share, r.far_value));
+      }
+      *field = std::move(r.field);
+    }
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  report.push_back(format("resampled %.0f fields onto the world grid in %.1f ms",
+                          double(2 * frames.size()), ms));
+  return ok_status();
+}
+
 }  // namespace
+
+const char* time_interpolation_name(TimeInterpolation how) {
+  switch (how) {
+    case TimeInterpolation::kCrossfade:
+      return "crossfade";
+    case TimeInterpolation::kMotionCompensatedLinear:
+      return "motion-comp. linear";
+    case TimeInterpolation::kMotionCompensated:
+      break;
+  }
+  return "motion-compensated";
+}
+
+ScalarField warp_field(const ScalarField& field, const std::vector<Atom>& frame_atoms,
+                       const std::vector<Atom>& atoms, const Grid& grid, bool linear) {
+  std::vector<Vec3d> to(atoms.size()), from(atoms.size());
+  for (std::size_t a = 0; a < atoms.size(); ++a) {
+    to[a] = atoms[a].pos_bohr;
+    from[a] = frame_atoms[a].pos_bohr;
+  }
+  MotionWarpAtoms warp;
+  warp.interpolated = to.data();
+  warp.frame = from.data();
+  warp.count = static_cast<int>(atoms.size());
+  ScalarField out;
+  out.grid = grid;
+  out.name = field.name;
+  out.values.resize(grid.dims.count());
+  const GridDims src = field.grid.dims;
+  const bool same_grid = grid.same_as(field.grid);
+  const double far = same_grid ? 0.0 : far_value_of(field);
+  const double eps = 1e-6;
+  auto slab = [&](int k0, int k1) {
+    for (int k = k0; k < k1; ++k) {
+      std::size_t index = voxel_index(grid.dims, 0, 0, k);
+      for (int j = 0; j < grid.dims.ny; ++j) {
+        for (int i = 0; i < grid.dims.nx; ++i, ++index) {
+          const Vec3d x = grid.world_from_voxel(i, j, k);
+          const Vec3d u = field.grid.geometry.index_from_world(x + motion_displacement(x, warp));
+          bool inside = same_grid;  // on its own grid the border value continues outward
+          for (int a = 0; a < 3 && !inside; ++a) {
+            if (u[a] < -eps || u[a] > src[a] - 1 + eps) break;
+            inside = a == 2;
+          }
+          out.values[index] = !inside  ? far
+                              : linear ? sample_trilinear(field.values.data(), src, u)
+                                       : sample_tricubic_clamped(field.values.data(), src, u);
+        }
+      }
+    }
+  };
+  const int threads = std::max(
+      1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), grid.dims.nz));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back(slab, grid.dims.nz * t / threads, grid.dims.nz * (t + 1) / threads);
+  }
+  slab(0, grid.dims.nz / threads);
+  for (auto& th : pool) th.join();
+  return out;
+}
 
 ScalarField blend_fields(const ScalarField& a, const ScalarField& b, double w) {
   ScalarField out;
@@ -44,7 +207,8 @@ ScalarField blend_fields(const ScalarField& a, const ScalarField& b, double w) {
   return out;
 }
 
-StatusOr<FieldSeries> FieldSeries::create(std::vector<SeriesFrame> frames) {
+StatusOr<FieldSeries> FieldSeries::create(std::vector<SeriesFrame> frames,
+                                          const SeriesOptions& options) {
   if (frames.empty()) return invalid_argument("a field series needs at least one frame");
   const SeriesFrame& first = frames.front();
   for (int i = 0; i < static_cast<int>(frames.size()); ++i) {
@@ -64,17 +228,26 @@ StatusOr<FieldSeries> FieldSeries::create(std::vector<SeriesFrame> frames) {
         return invalid_argument(tag + ": the " + std::string(kind) +
                                 " field is empty or malformed");
       }
-      if (!field->grid.same_as(first.density.grid)) {
-        return invalid_argument(tag + ": the " + std::string(kind) + " grid (" +
-                                field->grid.describe() + ") differs from frame 0's density grid (" +
-                                first.density.grid.describe() + ")");
-      }
     }
     HVC_RETURN_IF_ERROR(check_atoms_match(first.atoms, f.atoms, tag));
   }
   FieldSeries s;
+  if (options.align_frames) HVC_RETURN_IF_ERROR(align_frames(frames, s.report_));
+  if (!one_grid(frames)) {
+    s.sources_ = frames;
+    HVC_RETURN_IF_ERROR(resample_onto_world_grid(frames, options.max_world_voxels, s.report_));
+    s.resampled_ = true;
+  }
   s.frames_ = std::move(frames);
   return s;
+}
+
+std::size_t FieldSeries::memory_bytes() const {
+  std::size_t values = 0;
+  for (const auto* frames : {&frames_, &sources_}) {
+    for (const SeriesFrame& f : *frames) values += f.density.values.size() + f.esp.values.size();
+  }
+  return values * sizeof(double);
 }
 
 double FieldSeries::time_of_frame(int index) const {
@@ -100,14 +273,32 @@ StatusOr<FrameBracket> FieldSeries::bracket(double t) const {
   return b;
 }
 
-StatusOr<ScalarField> FieldSeries::density_at(double t) const {
+StatusOr<ScalarField> FieldSeries::field_at(double t, TimeInterpolation how, bool density) const {
   HVC_ASSIGN_OR_RETURN(const FrameBracket b, bracket(t));
-  return blend_fields(frame(b.lo).density, frame(b.hi).density, b.weight);
+  const SeriesFrame& lo = frame(b.lo);
+  const SeriesFrame& hi = frame(b.hi);
+  const ScalarField& a = density ? lo.density : lo.esp;
+  const ScalarField& c = density ? hi.density : hi.esp;
+  if (b.weight <= 0.0) return a;
+  if (b.weight >= 1.0) return c;
+  if (how == TimeInterpolation::kCrossfade) return blend_fields(a, c, b.weight);
+  HVC_ASSIGN_OR_RETURN(const std::vector<Atom> atoms, atoms_at(t));
+  // Warp from the fields as read, where they were resampled, so each is interpolated once.
+  const auto& source = [&](int f) -> const ScalarField& {
+    const SeriesFrame& sf = resampled_ ? sources_[static_cast<std::size_t>(f)] : frame(f);
+    return density ? sf.density : sf.esp;
+  };
+  const bool linear = how == TimeInterpolation::kMotionCompensatedLinear;
+  return blend_fields(warp_field(source(b.lo), lo.atoms, atoms, a.grid, linear),
+                      warp_field(source(b.hi), hi.atoms, atoms, a.grid, linear), b.weight);
 }
 
-StatusOr<ScalarField> FieldSeries::esp_at(double t) const {
-  HVC_ASSIGN_OR_RETURN(const FrameBracket b, bracket(t));
-  return blend_fields(frame(b.lo).esp, frame(b.hi).esp, b.weight);
+StatusOr<ScalarField> FieldSeries::density_at(double t, TimeInterpolation how) const {
+  return field_at(t, how, true);
+}
+
+StatusOr<ScalarField> FieldSeries::esp_at(double t, TimeInterpolation how) const {
+  return field_at(t, how, false);
 }
 
 StatusOr<std::vector<Atom>> FieldSeries::atoms_at(double t) const {
@@ -122,6 +313,14 @@ StatusOr<std::vector<Atom>> FieldSeries::atoms_at(double t) const {
 
 StatusOr<FieldSeries> FieldSeries::load_manifest(const std::string& path,
                                                  const CubeReadOptions& options) {
+  HVC_ASSIGN_OR_RETURN(SeriesManifestContents contents, read_manifest(path, options));
+  auto series = create(std::move(contents.frames), contents.options);
+  if (!series.ok()) return series.status().with_context(path);
+  return series;
+}
+
+StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& path,
+                                                            const CubeReadOptions& options) {
   std::ifstream in(path);
   if (!in) return not_found(path + ": cannot open the series manifest");
   std::stringstream text;
@@ -156,9 +355,16 @@ StatusOr<FieldSeries> FieldSeries::load_manifest(const std::string& path,
     frame.esp.name = "esp";
     frames.push_back(std::move(frame));
   }
-  auto series = create(std::move(frames));
-  if (!series.ok()) return series.status().with_context(path);
-  return series;
+  SeriesManifestContents out;
+  out.options.align_frames = !manifest.keep_frame_orientation();
+  if (manifest.max_world_points() < 0) {
+    return invalid_argument(path + ": max_world_points must be 0 (the default) or more");
+  }
+  if (manifest.max_world_points() > 0) {
+    out.options.max_world_voxels = static_cast<std::size_t>(manifest.max_world_points());
+  }
+  out.frames = std::move(frames);
+  return out;
 }
 
 }  // namespace hvc

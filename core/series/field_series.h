@@ -1,7 +1,11 @@
 // A time series of molecular fields along a reaction path: frames of (density, ESP, atoms),
-// each at a reaction coordinate. Scene time t in [0, 1] runs from the first frame to the last;
-// sampling at any t interpolates linearly between the two neighbouring frames, fields and atom
-// positions alike. All frames share one grid and one atom list (checked at creation).
+// each at a reaction coordinate. Scene time t in [0, 1] runs from the first frame to the last.
+// At creation the frames are aligned to each other (the rigid motion each program added is
+// removed, core/chem/rigid_fit.h) and, where their grids differ, resampled onto one world grid
+// (core/series/world_grid.h); report() says what was done. Between two frames the atoms move
+// linearly and the fields are warped to follow them before blending (kernels/field/
+// motion_warp.h), or, as the baseline, crossfaded. Every frame has the same atom list (same
+// count and elements, in the same order; checked).
 #pragma once
 
 #include <string>
@@ -29,14 +33,37 @@ struct FrameBracket {
   double weight = 0.0;
 };
 
+enum class TimeInterpolation {
+  kMotionCompensated,        // nuclei follow the interpolated atoms, tricubic lookups (default)
+  kMotionCompensatedLinear,  // the same warp with trilinear lookups: cheaper, flattens H peaks
+  kCrossfade,                // (1 - w) lo + w hi: ghost nuclei where atoms move (the baseline)
+};
+const char* time_interpolation_name(TimeInterpolation how);
+
+struct SeriesOptions {
+  bool align_frames = true;  // remove each frame's rigid motion against its neighbour
+  // Points of the world grid, per field; a finer union is coarsened to fit (and reported).
+  std::size_t max_world_voxels = std::size_t(16) << 20;
+};
+
+// What a manifest holds: its frames as read (before alignment and resampling) and the options
+// it asks for.
+struct SeriesManifestContents {
+  std::vector<SeriesFrame> frames;
+  SeriesOptions options;
+};
+
 class FieldSeries {
  public:
-  // Validates: at least one frame, strictly increasing coordinates, one grid and one atom list
-  // (same count and elements) for every field of every frame.
-  static StatusOr<FieldSeries> create(std::vector<SeriesFrame> frames);
+  // Validates: at least one frame, strictly increasing coordinates, one atom list (same count
+  // and elements in the same order) for every frame; aligns and resamples as options say.
+  static StatusOr<FieldSeries> create(std::vector<SeriesFrame> frames,
+                                      const SeriesOptions& options = {});
   // Reads a series manifest (proto hvcast.v1.SeriesManifest as JSON) and its cube files.
   static StatusOr<FieldSeries> load_manifest(const std::string& path,
                                              const CubeReadOptions& options = {});
+  static StatusOr<SeriesManifestContents> read_manifest(const std::string& path,
+                                                        const CubeReadOptions& options = {});
 
   int frame_count() const { return static_cast<int>(frames_.size()); }
   const SeriesFrame& frame(int index) const { return frames_[static_cast<std::size_t>(index)]; }
@@ -46,13 +73,34 @@ class FieldSeries {
 
   // t outside [0, 1] (or NaN) is an error naming the time.
   StatusOr<FrameBracket> bracket(double t) const;
-  StatusOr<ScalarField> density_at(double t) const;
-  StatusOr<ScalarField> esp_at(double t) const;
+  StatusOr<ScalarField> density_at(
+      double t, TimeInterpolation how = TimeInterpolation::kMotionCompensated) const;
+  StatusOr<ScalarField> esp_at(double t,
+                               TimeInterpolation how = TimeInterpolation::kMotionCompensated) const;
   StatusOr<std::vector<Atom>> atoms_at(double t) const;
 
+  // What creation did, one line each: the rigid motion removed from each frame, the world grid
+  // and why, the fields resampled and padded.
+  const std::vector<std::string>& report() const { return report_; }
+  bool resampled() const { return resampled_; }
+  // Bytes of field values held: the frames, and the fields as read where they were resampled.
+  std::size_t memory_bytes() const;
+
  private:
-  std::vector<SeriesFrame> frames_;
+  StatusOr<ScalarField> field_at(double t, TimeInterpolation how, bool density) const;
+
+  std::vector<SeriesFrame> frames_;   // on the world grid
+  std::vector<SeriesFrame> sources_;  // as read (aligned), where frames_ were resampled: the
+                                      // warp samples these, so a field is interpolated once
+  std::vector<std::string> report_;
+  bool resampled_ = false;
 };
+
+// `field` warped so that its atoms (frame_atoms) sit at `atoms` (kernels/field/motion_warp.h),
+// sampled at the points of `grid` (tricubic, or trilinear with `linear`) on every core; outside
+// the field's own box, its far value.
+ScalarField warp_field(const ScalarField& field, const std::vector<Atom>& frame_atoms,
+                       const std::vector<Atom>& atoms, const Grid& grid, bool linear = false);
 
 // Blends two fields on the same grid: (1 - w) a + w b.
 ScalarField blend_fields(const ScalarField& a, const ScalarField& b, double w);

@@ -2,7 +2,8 @@ add_executable(hvcast-inspect inspect_main.cpp)
 target_link_libraries(hvcast-inspect PRIVATE hvcast::core)
 hvcast_warnings(hvcast-inspect)
 
-add_executable(hvcast-bench bench_main.cpp bench_render.cpp bench_audio.cpp bench_accuracy.cpp)
+add_executable(hvcast-bench bench_main.cpp bench_render.cpp bench_audio.cpp bench_accuracy.cpp
+  bench_series.cpp)
 target_link_libraries(hvcast-bench PRIVATE hvcast::core)
 hvcast_warnings(hvcast-bench)
 

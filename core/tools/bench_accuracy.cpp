@@ -155,6 +155,62 @@ std::shared_ptr<const FieldSeries> coarser_series(const FieldSeries& s, int fact
   return std::make_shared<const FieldSeries>(std::move(series).value());
 }
 
+// Between two frames there is no computed field to compare with, so the series leaves the frame
+// nearest the base time out and makes it from its neighbours: the error against the same render
+// of the real frame is the interpolation's alone. The time is evaluation + ray casting after a
+// time change (fresh renderers, nothing cached).
+void time_interpolation_knobs(Context& c) {
+  const FieldSeries& s = *c.scene->series;
+  int left_out = 1;
+  for (int f = 1; f + 1 < s.frame_count(); ++f) {
+    if (std::fabs(s.time_of_frame(f) - c.base.time) <
+        std::fabs(s.time_of_frame(left_out) - c.base.time))
+      left_out = f;
+  }
+  std::vector<SeriesFrame> kept;
+  for (int f = 0; f < s.frame_count(); ++f)
+    if (f != left_out) kept.push_back(s.frame(f));
+  SeriesOptions as_they_are;  // aligned and on one grid already
+  as_they_are.align_frames = false;
+  auto without = FieldSeries::create(std::move(kept), as_they_are);
+  exit_on_error(without.status(), "series without a frame");
+  auto series = std::make_shared<const FieldSeries>(std::move(without).value());
+  RenderRequest r = c.base;
+  r.time = s.time_of_frame(left_out);
+  r.quality = QualityPreset::kInteractive;
+  r.outputs.rgb_float = true;
+  SceneRenderer truth_renderer(c.scene, *c.backend);
+  auto truth = truth_renderer.render(r);
+  exit_on_error(truth.status(), "the left-out frame");
+  const std::string knob = "time interpolation (" + s.frame(left_out).name + " left out)";
+  const std::pair<hvcast::v1::Scene::TimeInterpolation, const char*> settings[] = {
+      {hvcast::v1::Scene::CROSSFADE, "crossfade (baseline)"},
+      {hvcast::v1::Scene::MOTION_COMPENSATED_LINEAR, "motion-compensated, trilinear"},
+      {hvcast::v1::Scene::MOTION_COMPENSATED, "motion-compensated, tricubic (scene)"}};
+  for (const auto& [how, name] : settings) {
+    hvcast::v1::Scene spec = c.scene->spec;
+    spec.set_time_interpolation(how);
+    auto compiled = compile_scene(spec, series);
+    exit_on_error(compiled.status(), name);
+    auto variant = std::make_shared<const Scene>(std::move(compiled).value());
+    std::vector<double> ms;
+    Error e;
+    for (int i = 0; i <= c.repeat; ++i) {
+      SceneRenderer renderer(variant, *c.backend);
+      RenderRequest q = r;
+      q.outputs.rgb_float = i == 0;
+      auto img = renderer.render(q);
+      exit_on_error(img.status(), name);
+      if (i == 0) {
+        e = image_error(img->pixels.rgb, truth->pixels.rgb);
+        continue;
+      }
+      ms.push_back(img->evaluate_ms + (img->kernel_ms >= 0 ? img->kernel_ms : img->render_ms));
+    }
+    c.rows.push_back({knob, name, summarise(ms), e.rmse, e.psnr, e.max, 0, "", true});
+  }
+}
+
 // IEEE half precision, round to nearest even (what a half-float volume would hold).
 float round_to_half(float v) {
   if (!std::isfinite(v)) return v;
@@ -498,6 +554,7 @@ int bench_accuracy(int argc, char** argv) {
   scene_knob(
       c, "grid resolution", "0.5 bohr (every 2nd point)", [](hvcast::v1::Scene&) {},
       coarser_series(*c.scene->series, 2));
+  time_interpolation_knobs(c);
   storage_precision(c);
   if (gpu) {
     // The interactive preset read through the software filter (float weights); the default

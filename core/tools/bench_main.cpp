@@ -28,6 +28,7 @@ constexpr const char* kUsage =
     "                           [--quality PRESET] [--time T] [--effects ea,shading,...]\n"
     "                           [--step VOXELS] [--padded N]\n"
     "       hvcast-bench audio\n"
+    "       hvcast-bench series\n"
     "       hvcast-bench accuracy [--backend cpu|cuda|auto] [--quick] [--size WxH] [--repeat R]"
     " --out DIR\n";
 
@@ -158,11 +159,13 @@ namespace hvc::bench {
 int bench_render(int argc, char** argv);
 int bench_audio(int argc, char** argv);
 int bench_accuracy(int argc, char** argv);
+int bench_series(int argc, char** argv);
 }  // namespace hvc::bench
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "render") == 0) return hvc::bench::bench_render(argc, argv);
   if (argc >= 2 && std::strcmp(argv[1], "audio") == 0) return hvc::bench::bench_audio(argc, argv);
+  if (argc >= 2 && std::strcmp(argv[1], "series") == 0) return hvc::bench::bench_series(argc, argv);
   if (argc >= 2 && std::strcmp(argv[1], "accuracy") == 0) {
     return hvc::bench::bench_accuracy(argc, argv);
   }

@@ -309,8 +309,10 @@ std::set<std::string> served(v1::HvcastService::Stub& stub) {
 TEST(SceneMemory, LoadsAreBoundedIdleScenesGoFirstAndScenesUnload) {
   server::ServerConfig config;
   config.max_resident_bytes_per_scene = 16 << 20;
-  // The built-in series is 11 frames of two 57x49x45 fields in doubles: room for it and two more.
-  const std::size_t charge = 11u * 2 * 57 * 49 * 45 * sizeof(double) + (16 << 20);
+  // Room for the built-in series (its fields, as resampled and as read) and two more.
+  auto builtin = load_builtin_reaction_path();
+  ASSERT_TRUE(builtin.ok());
+  const std::size_t charge = builtin->memory_bytes() + (16 << 20);
   config.max_scene_bytes_total = charge * 3 + charge / 2;
   TestServer server(config);
   auto stub = server.stub();

@@ -118,7 +118,7 @@ TEST(Service, RenderFrameReturnsAJpegThatShowsTheMolecule) {
   ASSERT_TRUE(img.ok());
   EXPECT_EQ(img->width, 96);
   EXPECT_EQ(img->height, 72);
-  EXPECT_GT(testing::molecule_share(*img), 0.15);
+  EXPECT_GT(testing::molecule_share(*img), 0.1);  // framed in the series' world box
   EXPECT_LT(testing::molecule_share(*img), 0.9);
   EXPECT_GT(f.timings().render_ms(), 0.0);
   EXPECT_EQ(f.quality(), v1::INTERACTIVE);
@@ -150,7 +150,7 @@ TEST(Service, FramesAreEncodedByTheBackendsOwnEncoderWhereItHasOneAndStatsSayWhi
     auto img = decode_jpeg(reinterpret_cast<const std::uint8_t*>(f.jpeg().data()), f.jpeg().size());
     ASSERT_TRUE(img.ok()) << described;
     EXPECT_EQ(img->width, 160);
-    EXPECT_GT(testing::molecule_share(*img), 0.15) << described;
+    EXPECT_GT(testing::molecule_share(*img), 0.1) << described;
     EXPECT_GT(f.timings().encode_ms(), 0.0) << described;
     EXPECT_EQ(stats(*stub).jpeg_encoder(), own ? "nvjpeg (GPU)" : "libjpeg-turbo (CPU)")
         << described;

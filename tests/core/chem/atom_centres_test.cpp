@@ -27,6 +27,19 @@ void expect_maxima_match_atoms(const CubeFile& cube, double heavy_tolerance, dou
 }
 
 TEST(FindDensityMaxima, FindsEveryAtomOfEveryBuiltInFrameWithinAFractionOfAVoxel) {
+  // The frames on psi4's own grids, as read (the series resamples them onto its world grid).
+  auto contents = FieldSeries::read_manifest(builtin_reaction_path_manifest());
+  ASSERT_TRUE(contents.ok()) << contents.status().to_string();
+  for (const SeriesFrame& frame : contents->frames) {
+    CubeFile cube;
+    cube.atoms = frame.atoms;
+    cube.fields = {frame.density};
+    SCOPED_TRACE(frame.name);
+    expect_maxima_match_atoms(cube, 0.05, 0.16);  // grid spacing 0.25 bohr
+  }
+}
+
+TEST(FindDensityMaxima, FindsEveryAtomOfTheAlignedResampledSeriesWithinHalfAVoxel) {
   auto series = load_builtin_reaction_path();
   ASSERT_TRUE(series.ok()) << series.status().to_string();
   for (int f = 0; f < series->frame_count(); ++f) {
@@ -34,7 +47,7 @@ TEST(FindDensityMaxima, FindsEveryAtomOfEveryBuiltInFrameWithinAFractionOfAVoxel
     cube.atoms = series->frame(f).atoms;
     cube.fields = {series->frame(f).density};
     SCOPED_TRACE(series->frame(f).name);
-    expect_maxima_match_atoms(cube, 0.05, 0.16);  // grid spacing 0.25 bohr
+    expect_maxima_match_atoms(cube, 0.125, 0.3);  // resampled once: up to half a voxel more
   }
 }
 

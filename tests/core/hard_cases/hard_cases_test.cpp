@@ -191,8 +191,14 @@ TEST(HardCases, ANucleusExactlyOnAGridPointSamplesItsOwnValue) {
   auto density = builtin_scene()->series->density_at(0.0);
   ASSERT_TRUE(density.ok());
   const Grid& g = density->grid;
+  // At an integer index the weights are exactly 0 and 1: the voxel's own value, bit for bit.
+  EXPECT_EQ(sample_trilinear(density->values.data(), g.dims, Vec3d{28, 24, 22}),
+            density->at(28, 24, 22));
+  // Through world space (the series' world grid has an origin no binary fraction holds) the
+  // round trip leaves a weight of order 1e-15.
   const Vec3d p = g.world_from_voxel(28, 24, 22);
-  EXPECT_DOUBLE_EQ(density->sample_world(p), density->at(28, 24, 22));
+  EXPECT_NEAR(density->sample_world(p), density->at(28, 24, 22),
+              1e-12 * std::fabs(density->at(28, 24, 22)));
 }
 
 float round_to_half(float v) {

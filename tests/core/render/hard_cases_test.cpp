@@ -95,7 +95,7 @@ TEST(RendererHardCases, OpacityNearZeroShowsTheBackgroundAndNearOneAnOpaqueSurfa
     for (std::size_t i = 0; i < solid->pixels.rgb.size(); i += 3) {
       covered += std::fabs(solid->pixels.rgb[i] - faint->pixels.rgb[i]) > 0.05f ? 1 : 0;
     }
-    EXPECT_GT(double(covered) / double(solid->pixels.rgb.size() / 3), 0.15);
+    EXPECT_GT(double(covered) / double(solid->pixels.rgb.size() / 3), 0.1);
   }
 }
 

@@ -2,7 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
+#include "core/audio/probe.h"
+#include "core/audio/string_voice.h"
+#include "core/chem/atom_centres.h"
+#include "core/chem/rigid_fit.h"
 #include "core/data/builtin.h"
+#include "core/scene/scene.h"
+#include "core/series/path_maxima.h"
+#include "core/series/world_grid.h"
 #include "test_support.h"
 
 namespace hvc {
@@ -29,9 +39,17 @@ SeriesFrame frame(double coord, double value, double x) {
   return f;
 }
 
+// These frames move their atoms on purpose: keep them where they are.
+SeriesOptions unaligned() {
+  SeriesOptions o;
+  o.align_frames = false;
+  return o;
+}
+
 TEST(FieldSeries, InterpolatesFieldsAndAtomsBetweenNeighbouringFrames) {
   // Coordinates 0, 1, 3: scene time 0.5 lies between frames 1 and 2, a quarter of the way.
-  auto s = FieldSeries::create({frame(0, 1.0, 0.0), frame(1, 2.0, 1.0), frame(3, 6.0, 5.0)});
+  auto s = FieldSeries::create({frame(0, 1.0, 0.0), frame(1, 2.0, 1.0), frame(3, 6.0, 5.0)},
+                               unaligned());
   ASSERT_TRUE(s.ok()) << s.status().to_string();
   EXPECT_DOUBLE_EQ(s->time_of_frame(1), 1.0 / 3.0);
   auto b = s->bracket(0.5);
@@ -45,7 +63,8 @@ TEST(FieldSeries, InterpolatesFieldsAndAtomsBetweenNeighbouringFrames) {
 }
 
 TEST(FieldSeries, ReproducesEachFrameExactlyAtItsOwnTime) {
-  auto s = FieldSeries::create({frame(0, 1.0, 0.0), frame(1, 2.0, 1.0), frame(3, 6.0, 5.0)});
+  auto s = FieldSeries::create({frame(0, 1.0, 0.0), frame(1, 2.0, 1.0), frame(3, 6.0, 5.0)},
+                               unaligned());
   ASSERT_TRUE(s.ok());
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(s->density_at(s->time_of_frame(i))->values, s->frame(i).density.values) << i;
@@ -63,14 +82,7 @@ TEST(FieldSeries, RefusesTimesOutsideZeroToOne) {
   }
 }
 
-TEST(FieldSeries, RefusesFramesWhoseGridsOrAtomsDisagree) {
-  SeriesFrame other_grid = frame(1, 2.0, 1.0);
-  other_grid.esp.grid = *Grid::create({2, 3, 4}, {0.5, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
-  auto a = FieldSeries::create({frame(0, 1.0, 0.0), other_grid});
-  ASSERT_FALSE(a.ok());
-  EXPECT_NE(a.status().message().find("frame 1"), std::string::npos);
-  EXPECT_NE(a.status().message().find("esp grid"), std::string::npos);
-
+TEST(FieldSeries, RefusesFramesWhoseAtomsDisagree) {
   SeriesFrame other_atoms = frame(1, 2.0, 1.0);
   other_atoms.atoms[1].z = 8;
   auto b = FieldSeries::create({frame(0, 1.0, 0.0), other_atoms});
@@ -128,6 +140,181 @@ TEST(FieldSeries, RefusesManifestsWithUnknownKeysOrMissingFiles) {
   EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
   auto empty = FieldSeries::load_manifest(dir.write("e.json", R"({"frames": []})"));
   EXPECT_FALSE(empty.ok());
+}
+
+// ---- fields as chemists bring them: other grids, other orientations, moving nuclei ----------
+
+// A Gaussian density peak per atom (what a basis set puts at a nucleus), sampled on `grid`.
+ScalarField molecule_density(const Grid& grid, const std::vector<Atom>& atoms) {
+  ScalarField f;
+  f.grid = grid;
+  f.name = "density";
+  f.values.resize(grid.dims.count());
+  std::size_t n = 0;
+  for (int k = 0; k < grid.dims.nz; ++k)
+    for (int j = 0; j < grid.dims.ny; ++j)
+      for (int i = 0; i < grid.dims.nx; ++i, ++n) {
+        double v = 0;
+        for (const Atom& a : atoms) {
+          const Vec3d r = grid.world_from_voxel(i, j, k) - a.pos_bohr;
+          v += a.z * std::exp(-dot(r, r) / 0.5);
+        }
+        f.values[n] = v;
+      }
+  return f;
+}
+
+TEST(FieldSeries, FramesOnDifferentGridsAreResampledOntoOneWorldGridAndSaySo) {
+  // One frame as psi4 wrote it (the built-in HCN), the next as another program would: its own
+  // box around the geometry, another spacing, in angstrom (a Gaussian-style cube, negative voxel
+  // counts), written by hvcast's cube writer and read back.
+  TempDir dir;
+  auto path = load_builtin_reaction_path();
+  ASSERT_TRUE(path.ok());
+  const SeriesFrame& hcn = path->frame(0);
+  const SeriesFrame& next = path->frame(1);
+  auto box = Grid::create({40, 30, 26}, {-5.0, -3.5, -3.0}, {0.3, 0, 0}, {0, 0.3, 0}, {0, 0, 0.3});
+  ASSERT_TRUE(box.ok());
+  for (const char* kind : {"density", "esp"}) {
+    CubeFile cube;
+    cube.comment1 = "another program";
+    cube.comment2 = kind;
+    cube.grid = *box;
+    cube.atoms = next.atoms;
+    const ScalarField& source = std::string(kind) == "density" ? next.density : next.esp;
+    ScalarField resampled = resample_field(source, *box).field;
+    cube.fields.push_back(resampled);
+    CubeWriteOptions angstrom;
+    angstrom.unit = LengthUnit::kAngstrom;
+    angstrom.significant_digits = 6;
+    ASSERT_TRUE(write_cube_file(dir.file(std::string(kind) + ".cube"), cube, angstrom).ok());
+  }
+  auto density = read_cube_file(dir.file("density.cube"));
+  auto esp = read_cube_file(dir.file("esp.cube"));
+  ASSERT_TRUE(density.ok() && esp.ok());
+  EXPECT_EQ(density->file_unit, LengthUnit::kAngstrom);
+  SeriesFrame other = next;
+  other.density = density->fields.front();
+  other.density.name = "density";
+  other.esp = esp->fields.front();
+  other.esp.name = "esp";
+  other.atoms = density->atoms;
+  auto s = FieldSeries::create({hcn, other});
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  EXPECT_TRUE(s->resampled());
+  std::string report;
+  for (const auto& line : s->report()) report += line + "\n";
+  EXPECT_NE(report.find("world grid"), std::string::npos) << report;
+  EXPECT_NE(report.find("0.2500 bohr"), std::string::npos) << "the finest spacing\n" << report;
+  EXPECT_NE(report.find("padded"), std::string::npos) << report;
+  EXPECT_TRUE(s->frame(0).density.grid.same_as(s->frame(1).esp.grid));
+  // The HCN frame keeps its values where its box was (same spacing, origin on the lattice).
+  const Atom& n = hcn.atoms[2];
+  EXPECT_NEAR(s->frame(0).density.sample_world(n.pos_bohr), hcn.density.sample_world(n.pos_bohr),
+              1e-6 * hcn.density.sample_world(n.pos_bohr));
+}
+
+TEST(FieldSeries, AFrameTheProgramTurnedAndMovedIsAlignedBack) {
+  const auto grid =
+      *Grid::create({41, 41, 41}, {-5, -5, -5}, {0.25, 0, 0}, {0, 0.25, 0}, {0, 0, 0.25});
+  const std::vector<Atom> atoms = {
+      {7, 0, {-1.1, 0.2, 0}}, {6, 0, {1.1, 0, 0.1}}, {1, 0, {2.9, 0.4, 0}}};
+  SeriesFrame a;
+  a.name = "as computed";
+  a.reaction_coordinate = 0;
+  a.atoms = atoms;
+  a.density = molecule_density(grid, atoms);
+  a.esp = a.density;
+  a.esp.name = "esp";
+  // The same geometry turned 40 degrees about z and moved, as a program reorienting it would
+  // write it: its own box, its own atoms.
+  const double c = std::cos(40 * M_PI / 180), sn = std::sin(40 * M_PI / 180);
+  RigidMotion turn;
+  turn.rotation = mat3_from_columns(Vec3d{c, sn, 0}, Vec3d{-sn, c, 0}, Vec3d{0, 0, 1});
+  turn.translation = {0.7, -0.4, 0.3};
+  SeriesFrame b = a;
+  b.name = "reoriented";
+  b.reaction_coordinate = 1;
+  for (Atom& at : b.atoms) at.pos_bohr = turn.apply(at.pos_bohr);
+  b.density = molecule_density(grid, b.atoms);
+  b.esp = b.density;
+  b.esp.name = "esp";
+  auto s = FieldSeries::create({a, b});
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  ASSERT_FALSE(s->report().empty());
+  EXPECT_NE(s->report().front().find("turned 40.000 deg"), std::string::npos)
+      << s->report().front();
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    EXPECT_NEAR(length(s->frame(0).atoms[i].pos_bohr - s->frame(1).atoms[i].pos_bohr), 0.0, 1e-9)
+        << i;
+  }
+  // Half way the molecule is where both frames have it: one peak per atom, no jump.
+  auto mid = s->density_at(0.5, TimeInterpolation::kCrossfade);
+  ASSERT_TRUE(mid.ok());
+  AtomCentreOptions options;
+  options.min_density = 0.3;
+  const auto maxima = find_density_maxima(*mid, options);
+  ASSERT_EQ(maxima.size(), atoms.size());
+  for (const Atom& at : s->frame(1).atoms) {
+    double nearest = 1e9;
+    for (const auto& m : maxima) nearest = std::min(nearest, length(m.pos_bohr - at.pos_bohr));
+    EXPECT_LT(nearest, 0.05);
+  }
+}
+
+TEST(FieldSeries, KeepFrameOrientationLeavesFramesAsTheirProgramWroteThem) {
+  SeriesOptions keep;
+  keep.align_frames = false;
+  auto s = FieldSeries::create({frame(0, 1.0, 0.0), frame(1, 2.0, 1.0)}, keep);
+  ASSERT_TRUE(s.ok());
+  EXPECT_TRUE(s->report().empty());
+  EXPECT_DOUBLE_EQ(s->frame(1).atoms[0].pos_bohr.x, 1.0);
+  auto aligned = FieldSeries::create({frame(0, 1.0, 0.0), frame(1, 2.0, 1.0)});
+  ASSERT_TRUE(aligned.ok());
+  EXPECT_NEAR(aligned->frame(0).atoms[0].pos_bohr.x, aligned->frame(1).atoms[0].pos_bohr.x, 1e-9)
+      << "a pure shift is removed";
+}
+
+TEST(FieldSeries, MotionCompensationKeepsOneDensityMaximumPerAtomAlongTheBuiltInPath) {
+  auto s = load_builtin_reaction_path();
+  ASSERT_TRUE(s.ok());
+  const auto warped = *maxima_along_path(*s, TimeInterpolation::kMotionCompensated);
+  EXPECT_EQ(warped.heavy_wrong, 0) << "C and N: exactly one maximum each, at every sampled t";
+  EXPECT_LT(warped.worst_heavy_bohr, 0.15);
+  EXPECT_EQ(warped.ghosts, 0) << "no maximum away from every atom";
+  EXPECT_EQ(warped.hydrogen_missing, 0) << "the hydrogen's small peak survives the warp";
+  EXPECT_LT(warped.worst_hydrogen_bohr, 0.25);
+  // Trilinear lookups flatten the hydrogen's peak, which sits on its neighbour's slope one voxel
+  // out at 0.25 bohr, at a few sampled times (docs/scene.md gives the figures).
+  const auto linear = *maxima_along_path(*s, TimeInterpolation::kMotionCompensatedLinear);
+  EXPECT_EQ(linear.ghosts, 0);
+  EXPECT_EQ(linear.heavy_wrong, 0);
+  EXPECT_LE(linear.hydrogen_missing, 3);
+  // The baseline knob shows what motion compensation removes.
+  const auto faded = *maxima_along_path(*s, TimeInterpolation::kCrossfade);
+  EXPECT_GT(faded.ghosts + faded.hydrogen_missing, warped.ghosts + warped.hydrogen_missing);
+  std::printf(
+      "maxima along the path (101 t): motion-compensated %d ghosts, H missing %d, worst "
+      "heavy %.3f H %.3f bohr; crossfade %d ghosts, H missing %d\n",
+      warped.ghosts, warped.hydrogen_missing, warped.worst_heavy_bohr, warped.worst_hydrogen_bohr,
+      faded.ghosts, faded.hydrogen_missing);
+}
+
+TEST(FieldSeries, TheProbePitchAlongThePathHasNoJumps) {
+  auto scene = load_builtin_scene("hcn-hnc");
+  ASSERT_TRUE(scene.ok());
+  const ProbeTarget& probe = scene->probes.front();
+  double previous = 0, worst_step = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const auto atoms = scene->series->atoms_at(i / 1000.0);
+    const auto m = measure_probe(probe, *atoms, scene->atom_radius_scale);
+    ASSERT_TRUE(m.ok());
+    const double f = *pitch_for_length(scene->sound, m->length_bohr);
+    if (i > 0) worst_step = std::max(worst_step, std::fabs(f - previous));
+    previous = f;
+  }
+  // Over 0.001 of the path the pitch moves by well under a semitone (6 % at ~200 Hz).
+  EXPECT_LT(worst_step, 2.0) << "Hz between neighbouring samples";
 }
 
 }  // namespace
