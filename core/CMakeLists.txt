@@ -26,6 +26,7 @@ add_library(hvcast_core STATIC
   series/world_grid.cpp
   series/field_series.cpp
   series/path_maxima.cpp
+  series/manifest_files.cpp
   data/builtin.cpp
   scene/scene.cpp
   scene/evaluator.cpp

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/chem/rigid_fit.h"
+#include "core/series/manifest_files.h"
 #include "core/series/world_grid.h"
 #include "core/util/json_message.h"
 #include "hvcast/v1/series.pb.h"
@@ -329,21 +330,59 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
   HVC_RETURN_IF_ERROR(
       parse_json_message(text.str(), manifest, path + ": not a valid series manifest"));
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  std::vector<SeriesFrame> frames;
+  // Each frame's files and facts, listed one by one or matched by the two patterns.
+  struct FrameFiles {
+    std::string name, label, where;
+    double coordinate = 0, energy = 0;
+    std::filesystem::path density, esp;
+  };
+  std::vector<FrameFiles> entries;
+  const bool patterns = !manifest.density_files().empty() || !manifest.esp_files().empty();
+  if (patterns && manifest.frames_size() > 0) {
+    return invalid_argument(path + ": give 'frames' or 'density_files' and 'esp_files', not both");
+  }
   for (int i = 0; i < manifest.frames_size(); ++i) {
     const auto& entry = manifest.frames(i);
     const std::string where = path + ": frames[" + std::to_string(i) + "]";
     if (entry.density().empty() || entry.esp().empty()) {
       return invalid_argument(where + ": both 'density' and 'esp' file names are required");
     }
+    entries.push_back({entry.name(), entry.label(), where, entry.reaction_coordinate(),
+                       entry.energy_hartree(), dir / entry.density(), dir / entry.esp()});
+  }
+  if (patterns) {
+    if (manifest.density_files().empty() || manifest.esp_files().empty()) {
+      return invalid_argument(path + ": 'density_files' and 'esp_files' go together");
+    }
+    auto density_files = match_files(dir, manifest.density_files());
+    if (!density_files.ok()) return density_files.status().with_context(path + ": density_files");
+    auto esp_files = match_files(dir, manifest.esp_files());
+    if (!esp_files.ok()) return esp_files.status().with_context(path + ": esp_files");
+    if (density_files->size() != esp_files->size()) {
+      return invalid_argument(path + ": density_files matches " +
+                              std::to_string(density_files->size()) + " files, esp_files " +
+                              std::to_string(esp_files->size()));
+    }
+    for (std::size_t i = 0; i < density_files->size(); ++i) {
+      const auto& d = (*density_files)[i];
+      const std::string file = d.filename().string();
+      entries.push_back({file.substr(0, file.find('.')), "", path + ": " + file, double(i), 0, d,
+                         (*esp_files)[i]});
+    }
+  } else if (manifest.coordinate_source() !=
+             hvcast::v1::SeriesManifest::COORDINATE_SOURCE_UNSPECIFIED) {
+    return invalid_argument(path + ": coordinate_source is for frames given by patterns");
+  }
+  std::vector<SeriesFrame> frames;
+  for (const FrameFiles& entry : entries) {
+    const std::string& where = entry.where;
     SeriesFrame frame;
-    frame.name = entry.name();
-    frame.label = entry.label();
-    frame.reaction_coordinate = entry.reaction_coordinate();
-    frame.energy_hartree = entry.energy_hartree();
-    HVC_ASSIGN_OR_RETURN(CubeFile density,
-                         read_cube_file((dir / entry.density()).string(), options));
-    HVC_ASSIGN_OR_RETURN(CubeFile esp, read_cube_file((dir / entry.esp()).string(), options));
+    frame.name = entry.name;
+    frame.label = entry.label;
+    frame.reaction_coordinate = entry.coordinate;
+    frame.energy_hartree = entry.energy;
+    HVC_ASSIGN_OR_RETURN(CubeFile density, read_cube_file(entry.density.string(), options));
+    HVC_ASSIGN_OR_RETURN(CubeFile esp, read_cube_file(entry.esp.string(), options));
     if (density.values_per_voxel() != 1 || esp.values_per_voxel() != 1) {
       return invalid_argument(where + ": density and esp cubes must hold one value per voxel");
     }
@@ -354,6 +393,33 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
     frame.esp = std::move(esp.fields.front());
     frame.esp.name = "esp";
     frames.push_back(std::move(frame));
+  }
+  if (patterns) {
+    std::vector<double> coordinates;
+    switch (manifest.coordinate_source()) {
+      case hvcast::v1::SeriesManifest::PATH_LENGTH: {
+        std::vector<std::vector<Atom>> geometries;
+        for (const SeriesFrame& f : frames) geometries.push_back(f.atoms);
+        auto c = path_length_coordinates(geometries);
+        if (!c.ok()) return c.status().with_context(path + ": coordinate_source PATH_LENGTH");
+        coordinates = *c;
+        break;
+      }
+      case hvcast::v1::SeriesManifest::TABLE_COLUMN: {
+        if (manifest.coordinate_table().empty()) {
+          return invalid_argument(path + ": coordinate_source TABLE_COLUMN needs coordinate_table");
+        }
+        HVC_ASSIGN_OR_RETURN(coordinates,
+                             table_column(dir / manifest.coordinate_table(),
+                                          manifest.coordinate_column(), frames.size()));
+        break;
+      }
+      default:
+        break;  // the frame order, already set
+    }
+    for (std::size_t i = 0; i < coordinates.size(); ++i) {
+      frames[i].reaction_coordinate = coordinates[i];
+    }
   }
   SeriesManifestContents out;
   out.options.align_frames = !manifest.keep_frame_orientation();

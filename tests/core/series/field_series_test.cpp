@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "core/audio/probe.h"
 #include "core/audio/string_voice.h"
@@ -315,6 +316,92 @@ TEST(FieldSeries, TheProbePitchAlongThePathHasNoJumps) {
   }
   // Over 0.001 of the path the pitch moves by well under a semitone (6 % at ~200 Hz).
   EXPECT_LT(worst_step, 2.0) << "Hz between neighbouring samples";
+}
+
+}  // namespace
+}  // namespace hvc
+
+namespace hvc {
+namespace {
+
+// The first three frames of the built-in path, copied as a user would bring them.
+std::string copy_three_frames(const TempDir& dir) {
+  namespace fs = std::filesystem;
+  const fs::path data = fs::path(builtin_reaction_path_manifest()).parent_path();
+  fs::create_directories(dir.file("cubes"));
+  for (const char* stem : {"frame00-hcn", "frame01-scan160", "frame02-scan140"}) {
+    for (const char* kind : {".density.cube.gz", ".esp.cube.gz"}) {
+      fs::copy_file(data / (std::string(stem) + kind),
+                    fs::path(dir.file("cubes")) / (std::string(stem) + kind));
+    }
+  }
+  return dir.file("cubes");
+}
+
+TEST(SeriesManifest, FramesCanBeNamedByPatternsInPathOrder) {
+  TempDir dir;
+  copy_three_frames(dir);
+  auto s = FieldSeries::load_manifest(dir.write("m.json", R"({
+      "density_files": "cubes/*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz"})"));
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  ASSERT_EQ(s->frame_count(), 3);
+  EXPECT_EQ(s->frame(0).name, "frame00-hcn") << "the file name up to its first dot";
+  EXPECT_DOUBLE_EQ(s->time_of_frame(1), 0.5) << "the frame order, evenly spaced";
+}
+
+TEST(SeriesManifest, TheCoordinateCanComeFromTheGeometriesOrATableColumn) {
+  TempDir dir;
+  copy_three_frames(dir);
+  auto by_path = FieldSeries::load_manifest(dir.write("p.json", R"({
+      "density_files": "cubes/*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz",
+      "coordinate_source": "PATH_LENGTH"})"));
+  ASSERT_TRUE(by_path.ok()) << by_path.status().to_string();
+  EXPECT_DOUBLE_EQ(by_path->frame(0).reaction_coordinate, 0.0);
+  EXPECT_GT(by_path->frame(1).reaction_coordinate, 0.1) << "amu^1/2 bohr along the path";
+  EXPECT_GT(by_path->frame(2).reaction_coordinate, by_path->frame(1).reaction_coordinate);
+
+  dir.write("irc.dat", "# step  coordinate  energy\n0 0.0 -93.4\n1 0.25 -93.39\n\n2 1.0 -93.37\n");
+  auto by_table = FieldSeries::load_manifest(dir.write("t.json", R"({
+      "density_files": "cubes/*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz",
+      "coordinate_source": "TABLE_COLUMN", "coordinate_table": "irc.dat",
+      "coordinate_column": 1})"));
+  ASSERT_TRUE(by_table.ok()) << by_table.status().to_string();
+  EXPECT_DOUBLE_EQ(by_table->time_of_frame(1), 0.25);
+}
+
+TEST(SeriesManifest, PatternMistakesAreErrorsNamingThem) {
+  TempDir dir;
+  copy_three_frames(dir);
+  auto none = FieldSeries::load_manifest(dir.write("a.json", R"({
+      "density_files": "cubes/*.dens", "esp_files": "cubes/*.esp.cube.gz"})"));
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("'cubes/*.dens' matches no file"), std::string::npos)
+      << none.status().message();
+  auto uneven = FieldSeries::load_manifest(dir.write("b.json", R"({
+      "density_files": "cubes/frame0[01]*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz"})"));
+  ASSERT_FALSE(uneven.ok());
+  EXPECT_NE(uneven.status().message().find("matches 2 files, esp_files 3"), std::string::npos)
+      << uneven.status().message();
+  dir.write("short.dat", "0 0\n1 1\n");
+  auto rows = FieldSeries::load_manifest(dir.write("c.json", R"({
+      "density_files": "cubes/*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz",
+      "coordinate_source": "TABLE_COLUMN", "coordinate_table": "short.dat"})"));
+  ASSERT_FALSE(rows.ok());
+  EXPECT_NE(rows.status().message().find("2 rows for 3 frames"), std::string::npos)
+      << rows.status().message();
+  dir.write("words.dat", "0 a\n1 b\n2 c\n");
+  auto words = FieldSeries::load_manifest(dir.write("d.json", R"({
+      "density_files": "cubes/*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz",
+      "coordinate_source": "TABLE_COLUMN", "coordinate_table": "words.dat",
+      "coordinate_column": 1})"));
+  ASSERT_FALSE(words.ok());
+  EXPECT_NE(words.status().message().find("words.dat:1: 'a' is not a number"), std::string::npos)
+      << words.status().message();
+  auto both = FieldSeries::load_manifest(dir.write("e.json", R"({
+      "frames": [{"density": "x", "esp": "y"}], "density_files": "cubes/*.density.cube.gz",
+      "esp_files": "cubes/*.esp.cube.gz"})"));
+  ASSERT_FALSE(both.ok());
+  EXPECT_NE(both.status().message().find("not both"), std::string::npos);
 }
 
 }  // namespace
