@@ -27,6 +27,7 @@ add_library(hvcast_core STATIC
   series/field_series.cpp
   series/path_maxima.cpp
   series/manifest_files.cpp
+  series/density_atoms.cpp
   data/builtin.cpp
   scene/scene.cpp
   scene/evaluator.cpp

@@ -1,5 +1,6 @@
 #include "core/chem/rigid_fit.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -81,6 +82,10 @@ StatusOr<RigidFit> fit_rigid_motion(const std::vector<Atom>& moving,
     return invalid_argument("alignment: " + std::to_string(moving.size()) + " atoms against " +
                             std::to_string(reference.size()));
   }
+  // Atoms of unknown element (Z = 0, centres found in the density) all weigh alike.
+  const bool unknown =
+      std::all_of(moving.begin(), moving.end(), [](const Atom& a) { return a.z == 0; });
+  const auto weight = [unknown](int z) { return unknown ? 1.0 : atomic_mass_dalton(z); };
   double total = 0;
   Vec3d cm{}, cr{};
   for (std::size_t i = 0; i < moving.size(); ++i) {
@@ -90,7 +95,7 @@ StatusOr<RigidFit> fit_rigid_motion(const std::vector<Atom>& moving,
                               std::string(element_symbol(reference[i].z)) +
                               " in the reference (the atom order must be the same)");
     }
-    const double m = atomic_mass_dalton(moving[i].z);
+    const double m = weight(moving[i].z);
     total += m;
     cm = cm + moving[i].pos_bohr * m;
     cr = cr + reference[i].pos_bohr * m;
@@ -102,7 +107,7 @@ StatusOr<RigidFit> fit_rigid_motion(const std::vector<Atom>& moving,
   // weighted cross-covariance S of the centred geometries.
   double s[3][3] = {};
   for (std::size_t i = 0; i < moving.size(); ++i) {
-    const double m = atomic_mass_dalton(moving[i].z);
+    const double m = weight(moving[i].z);
     const Vec3d a = moving[i].pos_bohr - cm, b = reference[i].pos_bohr - cr;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) s[r][c] += m * a[r] * b[c];
@@ -122,7 +127,7 @@ StatusOr<RigidFit> fit_rigid_motion(const std::vector<Atom>& moving,
   double sum = 0;
   for (std::size_t i = 0; i < moving.size(); ++i) {
     const Vec3d d = fit.motion.apply(moving[i].pos_bohr) - reference[i].pos_bohr;
-    sum += atomic_mass_dalton(moving[i].z) * dot(d, d);
+    sum += weight(moving[i].z) * dot(d, d);
   }
   fit.rmsd_bohr = std::sqrt(sum / total);
   return fit;

@@ -8,7 +8,9 @@
 #include <sstream>
 #include <thread>
 
+#include "core/chem/elements.h"
 #include "core/chem/rigid_fit.h"
+#include "core/series/density_atoms.h"
 #include "core/series/manifest_files.h"
 #include "core/series/world_grid.h"
 #include "core/util/json_message.h"
@@ -134,6 +136,47 @@ Status resample_onto_world_grid(std::vector<SeriesFrame>& frames, std::size_t ma
   return ok_status();
 }
 
+// The atoms each frame carries, as the manifest's atom_source says, and one report line per frame
+// on how far the density's maxima lie from the files' atoms.
+Status apply_atom_source(hvcast::v1::SeriesManifest::AtomSource source,
+                         std::vector<SeriesFrame>& frames, std::vector<std::string>& notes) {
+  using Manifest = hvcast::v1::SeriesManifest;
+  std::vector<Atom> previous;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    SeriesFrame& f = frames[i];
+    const std::string tag = frame_tag(static_cast<int>(i), f);
+    if (!states_real_atoms(f.atoms)) {
+      if (source == Manifest::FROM_FILES) continue;  // as they are, dummies and all
+      if (source == Manifest::FROM_DENSITY) {
+        return invalid_argument(tag +
+                                ": atom_source FROM_DENSITY takes the elements from the "
+                                "files, and this file states no real atoms (use AUTO)");
+      }
+      HVC_ASSIGN_OR_RETURN(f.atoms, unnamed_atoms_from_density(f.density, previous, tag));
+      previous = f.atoms;
+      notes.push_back(tag + ": the file states no atoms; " + std::to_string(f.atoms.size()) +
+                      " density maxima stand for them (element unknown: no balls or sticks)");
+      continue;
+    }
+    const MatchedAtoms m = match_density_maxima(f.density, f.atoms);
+    std::string line = tag + format(
+                                 ": the density's maxima lie within %.3f bohr of the file's "
+                                 "heavy atoms and %.3f of its hydrogens",
+                                 m.worst_heavy_bohr, m.worst_hydrogen_bohr);
+    for (int a : m.unresolved) {
+      line += "; atom " + std::to_string(a) + " (" + std::string(element_symbol(f.atoms[a].z)) +
+              ") has no maximum within 0.6 bohr" +
+              (source == Manifest::FROM_DENSITY ? ", its file position kept" : "");
+    }
+    if (source == Manifest::FROM_DENSITY) {
+      f.atoms = m.atoms;
+      line += " (atoms moved to the maxima)";
+    }
+    notes.push_back(line);
+  }
+  return ok_status();
+}
+
 }  // namespace
 
 const char* time_interpolation_name(TimeInterpolation how) {
@@ -233,6 +276,7 @@ StatusOr<FieldSeries> FieldSeries::create(std::vector<SeriesFrame> frames,
     HVC_RETURN_IF_ERROR(check_atoms_match(first.atoms, f.atoms, tag));
   }
   FieldSeries s;
+  s.report_ = options.notes;
   if (options.align_frames) HVC_RETURN_IF_ERROR(align_frames(frames, s.report_));
   if (!one_grid(frames)) {
     s.sources_ = frames;
@@ -394,6 +438,8 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
     frame.esp.name = "esp";
     frames.push_back(std::move(frame));
   }
+  std::vector<std::string> notes;
+  HVC_RETURN_IF_ERROR(apply_atom_source(manifest.atom_source(), frames, notes));
   if (patterns) {
     std::vector<double> coordinates;
     switch (manifest.coordinate_source()) {
@@ -422,6 +468,7 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
     }
   }
   SeriesManifestContents out;
+  out.options.notes = std::move(notes);
   out.options.align_frames = !manifest.keep_frame_orientation();
   if (manifest.max_world_points() < 0) {
     return invalid_argument(path + ": max_world_points must be 0 (the default) or more");

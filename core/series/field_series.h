@@ -44,6 +44,8 @@ struct SeriesOptions {
   bool align_frames = true;  // remove each frame's rigid motion against its neighbour
   // Points of the world grid, per field; a finer union is coarsened to fit (and reported).
   std::size_t max_world_voxels = std::size_t(16) << 20;
+  // Lines the report starts with: what reading the files did (the atoms' source).
+  std::vector<std::string> notes;
 };
 
 // What a manifest holds: its frames as read (before alignment and resampling) and the options

@@ -73,6 +73,7 @@ StatusOr<std::vector<double>> path_length_coordinates(
   if (geometries.empty()) return out;
   double mass = 0;
   for (const Atom& a : geometries.front()) mass += atomic_mass_dalton(a.z);
+  if (mass == 0) mass = double(geometries.front().size());  // elements unknown: unit weights
   out.push_back(0.0);
   for (std::size_t f = 1; f < geometries.size(); ++f) {
     HVC_ASSIGN_OR_RETURN(const RigidFit fit, fit_rigid_motion(geometries[f], geometries[f - 1]));

@@ -406,3 +406,88 @@ TEST(SeriesManifest, PatternMistakesAreErrorsNamingThem) {
 
 }  // namespace
 }  // namespace hvc
+
+namespace hvc {
+namespace {
+
+// Writes frame `stem` of the built-in path to dir/cubes as density and ESP cubes whose atom lists
+// are `atoms` (none, dummies, or the file's own).
+void write_frame(const TempDir& dir, const SeriesFrame& f, const std::string& stem,
+                 const std::vector<Atom>& atoms) {
+  std::filesystem::create_directories(dir.file("cubes"));
+  for (const ScalarField* field : {&f.density, &f.esp}) {
+    CubeFile cube;
+    cube.comment1 = stem;
+    cube.comment2 = field->name;
+    cube.grid = field->grid;
+    cube.atoms = atoms;
+    cube.fields = {*field};
+    CubeWriteOptions six;
+    six.significant_digits = 6;
+    ASSERT_TRUE(
+        write_cube_file(dir.file("cubes/" + stem + "." + field->name + ".cube"), cube, six).ok());
+  }
+}
+
+std::string pattern_manifest(const TempDir& dir, const std::string& extra) {
+  return dir.write("m.json", R"({"density_files": "cubes/*.density.cube",
+                                 "esp_files": "cubes/*.esp.cube")" +
+                                 extra + "}");
+}
+
+TEST(SeriesAtoms, CubesWithoutAtomsTakeTheDensitysMaximaAsAtomsOfUnknownElement) {
+  auto contents = FieldSeries::read_manifest(builtin_reaction_path_manifest());
+  ASSERT_TRUE(contents.ok());
+  TempDir dir;
+  for (int f = 0; f < 3; ++f) write_frame(dir, contents->frames[f], "f" + std::to_string(f), {});
+  auto s = FieldSeries::load_manifest(pattern_manifest(dir, ""));
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  ASSERT_EQ(s->frame(0).atoms.size(), 3u) << "C, N and H, found in the density";
+  for (const Atom& a : s->frame(1).atoms) EXPECT_EQ(a.z, 0);
+  EXPECT_NE(s->report().front().find("3 density maxima stand for them"), std::string::npos)
+      << s->report().front();
+  // The same atom stays the same atom from frame to frame (matched by position).
+  const auto at = [&](int f, int a) { return s->frame(f).atoms[a].pos_bohr; };
+  for (int a = 0; a < 3; ++a) EXPECT_LT(length(at(1, a) - at(0, a)), 1.0) << a;
+  EXPECT_TRUE(s->atoms_at(0.25).ok());
+}
+
+TEST(SeriesAtoms, FromDensityMovesTheFilesAtomsToTheirMaximaAndSaysWhichItCouldNotResolve) {
+  auto contents = FieldSeries::read_manifest(builtin_reaction_path_manifest());
+  ASSERT_TRUE(contents.ok());
+  TempDir dir;
+  const SeriesFrame& hcn = contents->frames[0];
+  write_frame(dir, hcn, "f0", hcn.atoms);
+  // A frame whose density has lost its hydrogen's peak (flattened where the H is): the file
+  // still states the H.
+  SeriesFrame flat = contents->frames[1];
+  const Vec3d h = flat.atoms[0].pos_bohr;
+  const GridDims d = flat.density.grid.dims;
+  for (int k = 0; k < d.nz; ++k)
+    for (int j = 0; j < d.ny; ++j)
+      for (int i = 0; i < d.nx; ++i)
+        if (length(flat.density.grid.world_from_voxel(i, j, k) - h) < 0.9)
+          flat.density.at(i, j, k) = 0.01;
+  write_frame(dir, flat, "f1", flat.atoms);
+  auto s = FieldSeries::load_manifest(pattern_manifest(dir, R"(, "atom_source": "FROM_DENSITY")"));
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  std::string report;
+  for (const auto& line : s->report()) report += line + "\n";
+  EXPECT_NE(report.find("atoms moved to the maxima"), std::string::npos) << report;
+  EXPECT_NE(report.find("atom 0 (H) has no maximum within 0.6 bohr, its file position kept"),
+            std::string::npos)
+      << report;
+}
+
+TEST(SeriesAtoms, EveryFrameReportsHowFarTheDensitysMaximaLieFromTheFilesAtoms) {
+  auto s = load_builtin_reaction_path();
+  ASSERT_TRUE(s.ok());
+  int lines = 0;
+  for (const auto& line : s->report()) {
+    if (line.find("the density's maxima lie within") != std::string::npos) ++lines;
+  }
+  EXPECT_EQ(lines, s->frame_count());
+}
+
+}  // namespace
+}  // namespace hvc
