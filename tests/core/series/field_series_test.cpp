@@ -8,9 +8,11 @@
 
 #include "core/audio/probe.h"
 #include "core/audio/string_voice.h"
+#include "core/backend/backend.h"
 #include "core/chem/atom_centres.h"
 #include "core/chem/rigid_fit.h"
 #include "core/data/builtin.h"
+#include "core/field/volume_layout.h"
 #include "core/scene/scene.h"
 #include "core/series/path_maxima.h"
 #include "core/series/world_grid.h"
@@ -487,6 +489,51 @@ TEST(SeriesAtoms, EveryFrameReportsHowFarTheDensitysMaximaLieFromTheFilesAtoms) 
     if (line.find("the density's maxima lie within") != std::string::npos) ++lines;
   }
   EXPECT_EQ(lines, s->frame_count());
+}
+
+}  // namespace
+}  // namespace hvc
+
+namespace hvc {
+namespace {
+
+// The isosurface's signed distance at two nearby times, on the CPU backend's EDT.
+std::vector<float> isosurface_sdf(const FieldSeries& s, double t, Backend& backend) {
+  const auto density = s.density_at(t);
+  EXPECT_TRUE(density.ok());
+  std::vector<float> field(density->values.begin(), density->values.end()), sdf;
+  DistanceTransformSettings settings;
+  settings.seeds.isovalue = 0.001f;
+  EXPECT_TRUE(backend.signed_distance(volume_layout(density->grid), field, settings, sdf).ok());
+  return sdf;
+}
+
+TEST(FieldSeries, TheIsosurfaceMovesContinuouslyAcrossFramesAndBetweenThem) {
+  auto s = load_builtin_reaction_path();
+  ASSERT_TRUE(s.ok());
+  auto cpu = make_cpu_backend();
+  // The mean change of the surface's signed distance within a bohr of it, from t to t + dt (the
+  // largest single voxel's is the EDT's sub-voxel seeding noise, about 0.1 bohr at any dt).
+  auto moved = [&](double t, double dt) {
+    const auto a = isosurface_sdf(*s, t, *cpu), b = isosurface_sdf(*s, t + dt, *cpu);
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (std::fabs(a[i]) < 1.0) {
+        sum += std::fabs(a[i] - b[i]);
+        ++n;
+      }
+    }
+    return n ? sum / n : 0.0;
+  };
+  // Inside a frame interval, and across frames 5 and 9 (t = 0.556, 0.889): a surface that moves
+  // continuously moves about a quarter as far in a quarter of the time; a jump would not shrink.
+  for (const double t : {0.30, 0.554, 0.887}) {
+    const double full = moved(t, 0.004), quarter = moved(t, 0.001);
+    std::printf("t %.3f: the surface moved %.4f bohr in 0.004, %.4f in 0.001\n", t, full, quarter);
+    EXPECT_LT(full, 0.05) << t;
+    EXPECT_LT(quarter, 0.4 * full + 0.0005) << t;
+  }
 }
 
 }  // namespace
