@@ -12,6 +12,7 @@
 #include "core/util/status.h"
 #include "kernels/field/grid_geometry.h"
 #include "kernels/field/grid_index.h"
+#include "kernels/field/motion_warp.h"
 #include "kernels/math/vec3.h"
 #include "kernels/render/ray_march.h"
 #include "kernels/sdf/node_ops.h"
@@ -120,6 +121,10 @@ class Backend {
   // backend: the union of `primitives` voxelised on `layout` (`empty` where there are none);
   // a and b combined voxel by voxel; and the transfer function's extinction of `shape` (on
   // shape_layout) on the lighting grid `lit`, whose index steps are `ratio` shape steps.
+  // The field at a time between two frames of a series, warped so its nuclei follow the atoms
+  // (kernels/field/motion_warp.h; FieldSeries::warp_plan makes the request), as floats at the
+  // points of blend.dims.
+  virtual Status warp_blend(const WarpBlend& blend, std::vector<float>& out) = 0;
   virtual Status voxelise_primitives(const VolumeLayout& layout,
                                      const std::vector<SdfPrimitive>& primitives, float empty,
                                      std::vector<float>& out) = 0;

@@ -148,6 +148,14 @@ class CpuBackend final : public Backend {
     return ok_status();
   }
 
+  Status warp_blend(const WarpBlend& blend, std::vector<float>& out) override {
+    out.resize(blend.dims.count());
+    for_each_voxel(blend.dims, [&](int i, int j, int k) {
+      out[voxel_index(blend.dims, i, j, k)] = static_cast<float>(warp_blend_value(blend, i, j, k));
+    });
+    return ok_status();
+  }
+
   Status voxelise_primitives(const VolumeLayout& layout,
                              const std::vector<SdfPrimitive>& primitives, float empty,
                              std::vector<float>& out) override {

@@ -5,12 +5,14 @@
 #include <memory>
 #include <mutex>
 #include <tuple>
+#include <type_traits>
 
 #include "core/backend/backend.h"
 #include "core/backend/cuda_check.h"
 #include "core/backend/nvjpeg_library.h"
 #include "kernels/cuda/distance_transform.cuh"
 #include "kernels/cuda/light_sweep.cuh"
+#include "kernels/cuda/motion_warp.cuh"
 #include "kernels/cuda/node_ops.cuh"
 #include "kernels/cuda/render.cuh"
 #include "kernels/cuda/sample_points.cuh"
@@ -439,6 +441,39 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(sweep_graph_.launch());
     HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
     return d_t.download(transmittance, d.count());
+  }
+
+  Status warp_blend(const WarpBlend& blend, std::vector<float>& out) override {
+    const GridDims d = blend.dims;
+    const std::size_t atoms = static_cast<std::size_t>(std::max(0, blend.atom_count));
+    DeviceBuffer<double> d_lo, d_hi;
+    DeviceBuffer<Vec3d> d_interpolated, d_lo_atoms, d_hi_atoms;
+    DeviceBuffer<float> d_out;
+    auto upload = [](auto& buffer, const auto* host, std::size_t count) -> Status {
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(host)>>;
+      return buffer.upload(std::vector<T>(host, host + count));
+    };
+    HVC_RETURN_IF_ERROR(upload(d_lo, blend.lo.values, blend.lo.dims.count()));
+    HVC_RETURN_IF_ERROR(upload(d_hi, blend.hi.values, blend.hi.dims.count()));
+    if (atoms > 0) {
+      HVC_RETURN_IF_ERROR(upload(d_interpolated, blend.interpolated, atoms));
+      HVC_RETURN_IF_ERROR(upload(d_lo_atoms, blend.lo.atoms, atoms));
+      HVC_RETURN_IF_ERROR(upload(d_hi_atoms, blend.hi.atoms, atoms));
+    }
+    HVC_RETURN_IF_ERROR(d_out.allocate(d.count()));
+    WarpBlend on_device = blend;
+    on_device.lo.values = d_lo.ptr;
+    on_device.hi.values = d_hi.ptr;
+    on_device.interpolated = d_interpolated.ptr;
+    on_device.lo.atoms = d_lo_atoms.ptr;
+    on_device.hi.atoms = d_hi_atoms.ptr;
+    const dim3 block(8, 8, 4);
+    KernelTimer timer;
+    HVC_RETURN_IF_ERROR(timer.start());
+    cuda::warp_blend_kernel<<<voxel_blocks(d, block), block>>>(on_device, d_out.ptr);
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
+    return d_out.download(out, d.count());
   }
 
   Status voxelise_primitives(const VolumeLayout& layout,

@@ -185,6 +185,13 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
     case NodeKind::kField: {
       const bool density = node.spec.field().quantity() == hvcast::v1::FieldLeaf::DENSITY;
       const TimeInterpolation how = scene_->time_interpolation;
+      // Between frames the backend warps them (motion compensation); elsewhere the series has
+      // the field (a frame's own, or a crossfade).
+      HVC_ASSIGN_OR_RETURN(const auto plan, scene_->series->warp_plan(request.time, how, density));
+      if (plan) {
+        HVC_RETURN_IF_ERROR(backend_.warp_blend(plan->blend, v->values).with_context(node.id));
+        return std::shared_ptr<const NodeVolume>(v);
+      }
       HVC_ASSIGN_OR_RETURN(const ScalarField f, density
                                                     ? scene_->series->density_at(request.time, how)
                                                     : scene_->series->esp_at(request.time, how));

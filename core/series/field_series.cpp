@@ -191,53 +191,21 @@ const char* time_interpolation_name(TimeInterpolation how) {
   return "motion-compensated";
 }
 
-ScalarField warp_field(const ScalarField& field, const std::vector<Atom>& frame_atoms,
-                       const std::vector<Atom>& atoms, const Grid& grid, bool linear) {
-  std::vector<Vec3d> to(atoms.size()), from(atoms.size());
-  for (std::size_t a = 0; a < atoms.size(); ++a) {
-    to[a] = atoms[a].pos_bohr;
-    from[a] = frame_atoms[a].pos_bohr;
-  }
-  MotionWarpAtoms warp;
-  warp.interpolated = to.data();
-  warp.frame = from.data();
-  warp.count = static_cast<int>(atoms.size());
-  ScalarField out;
-  out.grid = grid;
-  out.name = field.name;
-  out.values.resize(grid.dims.count());
-  const GridDims src = field.grid.dims;
-  const bool same_grid = grid.same_as(field.grid);
-  const double far = same_grid ? 0.0 : far_value_of(field);
-  const double eps = 1e-6;
+void warp_blend_on_host(const WarpBlend& blend, double* out) {
+  const GridDims d = blend.dims;
   auto slab = [&](int k0, int k1) {
-    for (int k = k0; k < k1; ++k) {
-      std::size_t index = voxel_index(grid.dims, 0, 0, k);
-      for (int j = 0; j < grid.dims.ny; ++j) {
-        for (int i = 0; i < grid.dims.nx; ++i, ++index) {
-          const Vec3d x = grid.world_from_voxel(i, j, k);
-          const Vec3d u = field.grid.geometry.index_from_world(x + motion_displacement(x, warp));
-          bool inside = same_grid;  // on its own grid the border value continues outward
-          for (int a = 0; a < 3 && !inside; ++a) {
-            if (u[a] < -eps || u[a] > src[a] - 1 + eps) break;
-            inside = a == 2;
-          }
-          out.values[index] = !inside  ? far
-                              : linear ? sample_trilinear(field.values.data(), src, u)
-                                       : sample_tricubic_clamped(field.values.data(), src, u);
-        }
-      }
-    }
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < d.ny; ++j)
+        for (int i = 0; i < d.nx; ++i)
+          out[voxel_index(d, i, j, k)] = warp_blend_value(blend, i, j, k);
   };
-  const int threads = std::max(
-      1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), grid.dims.nz));
+  const int threads =
+      std::max(1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), d.nz));
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) {
-    pool.emplace_back(slab, grid.dims.nz * t / threads, grid.dims.nz * (t + 1) / threads);
-  }
-  slab(0, grid.dims.nz / threads);
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(slab, d.nz * t / threads, d.nz * (t + 1) / threads);
+  slab(0, d.nz / threads);
   for (auto& th : pool) th.join();
-  return out;
 }
 
 ScalarField blend_fields(const ScalarField& a, const ScalarField& b, double w) {
@@ -318,24 +286,60 @@ StatusOr<FrameBracket> FieldSeries::bracket(double t) const {
   return b;
 }
 
+StatusOr<std::unique_ptr<WarpPlan>> FieldSeries::warp_plan(double t, TimeInterpolation how,
+                                                           bool density) const {
+  HVC_ASSIGN_OR_RETURN(const FrameBracket b, bracket(t));
+  if (how == TimeInterpolation::kCrossfade || b.weight <= 0.0 || b.weight >= 1.0) {
+    return std::unique_ptr<WarpPlan>();
+  }
+  HVC_ASSIGN_OR_RETURN(const std::vector<Atom> atoms, atoms_at(t));
+  auto plan = std::make_unique<WarpPlan>();
+  for (std::size_t a = 0; a < atoms.size(); ++a) {
+    plan->interpolated.push_back(atoms[a].pos_bohr);
+    plan->lo_atoms.push_back(frame(b.lo).atoms[a].pos_bohr);
+    plan->hi_atoms.push_back(frame(b.hi).atoms[a].pos_bohr);
+  }
+  const Grid& out = grid();
+  WarpBlend& w = plan->blend;
+  w.dims = out.dims;
+  w.geometry = out.geometry;
+  w.interpolated = plan->interpolated.data();
+  w.atom_count = static_cast<int>(atoms.size());
+  w.weight = b.weight;
+  w.linear = how == TimeInterpolation::kMotionCompensatedLinear;
+  // The warp reads the fields as they were read, where they were resampled, so each is
+  // interpolated once.
+  auto frame_of = [&](int f, const std::vector<Vec3d>& frame_atoms) {
+    const SeriesFrame& sf = resampled_ ? sources_[static_cast<std::size_t>(f)] : frame(f);
+    const ScalarField& field = density ? sf.density : sf.esp;
+    WarpFrame wf;
+    wf.values = field.values.data();
+    wf.dims = field.grid.dims;
+    wf.geometry = field.grid.geometry;
+    wf.border_continues = field.grid.same_as(out);
+    wf.far_value = wf.border_continues ? 0.0 : far_value_of(field);
+    wf.atoms = frame_atoms.data();
+    return wf;
+  };
+  w.lo = frame_of(b.lo, plan->lo_atoms);
+  w.hi = frame_of(b.hi, plan->hi_atoms);
+  return plan;
+}
+
 StatusOr<ScalarField> FieldSeries::field_at(double t, TimeInterpolation how, bool density) const {
   HVC_ASSIGN_OR_RETURN(const FrameBracket b, bracket(t));
-  const SeriesFrame& lo = frame(b.lo);
-  const SeriesFrame& hi = frame(b.hi);
-  const ScalarField& a = density ? lo.density : lo.esp;
-  const ScalarField& c = density ? hi.density : hi.esp;
+  const ScalarField& a = density ? frame(b.lo).density : frame(b.lo).esp;
+  const ScalarField& c = density ? frame(b.hi).density : frame(b.hi).esp;
   if (b.weight <= 0.0) return a;
   if (b.weight >= 1.0) return c;
   if (how == TimeInterpolation::kCrossfade) return blend_fields(a, c, b.weight);
-  HVC_ASSIGN_OR_RETURN(const std::vector<Atom> atoms, atoms_at(t));
-  // Warp from the fields as read, where they were resampled, so each is interpolated once.
-  const auto& source = [&](int f) -> const ScalarField& {
-    const SeriesFrame& sf = resampled_ ? sources_[static_cast<std::size_t>(f)] : frame(f);
-    return density ? sf.density : sf.esp;
-  };
-  const bool linear = how == TimeInterpolation::kMotionCompensatedLinear;
-  return blend_fields(warp_field(source(b.lo), lo.atoms, atoms, a.grid, linear),
-                      warp_field(source(b.hi), hi.atoms, atoms, a.grid, linear), b.weight);
+  HVC_ASSIGN_OR_RETURN(const auto plan, warp_plan(t, how, density));
+  ScalarField out;
+  out.grid = a.grid;
+  out.name = a.name;
+  out.values.resize(a.grid.dims.count());
+  warp_blend_on_host(plan->blend, out.values.data());
+  return out;
 }
 
 StatusOr<ScalarField> FieldSeries::density_at(double t, TimeInterpolation how) const {
@@ -448,6 +452,23 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
         for (const SeriesFrame& f : frames) geometries.push_back(f.atoms);
         auto c = path_length_coordinates(geometries);
         if (!c.ok()) return c.status().with_context(path + ": coordinate_source PATH_LENGTH");
+        coordinates = *c;
+        break;
+      }
+      case hvcast::v1::SeriesManifest::XYZ_PATH_LENGTH: {
+        if (manifest.coordinate_xyz().empty()) {
+          return invalid_argument(path +
+                                  ": coordinate_source XYZ_PATH_LENGTH needs coordinate_xyz");
+        }
+        HVC_ASSIGN_OR_RETURN(const auto geometries,
+                             read_xyz_trajectory(dir / manifest.coordinate_xyz()));
+        if (geometries.size() != frames.size()) {
+          return invalid_argument(path + ": " + manifest.coordinate_xyz() + " holds " +
+                                  std::to_string(geometries.size()) + " geometries for " +
+                                  std::to_string(frames.size()) + " frames");
+        }
+        auto c = path_length_coordinates(geometries);
+        if (!c.ok()) return c.status().with_context(path + ": " + manifest.coordinate_xyz());
         coordinates = *c;
         break;
       }

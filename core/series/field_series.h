@@ -8,12 +8,14 @@
 // count and elements, in the same order; checked).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/chem/molecule.h"
 #include "core/field/cube_io.h"
 #include "core/field/scalar_field.h"
+#include "kernels/field/motion_warp.h"
 
 namespace hvc {
 
@@ -55,6 +57,18 @@ struct SeriesManifestContents {
   SeriesOptions options;
 };
 
+// What the warp between two frames reads at one time (kernels/field/motion_warp.h), for a
+// backend to run: pointers into the plan's own atom lists and into the series' fields, so the
+// series must outlive it, and it is not copied.
+struct WarpPlan {
+  std::vector<Vec3d> interpolated, lo_atoms, hi_atoms;
+  WarpBlend blend;
+
+  WarpPlan() = default;
+  WarpPlan(const WarpPlan&) = delete;
+  WarpPlan& operator=(const WarpPlan&) = delete;
+};
+
 class FieldSeries {
  public:
   // Validates: at least one frame, strictly increasing coordinates, one atom list (same count
@@ -80,6 +94,10 @@ class FieldSeries {
   StatusOr<ScalarField> esp_at(double t,
                                TimeInterpolation how = TimeInterpolation::kMotionCompensated) const;
   StatusOr<std::vector<Atom>> atoms_at(double t) const;
+  // The warp that makes the field at t, or nullptr where none is needed (at a frame's own time,
+  // or by crossfade): the evaluator hands it to the backend (Backend::warp_blend).
+  StatusOr<std::unique_ptr<WarpPlan>> warp_plan(double t, TimeInterpolation how,
+                                                bool density) const;
 
   // What creation did, one line each: the rigid motion removed from each frame, the world grid
   // and why, the fields resampled and padded.
@@ -98,11 +116,8 @@ class FieldSeries {
   bool resampled_ = false;
 };
 
-// `field` warped so that its atoms (frame_atoms) sit at `atoms` (kernels/field/motion_warp.h),
-// sampled at the points of `grid` (tricubic, or trilinear with `linear`) on every core; outside
-// the field's own box, its far value.
-ScalarField warp_field(const ScalarField& field, const std::vector<Atom>& frame_atoms,
-                       const std::vector<Atom>& atoms, const Grid& grid, bool linear = false);
+// Runs a warp on this machine's cores (the CPU reference of Backend::warp_blend).
+void warp_blend_on_host(const WarpBlend& blend, double* out);
 
 // Blends two fields on the same grid: (1 - w) a + w b.
 ScalarField blend_fields(const ScalarField& a, const ScalarField& b, double w);

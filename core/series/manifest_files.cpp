@@ -67,6 +67,42 @@ StatusOr<std::vector<double>> table_column(const std::filesystem::path& file, in
   return out;
 }
 
+StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return not_found(file.string() + ": cannot open the XYZ trajectory");
+  std::vector<std::vector<Atom>> frames;
+  std::string line;
+  int number = 0;
+  auto where = [&] { return file.string() + ":" + std::to_string(number); };
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto count = parse_integer(line.substr(0, line.find_last_not_of(" \t\r") + 1));
+    if (!count || *count < 1) return invalid_argument(where() + ": expected an atom count");
+    if (!std::getline(in, line)) return invalid_argument(where() + ": the comment line is missing");
+    ++number;
+    std::vector<Atom> atoms;
+    for (long long a = 0; a < *count; ++a) {
+      if (!std::getline(in, line)) {
+        return invalid_argument(where() + ": the frame ends after " + std::to_string(a) + " of " +
+                                std::to_string(*count) + " atoms");
+      }
+      ++number;
+      std::istringstream words(line);
+      std::string symbol, x, y, z;
+      words >> symbol >> x >> y >> z;
+      const auto element = atomic_number(symbol);
+      const auto px = parse_real(x), py = parse_real(y), pz = parse_real(z);
+      if (!element) return invalid_argument(where() + ": '" + symbol + "' is not an element");
+      if (!px || !py || !pz) return invalid_argument(where() + ": expected 'El x y z'");
+      atoms.push_back({*element, double(*element), Vec3d{*px, *py, *pz} * kBohrPerAngstrom});
+    }
+    frames.push_back(std::move(atoms));
+  }
+  if (frames.empty()) return invalid_argument(file.string() + ": no frame");
+  return frames;
+}
+
 StatusOr<std::vector<double>> path_length_coordinates(
     const std::vector<std::vector<Atom>>& geometries) {
   std::vector<double> out;

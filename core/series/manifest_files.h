@@ -21,6 +21,10 @@ StatusOr<std::vector<std::filesystem::path>> match_files(const std::filesystem::
 StatusOr<std::vector<double>> table_column(const std::filesystem::path& file, int column,
                                            std::size_t rows);
 
+// The frames of an XYZ trajectory (atom count line, comment line, "El x y z" lines in angstrom,
+// repeated), in bohr; errors name the file and line.
+StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(const std::filesystem::path& file);
+
 // Cumulative mass-weighted distance between consecutive geometries after removing their rigid
 // motion: sqrt(sum m_i |dx_i|^2), amu^1/2 bohr, from 0.
 StatusOr<std::vector<double>> path_length_coordinates(

@@ -10,6 +10,10 @@
 // isosurface moves with the molecule.
 #pragma once
 
+#include "kernels/field/grid_geometry.h"
+#include "kernels/field/grid_index.h"
+#include "kernels/field/tricubic.h"
+#include "kernels/field/trilinear.h"
 #include "kernels/hd.h"
 #include "kernels/math/vec3.h"
 
@@ -33,6 +37,51 @@ HVC_HD inline Vec3d motion_displacement(Vec3d x, const MotionWarpAtoms& atoms) {
     weights += w;
   }
   return weights > 0 ? sum * (1.0 / weights) : Vec3d{0, 0, 0};
+}
+
+// One frame as the warp reads it: its field on its own grid, and its atoms.
+struct WarpFrame {
+  const double* values = nullptr;
+  GridDims dims;
+  GridGeometry geometry;
+  double far_value = 0.0;         // outside its box
+  bool border_continues = false;  // on the output grid itself: the border value continues
+  const Vec3d* atoms = nullptr;
+};
+
+// The field at a time between two frames: each warped so its nuclei sit on the interpolated
+// atoms, then (1 - weight) lo + weight hi, at the points of the output grid.
+struct WarpBlend {
+  GridDims dims;
+  GridGeometry geometry;
+  const Vec3d* interpolated = nullptr;
+  int atom_count = 0;
+  WarpFrame lo, hi;
+  double weight = 0.0;
+  bool linear = false;  // trilinear lookups instead of clamped tricubic
+};
+
+HVC_HD inline double warped_value(const WarpFrame& f, const WarpBlend& b, Vec3d x) {
+  MotionWarpAtoms atoms;
+  atoms.interpolated = b.interpolated;
+  atoms.frame = f.atoms;
+  atoms.count = b.atom_count;
+  const Vec3d u = f.geometry.index_from_world(x + motion_displacement(x, atoms));
+  if (!f.border_continues) {
+    const double eps = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      if (u[a] < -eps || u[a] > f.dims[a] - 1 + eps) return f.far_value;
+    }
+  }
+  return b.linear ? sample_trilinear(f.values, f.dims, u)
+                  : sample_tricubic_clamped(f.values, f.dims, u);
+}
+
+// The output's value at voxel (i, j, k): one code path for the host loop and the CUDA kernel.
+HVC_HD inline double warp_blend_value(const WarpBlend& b, int i, int j, int k) {
+  const Vec3d x = b.geometry.world_from_index({double(i), double(j), double(k)});
+  const double lo = warped_value(b.lo, b, x), hi = warped_value(b.hi, b, x);
+  return lo + (hi - lo) * b.weight;
 }
 
 }  // namespace hvc

@@ -37,7 +37,7 @@ HVC_HD inline double sample_tricubic_clamped(const Value* data, GridDims d, Vec3
   auto extended = [&](int i, int j, int k) {
     const int n[3] = {d.nx, d.ny, d.nz};
     int idx[3] = {i, j, k};
-    double value = 0, sign = 1;
+    double value = 0;
     // Each axis that steps out contributes 2 v(border) - v(border inward): expand the product.
     int out_axes[3], count = 0;
     for (int a = 0; a < 3; ++a) {
@@ -45,16 +45,16 @@ HVC_HD inline double sample_tricubic_clamped(const Value* data, GridDims d, Vec3
     }
     for (int mask = 0; mask < (1 << count); ++mask) {
       int p[3] = {idx[0], idx[1], idx[2]};
-      double w = 1;
+      double factor = 1;
       for (int c = 0; c < count; ++c) {
         const int a = out_axes[c];
         const int border = p[a] < 0 ? 0 : n[a] - 1;
         const int inward = n[a] > 1 ? (p[a] < 0 ? 1 : n[a] - 2) : border;
         const bool take_inward = (mask >> c) & 1;
         p[a] = take_inward ? inward : border;
-        w *= take_inward ? -1.0 : 2.0;
+        factor *= take_inward ? -1.0 : 2.0;
       }
-      value += sign * w * inside(p[0], p[1], p[2]);
+      value += factor * inside(p[0], p[1], p[2]);
     }
     return value;
   };

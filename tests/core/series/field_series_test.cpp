@@ -10,6 +10,7 @@
 #include "core/audio/string_voice.h"
 #include "core/backend/backend.h"
 #include "core/chem/atom_centres.h"
+#include "core/chem/elements.h"
 #include "core/chem/rigid_fit.h"
 #include "core/data/builtin.h"
 #include "core/field/volume_layout.h"
@@ -534,6 +535,60 @@ TEST(FieldSeries, TheIsosurfaceMovesContinuouslyAcrossFramesAndBetweenThem) {
     EXPECT_LT(full, 0.05) << t;
     EXPECT_LT(quarter, 0.4 * full + 0.0005) << t;
   }
+}
+
+}  // namespace
+}  // namespace hvc
+
+namespace hvc {
+namespace {
+
+TEST(SeriesManifest, TheCoordinateCanComeFromAnXyzTrajectory) {
+  TempDir dir;
+  copy_three_frames(dir);
+  auto contents = FieldSeries::read_manifest(builtin_reaction_path_manifest());
+  ASSERT_TRUE(contents.ok());
+  std::string xyz;
+  for (int f = 0; f < 3; ++f) {
+    const auto& atoms = contents->frames[f].atoms;
+    xyz += std::to_string(atoms.size()) + "\nframe " + std::to_string(f) + "\n";
+    for (const Atom& a : atoms) {
+      char line[160];
+      const Vec3d p = a.pos_bohr * (1.0 / kBohrPerAngstrom);
+      std::snprintf(line, sizeof line, "%s %.10f %.10f %.10f\n",
+                    std::string(element_symbol(a.z)).c_str(), p.x, p.y, p.z);
+      xyz += line;
+    }
+  }
+  dir.write("path.xyz", xyz);
+  const std::string patterns =
+      R"("density_files": "cubes/*.density.cube.gz", "esp_files": "cubes/*.esp.cube.gz")";
+  auto from_xyz = FieldSeries::load_manifest(dir.write(
+      "x.json", "{" + patterns +
+                    R"(, "coordinate_source": "XYZ_PATH_LENGTH", "coordinate_xyz": "path.xyz"})"));
+  ASSERT_TRUE(from_xyz.ok()) << from_xyz.status().to_string();
+  auto from_cubes = FieldSeries::load_manifest(
+      dir.write("c.json", "{" + patterns + R"(, "coordinate_source": "PATH_LENGTH"})"));
+  ASSERT_TRUE(from_cubes.ok());
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_NEAR(from_xyz->frame(f).reaction_coordinate, from_cubes->frame(f).reaction_coordinate,
+                1e-6);
+  }
+  dir.write("short.xyz", xyz.substr(0, xyz.find("frame 2") - 2));
+  auto short_path = FieldSeries::load_manifest(dir.write(
+      "s.json", "{" + patterns +
+                    R"(, "coordinate_source": "XYZ_PATH_LENGTH", "coordinate_xyz": "short.xyz"})"));
+  ASSERT_FALSE(short_path.ok());
+  EXPECT_NE(short_path.status().message().find("holds 2 geometries for 3 frames"),
+            std::string::npos)
+      << short_path.status().message();
+  dir.write("bad.xyz", "1\n\nQq 0 0 0\n");
+  auto bad = FieldSeries::load_manifest(dir.write(
+      "b.json", "{" + patterns +
+                    R"(, "coordinate_source": "XYZ_PATH_LENGTH", "coordinate_xyz": "bad.xyz"})"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("bad.xyz:3: 'Qq' is not an element"), std::string::npos)
+      << bad.status().message();
 }
 
 }  // namespace
