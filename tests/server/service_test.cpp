@@ -29,6 +29,16 @@ using testing::StreamReader;
 using testing::TestServer;
 namespace v1 = hvcast::v1;
 
+v1::SceneDescription describe_builtin(v1::HvcastService::Stub& stub) {
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 10);
+  v1::DescribeSceneRequest req;
+  req.set_scene("hcn-hnc");
+  v1::SceneDescription d;
+  EXPECT_TRUE(stub.DescribeScene(&ctx, req, &d).ok());
+  return d;
+}
+
 TEST(Service, ListsAndDescribesTheBuiltInScene) {
   TestServer server;
   auto stub = server.stub();
@@ -39,11 +49,7 @@ TEST(Service, ListsAndDescribesTheBuiltInScene) {
   ASSERT_EQ(list.scenes_size(), 1);
   EXPECT_EQ(list.scenes(0).name(), "hcn-hnc");
   EXPECT_TRUE(list.scenes(0).builtin());
-  grpc::ClientContext ctx2;
-  v1::DescribeSceneRequest req;
-  req.set_scene("hcn-hnc");
-  v1::SceneDescription d;
-  ASSERT_TRUE(stub->DescribeScene(&ctx2, req, &d).ok());
+  const v1::SceneDescription d = describe_builtin(*stub);
   EXPECT_EQ(d.atoms_size(), 3);
   EXPECT_EQ(d.frame_count(), 11);
   ASSERT_EQ(d.probes_size(), 1);
@@ -54,11 +60,7 @@ TEST(Service, ListsAndDescribesTheBuiltInScene) {
 TEST(Service, DescribeSceneGivesTheRenderersColourLegend) {
   TestServer server;
   auto stub = server.stub();
-  grpc::ClientContext ctx;
-  v1::DescribeSceneRequest req;
-  req.set_scene("hcn-hnc");
-  v1::SceneDescription d;
-  ASSERT_TRUE(stub->DescribeScene(&ctx, req, &d).ok());
+  const v1::SceneDescription d = describe_builtin(*stub);
   const auto& legend = d.legend();
   EXPECT_EQ(legend.quantity(), "esp");
   EXPECT_EQ(legend.unit(), "hartree/e");
@@ -78,11 +80,7 @@ TEST(Service, DescribeSceneGivesTheRenderersColourLegend) {
 TEST(Service, TheFramingCameraRendersAsFrameSceneDoes) {
   TestServer server;
   auto stub = server.stub();
-  grpc::ClientContext ctx;
-  v1::DescribeSceneRequest describe;
-  describe.set_scene("hcn-hnc");
-  v1::SceneDescription d;
-  ASSERT_TRUE(stub->DescribeScene(&ctx, describe, &d).ok());
+  const v1::SceneDescription d = describe_builtin(*stub);
   ASSERT_TRUE(d.has_framing());
   auto render = [&](const v1::Camera& camera) {
     v1::FrameRequest req;
