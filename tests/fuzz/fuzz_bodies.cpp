@@ -74,6 +74,8 @@ void check_update(const hvcast::v1::ClientUpdate& u) {
 
 }  // namespace
 
+void prepare() { (void)fixture(); }
+
 void cube_reader(const std::uint8_t* data, std::size_t size) {
   CubeReadOptions options;
   options.max_bytes = std::size_t(64) << 20;  // a fuzzer's memory, not a real file's

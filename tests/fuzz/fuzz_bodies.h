@@ -20,4 +20,8 @@ void scene_json(const std::uint8_t* data, std::size_t size);
 // built-in scene (and a session's update path for ClientUpdate).
 void request(const std::uint8_t* data, std::size_t size);
 
+// Loads what the bodies share (the built-in scene, aligned and resampled: seconds under the
+// sanitizers) before libFuzzer starts timing inputs.
+void prepare();
+
 }  // namespace hvc::fuzz
