@@ -27,8 +27,9 @@ struct RigidFit {
 };
 
 // The motion minimising the mass-weighted squared distances from motion(moving[i]) to
-// reference[i] (equal weights where every atom's element is unknown, Z = 0). The atoms must be the same elements in the same order (an error names the first
-// that differs); at least one atom with a mass.
+// reference[i] (equal weights where every atom's element is unknown, Z = 0). The atoms must be
+// the same elements in the same order (an error names the first that differs); at least one
+// atom with a weight.
 StatusOr<RigidFit> fit_rigid_motion(const std::vector<Atom>& moving,
                                     const std::vector<Atom>& reference);
 

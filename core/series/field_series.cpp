@@ -248,6 +248,9 @@ StatusOr<FieldSeries> FieldSeries::create(std::vector<SeriesFrame> frames,
   if (options.align_frames) HVC_RETURN_IF_ERROR(align_frames(frames, s.report_));
   if (!one_grid(frames)) {
     s.sources_ = frames;
+    for (const SeriesFrame& f : frames) {
+      s.source_far_values_.push_back({far_value_of(f.density), far_value_of(f.esp)});
+    }
     HVC_RETURN_IF_ERROR(resample_onto_world_grid(frames, options.max_world_voxels, s.report_));
     s.resampled_ = true;
   }
@@ -317,7 +320,9 @@ StatusOr<std::unique_ptr<WarpPlan>> FieldSeries::warp_plan(double t, TimeInterpo
     wf.dims = field.grid.dims;
     wf.geometry = field.grid.geometry;
     wf.border_continues = field.grid.same_as(out);
-    wf.far_value = wf.border_continues ? 0.0 : far_value_of(field);
+    if (!wf.border_continues) {  // a source's far value, found once at creation
+      wf.far_value = source_far_values_[static_cast<std::size_t>(f)][density ? 0 : 1];
+    }
     wf.atoms = frame_atoms.data();
     return wf;
   };

@@ -8,6 +8,7 @@
 // count and elements, in the same order; checked).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,6 +113,7 @@ class FieldSeries {
   std::vector<SeriesFrame> frames_;   // on the world grid
   std::vector<SeriesFrame> sources_;  // as read (aligned), where frames_ were resampled: the
                                       // warp samples these, so a field is interpolated once
+  std::vector<std::array<double, 2>> source_far_values_;  // per source: density, esp
   std::vector<std::string> report_;
   bool resampled_ = false;
 };
