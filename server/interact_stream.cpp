@@ -54,8 +54,9 @@ class InteractReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, g
 
   // -- reading: updates from the client
   void OnReadDone(bool ok) override {
-    if (!ok) {  // the client closed its side or went away
-      end(grpc::Status::OK);
+    if (!ok) {  // the client closed its side (or went away): its errors still reach it
+      std::lock_guard<std::recursive_mutex> lock(mutex_);
+      outbox_.close(grpc::Status::OK);
       return;
     }
     hvcast::v1::ClientUpdate update;

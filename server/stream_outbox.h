@@ -7,6 +7,9 @@
 //   way (live audio a second behind drops its oldest packet);
 // - the latest item (a live session's frame): an offer replaces the one still waiting, which is
 //   counted as skipped, so a slow client never grows a queue and always gets the newest view.
+// A stream ends in one of two ways: finish() at once, dropping what waits (cancel, a failed
+// write, an error), or close() after the control items already queued (a client that half-closes
+// still learns of the errors its last updates caused).
 //
 // Not thread-safe by itself: the reactor that owns it holds its own mutex around every call.
 // The reactor supplies how an item is written and how the stream is finished.
@@ -40,7 +43,7 @@ class StreamOutbox {
   void push_ordered(Item item) { push(ordered_, max_ordered_, std::move(item)); }
   // Returns true when it replaced an item that was still waiting (a skipped frame).
   bool offer_latest(Item item) {
-    if (finished_) return false;
+    if (finished_ || closing_) return false;
     const bool replaced = latest_.has_value();
     latest_ = std::move(item);
     pump();
@@ -48,7 +51,8 @@ class StreamOutbox {
   }
   bool latest_waiting() const { return latest_.has_value(); }
   bool writing() const { return writing_; }
-  bool finished() const { return finished_; }
+  // Finished or closing: nothing but control items is taken any more.
+  bool finished() const { return finished_ || closing_; }
   // Nothing waiting and nothing being written.
   bool drained() const { return !writing_ && control_.empty() && ordered_.empty() && !latest_; }
   // Items dropped from the bounded queues since the stream began.
@@ -59,6 +63,10 @@ class StreamOutbox {
   // Starts the next write when none is in flight.
   void pump() {
     if (writing_ || finished_) return;
+    if (closing_ && control_.empty()) {
+      finish(close_status_);
+      return;
+    }
     std::deque<Item>* from = !control_.empty()   ? &control_
                              : !ordered_.empty() ? &ordered_
                                                  : nullptr;
@@ -106,9 +114,20 @@ class StreamOutbox {
     finish_(status);
   }
 
+  // Ends the stream with `status` once the control items already queued are written; frames and
+  // audio still waiting are not sent, and no new ones are taken.
+  void close(const grpc::Status& status) {
+    if (finished_ || closing_) return;
+    closing_ = true;
+    close_status_ = status;
+    ordered_.clear();
+    latest_.reset();
+    pump();
+  }
+
  private:
   void push(std::deque<Item>& queue, std::size_t bound, Item item) {
-    if (finished_) return;
+    if (finished_ || (closing_ && &queue != &control_)) return;
     if (bound > 0 && queue.size() >= bound) {
       queue.pop_front();
       ++dropped_;
@@ -123,8 +142,8 @@ class StreamOutbox {
   std::deque<Item> control_, ordered_;
   std::optional<Item> latest_;
   Item current_{};
-  bool writing_ = false, finished_ = false, finish_pending_ = false;
-  grpc::Status finish_status_;
+  bool writing_ = false, finished_ = false, finish_pending_ = false, closing_ = false;
+  grpc::Status finish_status_, close_status_;
   std::size_t dropped_ = 0;
 };
 

@@ -69,6 +69,7 @@ add_executable(hvcast_server_tests
   server/bad_input_test.cpp
   server/hardening_test.cpp
   server/tls_test.cpp
+  server/stream_outbox_test.cpp
   fuzz/replay_test.cpp
   client/client_cli_test.cpp
 )
