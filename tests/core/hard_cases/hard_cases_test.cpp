@@ -1,6 +1,8 @@
 // The hard-case catalogue (issue: "hard cases that stay numerically stable"). Each test names the
 // numerical trap it guards against and asserts finite, bounded, sensible output on every backend
-// this machine runs (CUDA on the GPU machine). Cases that live next to their subject are listed
+// this machine runs (CUDA on the GPU machine); each render also matches an independent reference
+// (tests/core/render/reference_integrator.h: double precision, a fine step, no skipping) within
+// a stated tolerance. Cases that live next to their subject are listed
 // in docs/accuracy.md with their test names: ray/box (tests/kernels/ray_box_test.cpp), opacity
 // and compositing (compositing_test.cpp), sphere tracing (sphere_trace_test.cpp), renderer
 // cameras and steps (core/render/hard_cases_test.cpp), the string (plucked_string_test.cpp,
@@ -13,6 +15,8 @@
 
 #include "core/backend/backends.h"
 #include "core/field/volume_layout.h"
+#include "core/render/hand_made_frames.h"
+#include "core/render/reference_integrator.h"
 #include "core/render/render_support.h"
 #include "kernels/field/trilinear.h"
 #include "kernels/optics/compositing.h"
@@ -21,48 +25,9 @@ namespace hvc {
 namespace {
 
 using testing::builtin_scene;
-
-// A volume of n^3 voxels at spacing h centred on the origin, filled by fn(world).
-template <typename Fn>
-std::shared_ptr<NodeVolume> volume(int n, float h, Fn&& fn, Vec3f shear = {0, 0, 0}) {
-  auto v = std::make_shared<NodeVolume>();
-  v->layout.dims = {n, n, n};
-  v->layout.geometry.origin = {-0.5f * h * (n - 1), -0.5f * h * (n - 1), -0.5f * h * (n - 1)};
-  v->layout.geometry.axes = mat3_from_columns(Vec3f{h, 0, 0}, Vec3f{shear.x * h, h, 0},
-                                              Vec3f{shear.y * h, shear.z * h, h});
-  v->layout.geometry.inverse_axes = inverse(v->layout.geometry.axes);
-  v->values.resize(v->layout.dims.count());
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        v->values[voxel_index(v->layout.dims, i, j, k)] =
-            fn(v->layout.geometry.world_from_index({float(i), float(j), float(k)}));
-      }
-  return v;
-}
-
-// A frame over hand-made volumes: shape SDF, colour field, optional overlay; all effects on.
-RenderFrame frame_of(std::shared_ptr<NodeVolume> sdf, std::shared_ptr<NodeVolume> colour,
-                     int w = 24, int h = 18) {
-  RenderFrame f;
-  f.geometry = sdf;
-  f.colour = colour;
-  const float span = grid_diagonal(sdf->layout);
-  f.params.camera.eye = {0.2f, 0.3f, 1.2f * span};
-  f.params.camera.forward = {0, 0, -1};
-  f.params.camera.right = {1, 0, 0};
-  f.params.camera.up = {0, 1, 0};
-  f.params.camera.width = w;
-  f.params.camera.height = h;
-  f.params.camera.half_extent = 0.45f;
-  f.params.march.step = 0.5f * sdf->layout.geometry.axes.m[0][0];
-  f.params.march.skip_margin = 0.5f * sdf->layout.geometry.axes.m[0][0];
-  f.params.march.trace_epsilon = 0.01f;
-  f.params.tf.band_count = 3;
-  f.params.shading.depth_scale = span;
-  f.params.to_light = Vec3f{0.3f, 0.5f, 0.8f} * (1.0f / length(Vec3f{0.3f, 0.5f, 0.8f}));
-  return f;
-}
+using testing::expect_near_reference;
+using testing::frame_of;
+using testing::volume;
 
 // Not NaN and not infinite, tested on the bits so that no compiler flag can fold it away.
 bool finite_bits(float v) {
@@ -88,6 +53,7 @@ TEST(HardCases, ConstantFieldsWithZeroGradientShadeWithoutNan) {
     auto sdf = volume(17, 0.25f, [](Vec3f) { return -0.3f; });  // every voxel in the shell
     auto esp = volume(17, 0.25f, [](Vec3f) { return 0.0f; });
     expect_sane(*b, frame_of(sdf, esp), "constant SDF");
+    expect_near_reference(*b, frame_of(sdf, esp), "constant SDF");
   }
 }
 
@@ -99,6 +65,8 @@ TEST(HardCases, StepDiscontinuityAndOneVoxelFeatureStayBounded) {
     auto esp = volume(25, 0.25f, [](Vec3f p) { return p.x; });
     expect_sane(*b, frame_of(step, esp), "step discontinuity");
     expect_sane(*b, frame_of(thin, esp), "one-voxel feature");
+    expect_near_reference(*b, frame_of(step, esp), "step discontinuity");
+    expect_near_reference(*b, frame_of(thin, esp), "one-voxel feature");
   }
 }
 
@@ -112,6 +80,7 @@ TEST(HardCases, CoulombSingularityAndHugeDynamicRangeInTheColourField) {
       return r < 1e-6f ? INFINITY : 1.0f / (r * r * r * r * r * r * 1e-25f);
     });
     expect_sane(*b, frame_of(sdf, esp), "singular ESP");
+    expect_near_reference(*b, frame_of(sdf, esp), "singular ESP");
   }
 }
 
@@ -156,6 +125,8 @@ TEST(HardCases, SurfaceOnTheBorderAndNonOrthogonalGridsRenderSanely) {
     auto esp_sheared = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; }, {0.3f, -0.2f, 0.25f});
     expect_sane(*b, frame_of(border, esp), "surface on the border");
     expect_sane(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
+    expect_near_reference(*b, frame_of(border, esp), "surface on the border");
+    expect_near_reference(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
   }
 }
 

@@ -1,8 +1,11 @@
 // Numerically hard renderer inputs, on every backend: each asserts finite, bounded, sensible
-// output (not merely no crash) and says what it guards against.
+// output (not merely no crash), says what it guards against, and compares its bare integral
+// with the independent reference (tests/core/render/reference_integrator.h) within a stated
+// tolerance.
 #include <gtest/gtest.h>
 
 #include "core/backend/backends.h"
+#include "core/render/reference_integrator.h"
 #include "core/render/render_support.h"
 #include "core/render/renderer.h"
 
@@ -27,6 +30,19 @@ StatusOr<RenderedImage> render_on(Backend& b, std::shared_ptr<const Scene> scene
   return renderer.render(r);
 }
 
+// The request's frame on b (its preset's step, skipping and termination), bare integral only,
+// against the reference.
+void expect_scene_near_reference(Backend& b, std::shared_ptr<const Scene> scene, RenderRequest r,
+                                 const std::string& what, testing::ReferenceTolerance tol = {}) {
+  hvcast::v1::Effects bare;
+  bare.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+  r.effects = bare;
+  SceneRenderer renderer(std::move(scene), b);
+  auto frame = renderer.prepare(r);
+  ASSERT_TRUE(frame.ok()) << frame.status().to_string();
+  testing::expect_near_reference(b, *frame, what, tol);
+}
+
 TEST(RendererHardCases, CameraInsideTheVolumeSeesTheMoleculeFromWithin) {
   // Guards: rays that start inside the box (t_enter = 0), inside the density shell.
   for (auto& b : testing::render_paths()) {
@@ -37,6 +53,7 @@ TEST(RendererHardCases, CameraInsideTheVolumeSeesTheMoleculeFromWithin) {
     ASSERT_TRUE(img.ok()) << img.status().to_string();
     expect_finite_in_range(img->pixels, "camera inside the volume, " + b->describe());
     EXPECT_GT(mean(img->pixels.rgb), 0.1);  // the shell around the eye is visible
+    expect_scene_near_reference(*b, builtin_scene(), r, "camera inside the volume");
   }
 }
 
@@ -51,6 +68,7 @@ TEST(RendererHardCases, CameraInsideAnAtomSphereLooksOutThroughIt) {
     auto img = render_on(*b, builtin_scene(), r);
     ASSERT_TRUE(img.ok()) << img.status().to_string();
     expect_finite_in_range(img->pixels, "camera inside an atom sphere, " + b->describe());
+    expect_scene_near_reference(*b, builtin_scene(), r, "camera at a nucleus");
   }
 }
 
@@ -70,6 +88,14 @@ TEST(RendererHardCases, ExtremelySmallAndLargeStepsStayFiniteAndAlike) {
     expect_finite_in_range(huge->pixels, "step 10 voxels, " + b->describe());
     // Opacity correction keeps the character: a coarse step is blurrier, not brighter or black.
     EXPECT_NEAR(mean(huge->pixels.rgb), mean(tiny->pixels.rgb), 0.1);
+    q.step_voxels = 1e-4f;
+    r.settings = q;
+    expect_scene_near_reference(*b, builtin_scene(), r, "step 1e-4 voxel", {0.002, 0.01});
+    // The shell is 4 voxels thick: a 10-voxel step lands in it or past it depending on the
+    // pixel, so single pixels may be off by half the range; the image as a whole may not.
+    q.step_voxels = 10.0f;
+    r.settings = q;
+    expect_scene_near_reference(*b, builtin_scene(), r, "step 10 voxels", {0.09, 0.6});
   }
 }
 
@@ -96,6 +122,9 @@ TEST(RendererHardCases, OpacityNearZeroShowsTheBackgroundAndNearOneAnOpaqueSurfa
       covered += std::fabs(solid->pixels.rgb[i] - faint->pixels.rgb[i]) > 0.05f ? 1 : 0;
     }
     EXPECT_GT(double(covered) / double(solid->pixels.rgb.size() / 3), 0.1);
+    expect_scene_near_reference(*b, with_extinction(1e-6), r, "opacity near 0");
+    // Opaque at the first sample: where the surface lies within a step is the error.
+    expect_scene_near_reference(*b, with_extinction(1e4), r, "opacity near 1", {0.03, 0.5});
   }
 }
 
@@ -114,6 +143,8 @@ TEST(RendererHardCases, EmptyAndFullIsosurfacesRenderFiniteImages) {
     ASSERT_TRUE(empty.ok() && full.ok()) << empty.status().to_string();
     expect_finite_in_range(empty->pixels, "empty isosurface, " + b->describe());
     expect_finite_in_range(full->pixels, "full isosurface, " + b->describe());
+    expect_scene_near_reference(*b, with_isovalue(1e6), r, "empty isosurface");
+    expect_scene_near_reference(*b, with_isovalue(1e-30), r, "full isosurface");
   }
 }
 
@@ -133,6 +164,7 @@ TEST(RendererHardCases, AxisAlignedOrthographicRaysInTheFacePlanesStayFinite) {
     auto img = render_on(*b, builtin_scene(), r);
     ASSERT_TRUE(img.ok()) << img.status().to_string();
     expect_finite_in_range(img->pixels, "axis-aligned orthographic, " + b->describe());
+    expect_scene_near_reference(*b, builtin_scene(), r, "axis-aligned orthographic");
   }
 }
 
@@ -160,6 +192,7 @@ TEST(RendererHardCases, ExtremeFieldsOfViewRenderFiniteImages) {
       auto img = render_on(*b, builtin_scene(), r);
       ASSERT_TRUE(img.ok()) << img.status().to_string();
       expect_finite_in_range(img->pixels, "fov " + std::to_string(fov) + ", " + b->describe());
+      expect_scene_near_reference(*b, builtin_scene(), r, "fov " + std::to_string(fov));
     }
   }
 }
