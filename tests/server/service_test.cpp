@@ -293,10 +293,14 @@ TEST(Service, AStalledViewerDoesNotSlowAnotherAndHasItsFramesSkipped) {
   play.mutable_play()->set_rate(0.25);
   play.mutable_play()->set_loop(true);
   ASSERT_TRUE(presenter.stream->Write(play));
-  const int fast_before = fast.frames;
+  const int fast_before = fast.frames, presenter_before = presenter.frames;
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   const int fast_during = fast.frames - fast_before;
-  EXPECT_GE(fast_during, 8) << "the fast viewer was held up by the stalled one";
+  const int presenter_during = presenter.frames - presenter_before;
+  // Measured against the presenter in the same window, not a frame rate: how fast a time
+  // change renders depends on the machine and its load, the fan-out's fairness does not.
+  EXPECT_GE(presenter_during, 3) << "the session did not play";
+  EXPECT_GE(fast_during, presenter_during - 1) << "the fast viewer was held up by the stalled one";
   slow.paused = false;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   presenter.close();

@@ -138,6 +138,10 @@ function frameShown(f, decodeMs, arrivedUs) {
   perf.frameDrawn(latency, decodeMs, (nowUs() - arrivedUs) / 1000);
   state.lastFrame = {...f, drawn_us: nowUs()};
   const t = f.scene_time ?? 0;
+  const heard = audio.sceneTimeHeard();
+  if (heard !== null && state.playing && state.rate) {
+    perf.soundOffset(((heard - t) / state.rate) * 1000);
+  }
   $('scene-time').textContent =
     `t = ${t.toFixed(3)} · ${(f.quality || '').toLowerCase()} · ${f.width}×${f.height}`;
   if (state.playing || state.role === 'viewer') $('time').value = t;
@@ -146,11 +150,9 @@ function frameShown(f, decodeMs, arrivedUs) {
 
 function showPerf() {
   const s = perf.summary();
-  const heard = audio.sceneTimeHeard();
   let av = '';
-  if (heard !== null && state.lastFrame && state.playing && state.rate) {
-    av = ` · sound ${(((heard - state.lastFrame.scene_time) / state.rate) * 1000).toFixed(0)} ms` +
-         ' from picture';
+  if (s.sound_offset_p50_ms !== null && state.playing) {
+    av = ` · sound ${s.sound_offset_p50_ms.toFixed(0)} ms from picture`;
   }
   $('perf').textContent = `${s.fps} fps · update→frame p50 ${s.latency_p50_ms.toFixed(1)} ms,` +
     ` p99 ${s.latency_p99_ms.toFixed(1)} ms · decode ${s.decode_p50_ms.toFixed(1)} ms${av}`;

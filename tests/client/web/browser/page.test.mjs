@@ -137,10 +137,11 @@ describe('the browser client', () => {
     await page.click('#play');
     await sleep(2500);
     const s = await page.evaluate(() => ({heard: window.hvcast.audio.sceneTimeHeard(),
-                                         shown: window.hvcast.state.lastFrame.scene_time,
-                                         rate: window.hvcast.state.rate}));
+                                         offset: window.hvcast.summary().sound_offset_p50_ms}));
     assert.ok(s.heard !== null, 'sound plays');
-    const offsetS = Math.abs(s.heard - s.shown) / s.rate;
+    // The median over the frames drawn while playing, each measured as it was drawn.
+    assert.ok(s.offset !== null, 'frames were drawn while the sound played');
+    const offsetS = Math.abs(s.offset) / 1000;
     assert.ok(offsetS < 0.25, `sound ${offsetS.toFixed(3)} s of wall clock from the picture`);
     assert.match(await page.$eval('#perf', (e) => e.textContent), /ms from picture/);
     await page.click('#play');
