@@ -31,6 +31,7 @@ add_library(hvcast_core STATIC
   data/builtin.cpp
   scene/scene.cpp
   scene/evaluator.cpp
+  scene/look.cpp
   backend/backend.cpp
   backend/cpu_backend.cpp
   backend/thread_pool.cpp

@@ -35,11 +35,13 @@ QualitySettings quality_settings(QualityPreset preset) {
       q.step_voxels = 1.0f;
       q.termination = 0.05f;
       q.gradient = GradientMethod::kTrilinearAnalytic;
+      q.jitter = true;
       break;
     case QualityPreset::kInteractive:
       q.step_voxels = 0.75f;
       q.termination = 0.05f;
       q.gradient = GradientMethod::kTrilinearAnalytic;
+      q.jitter = true;
       break;
     case QualityPreset::kFinal:
       q.step_voxels = 0.25f;

@@ -20,6 +20,8 @@ struct QualitySettings {
   float trace_epsilon_voxels = 0.01f;  // overlay sphere-tracing hit tolerance
   GradientMethod gradient = GradientMethod::kCentralDifference;
   bool opacity_correction = true;
+  // Each ray starts a per-pixel fraction of a step late: no rings over the shell at coarse steps.
+  bool jitter = false;
 };
 
 const char* quality_name(QualityPreset preset);

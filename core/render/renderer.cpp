@@ -70,6 +70,10 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   p.effects = render_effects(fx);
   const SceneTreeNode& tf = scene.nodes[static_cast<std::size_t>(scene.transfer_function)];
   p.tf = transfer_function_params(tf.spec.transfer_function());
+  scene.look.apply_highlight(p.tf);
+  p.shading = scene.look.shading;
+  p.scattering = scene.look.scattering;
+  p.light_radiance = scene.look.light_radiance;
   frame.geometry = evaluated.volumes.at(tf.inputs[0]);
   frame.colour = evaluated.volumes.at(tf.inputs[1]);
   if (p.effects.overlay && scene.overlay >= 0) frame.overlay = evaluated.volumes.at(scene.overlay);
@@ -89,13 +93,11 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   p.march.trace_epsilon = q.trace_epsilon_voxels * voxel;
   p.gradient = q.gradient;
   p.march.opacity_correction = q.opacity_correction;
+  p.march.jitter = q.jitter;
   bound_active_boxes(frame);
   p.shading.depth_scale = grid_diagonal(layout);
   const Vec3f light = request.light_direction ? *request.light_direction : scene.light_direction();
   p.to_light = light * (-1.0f / length(light));
-  p.light_intensity = scene.spec.light().intensity() > 0
-                          ? static_cast<float>(scene.spec.light().intensity())
-                          : 1.0f;
   for (const Atom& a : evaluated.atoms) {
     const ElementColour c = element_colour(a.z);
     frame.atoms.push_back({vec_cast<float>(a.pos_bohr), {c.r, c.g, c.b}});

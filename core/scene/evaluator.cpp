@@ -23,6 +23,7 @@ const NodeVolume* EvaluatedScene::volume(int node) const {
 bool SceneEvaluator::Key::operator<(const Key& o) const {
   if (node != o.node) return node < o.node;
   if (time != o.time) return time < o.time;
+  if (bands != o.bands) return bands < o.bands;
   return std::memcmp(light, o.light, sizeof light) < 0;
 }
 
@@ -71,14 +72,32 @@ std::vector<int> SceneEvaluator::plan(const EvalRequest& request) const {
   return {needed.begin(), needed.end()};  // node indices are in topological order
 }
 
-SceneEvaluator::Key SceneEvaluator::key_for(int node, double time, Vec3f light) const {
-  Key k{node, time_dependent(node) ? time : 0.0, {0, 0, 0}};
+SceneEvaluator::Key SceneEvaluator::key_for(int node, const EvalRequest& request,
+                                            Vec3f light) const {
+  Key k{node, time_dependent(node) ? request.time : 0.0, {0, 0, 0}, false};
   if (scene_->nodes[static_cast<std::size_t>(node)].kind == NodeKind::kLightingVolume) {
     k.light[0] = light.x;
     k.light[1] = light.y;
     k.light[2] = light.z;
+    k.bands = light_sees_bands(node, request);
   }
   return k;
+}
+
+TransferFunctionParams SceneEvaluator::light_extinction_params(int lighting_node,
+                                                               const EvalRequest& request) const {
+  const SceneTreeNode& lighting = scene_->nodes[static_cast<std::size_t>(lighting_node)];
+  const SceneTreeNode& tf = scene_->nodes[static_cast<std::size_t>(lighting.inputs[0])];
+  TransferFunctionParams params = transfer_function_params(tf.spec.transfer_function());
+  scene_->look.apply_highlight(params);
+  // The light is dimmed by what the view ray sees: the bands too where they are drawn.
+  const hvcast::v1::Effects& fx = request.effects ? *request.effects : scene_->spec.effects();
+  if (!fx.isosurface_highlight()) params.band_count = 0;
+  return params;
+}
+
+bool SceneEvaluator::light_sees_bands(int lighting_node, const EvalRequest& request) const {
+  return light_extinction_params(lighting_node, request).band_count > 0;
 }
 
 std::size_t SceneEvaluator::planned_bytes(const std::vector<int>& plan) const {
@@ -136,7 +155,7 @@ StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
   std::size_t missing = 0;
   for (int n : out.planned) {
     if (scene_->nodes[static_cast<std::size_t>(n)].kind == NodeKind::kTransferFunction) continue;
-    keys.push_back(key_for(n, request.time, light));
+    keys.push_back(key_for(n, request, light));
     if (!cache_.count(keys.back())) missing += planned_bytes({n});
   }
   evict_for(missing, keys);
@@ -145,7 +164,7 @@ StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
   for (int n : out.planned) {
     const SceneTreeNode& node = scene_->nodes[static_cast<std::size_t>(n)];
     if (node.kind == NodeKind::kTransferFunction) continue;
-    const Key key = key_for(n, request.time, light);
+    const Key key = key_for(n, request, light);
     auto it = cache_.find(key);
     if (it != cache_.end()) {
       ++counters_.cache_hits;
@@ -258,7 +277,7 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
     case NodeKind::kLightingVolume: {
       const SceneTreeNode& tf = scene_->nodes[static_cast<std::size_t>(node.inputs[0])];
       const NodeVolume& shape = *inputs.at(tf.inputs[0]);
-      const TransferFunctionParams params = transfer_function_params(tf.spec.transfer_function());
+      const TransferFunctionParams params = light_extinction_params(index, request);
       const double scale = node.spec.lighting_volume().resolution_scale() > 0
                                ? node.spec.lighting_volume().resolution_scale()
                                : 1.0;

@@ -63,6 +63,7 @@ class SceneEvaluator {
     int node;
     double time;
     float light[3];
+    bool bands;  // a lighting volume whose extinction includes the highlight's bands
     bool operator<(const Key& o) const;
   };
   struct Entry {
@@ -70,7 +71,11 @@ class SceneEvaluator {
     std::uint64_t last_used = 0;
   };
 
-  Key key_for(int node, double time, Vec3f light) const;
+  Key key_for(int node, const EvalRequest& request, Vec3f light) const;
+  // The transfer function a lighting volume attenuates the light by, for this request's effects.
+  TransferFunctionParams light_extinction_params(int lighting_node,
+                                                 const EvalRequest& request) const;
+  bool light_sees_bands(int lighting_node, const EvalRequest& request) const;
   StatusOr<std::shared_ptr<const NodeVolume>> compute(
       int node, const EvalRequest& request, Vec3f light,
       const std::map<int, std::shared_ptr<const NodeVolume>>& inputs,

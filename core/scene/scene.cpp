@@ -315,6 +315,16 @@ StatusOr<Scene> compile_scene(const Spec& spec, std::shared_ptr<const FieldSerie
   } else if (scattering) {
     return invalid_argument(where + ": light is needed for SINGLE_SCATTERING");
   }
+  {
+    const auto& tf =
+        scene.nodes[static_cast<std::size_t>(scene.transfer_function)].spec.transfer_function();
+    const float shell = tf.shell_thickness_bohr() > 0
+                            ? static_cast<float>(tf.shell_thickness_bohr())
+                            : TransferFunctionParams{}.shell_thickness;
+    auto look = scene_look(spec.look(), spec.light(), shell);
+    if (!look.ok()) return look.status().with_context(where);
+    scene.look = *look;
+  }
   if (!scene.series) return invalid_argument(where + ": has no field series");
   for (int i = 0; i < spec.probes_size(); ++i) {
     const auto& p = spec.probes(i);

@@ -8,6 +8,7 @@
 
 #include "core/audio/probe.h"
 #include "core/audio/string_voice.h"
+#include "core/scene/look.h"
 #include "core/series/field_series.h"
 #include "core/util/status.h"
 #include "hvcast/v1/scene.pb.h"
@@ -43,6 +44,7 @@ struct Scene {
   int geometry = -1, transfer_function = -1, overlay = -1, lighting = -1;  // outputs
   std::vector<ProbeTarget> probes;  // resolved against the series' molecule
   SoundParams sound;
+  SceneLook look;
   double atom_radius_scale = 0.5;  // of the atom-spheres node (probes are cast against them)
   TimeInterpolation time_interpolation = TimeInterpolation::kMotionCompensated;
 

@@ -35,14 +35,41 @@ struct Row {
   double rmse = 0, psnr = 0, max_error = 0;  // image error in [0, 1] units
   double extra = 0;                          // knob-specific (bytes, cents, samples per pixel)
   std::string extra_name;
-  bool image = true;  // on the error-time plot
+  bool image = true;   // on the error-time plot
+  double banding = 0;  // RMS of the error averaged over 3x3 pixels: rings, not noise
 };
 
 struct Error {
   double rmse = 0, psnr = 0, max = 0;
+  double banding = 0;
 };
 
-Error image_error(const std::vector<float>& a, const std::vector<float>& ref) {
+// The banding metric: the error image averaged over each 3x3 neighbourhood, then its RMS. The
+// step's rings are bands several pixels wide and survive the average; the jitter's interleaved
+// gradient noise averages out within 3x3 pixels by design. So a method that trades rings for
+// noise shows it here, where the RMSE alone would not.
+double banding_error(const std::vector<float>& a, const std::vector<float>& ref, int width) {
+  const int height = static_cast<int>(a.size() / 3) / width;
+  double s = 0;
+  long n = 0;
+  for (int y = 1; y + 1 < height; ++y)
+    for (int x = 1; x + 1 < width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        double mean = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::size_t i = (std::size_t(y + dy) * width + (x + dx)) * 3 + c;
+            mean += double(a[i]) - double(ref[i]);
+          }
+        mean /= 9.0;
+        s += mean * mean;
+        ++n;
+      }
+  return n > 0 ? std::sqrt(s / double(n)) : 0.0;
+}
+
+// width: the image's, for the banding metric (0: not measured).
+Error image_error(const std::vector<float>& a, const std::vector<float>& ref, int width = 0) {
   Error e;
   double s = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -52,6 +79,7 @@ Error image_error(const std::vector<float>& a, const std::vector<float>& ref) {
   }
   e.rmse = std::sqrt(s / double(a.size()));
   e.psnr = e.rmse > 0 ? 20.0 * std::log10(1.0 / e.rmse) : 99.0;
+  if (width > 0) e.banding = banding_error(a, ref, width);
   return e;
 }
 
@@ -71,7 +99,7 @@ Row measure(Context& c, SceneRenderer& renderer, RenderRequest r, const std::str
   r.outputs.rgb_float = true;
   auto first = renderer.render(r);
   exit_on_error(first.status(), (knob + " " + setting).c_str());
-  const Error e = image_error(first->pixels.rgb, c.reference);
+  const Error e = image_error(first->pixels.rgb, c.reference, r.width);
   r.outputs.rgb_float = false;
   std::vector<double> ms;
   for (int i = 0; i < c.repeat; ++i) {
@@ -82,6 +110,7 @@ Row measure(Context& c, SceneRenderer& renderer, RenderRequest r, const std::str
   Row row{knob, setting, summarise(ms), e.rmse, e.psnr, e.max, 0, "", true};
   row.extra = double(first->pixels.samples) / (double(r.width) * r.height);
   row.extra_name = "samples/px";
+  row.banding = e.banding;
   return row;
 }
 
@@ -116,13 +145,14 @@ void scene_knob(Context& c, const std::string& name, const std::string& setting,
     auto img = renderer.render(r);
     exit_on_error(img.status(), name.c_str());
     if (i == 0) {
-      e = image_error(img->pixels.rgb, c.reference);
+      e = image_error(img->pixels.rgb, c.reference, r.width);
       spp = double(img->pixels.samples) / (double(r.width) * r.height);
       continue;
     }
     ms.push_back(img->evaluate_ms + (img->kernel_ms >= 0 ? img->kernel_ms : img->render_ms));
   }
-  c.rows.push_back({name, setting, summarise(ms), e.rmse, e.psnr, e.max, spp, "samples/px", true});
+  c.rows.push_back(
+      {name, setting, summarise(ms), e.rmse, e.psnr, e.max, spp, "samples/px", true, e.banding});
 }
 
 // Every `factor`-th grid point of each frame: the same fields on a coarser grid.
@@ -202,12 +232,12 @@ void time_interpolation_knobs(Context& c) {
       auto img = renderer.render(q);
       exit_on_error(img.status(), name);
       if (i == 0) {
-        e = image_error(img->pixels.rgb, truth->pixels.rgb);
+        e = image_error(img->pixels.rgb, truth->pixels.rgb, q.width);
         continue;
       }
       ms.push_back(img->evaluate_ms + (img->kernel_ms >= 0 ? img->kernel_ms : img->render_ms));
     }
-    c.rows.push_back({knob, name, summarise(ms), e.rmse, e.psnr, e.max, 0, "", true});
+    c.rows.push_back({knob, name, summarise(ms), e.rmse, e.psnr, e.max, 0, "", true, e.banding});
   }
 }
 
@@ -242,7 +272,7 @@ void storage_precision(Context& c) {
     }
     RenderOutput out;
     exit_on_error(c.backend->render(f, {.rgb8 = true, .rgb_float = true}, out), "render");
-    const Error e = image_error(out.rgb, c.reference);
+    const Error e = image_error(out.rgb, c.reference, out.width);
     std::vector<double> ms;
     for (int i = 0; i < c.repeat; ++i) {
       const double t0 = now_ms();
@@ -251,7 +281,7 @@ void storage_precision(Context& c) {
     }
     const double spp = double(out.samples) / (double(out.width) * out.height);
     c.rows.push_back({"storage precision", half ? "half (values rounded)" : "float", summarise(ms),
-                      e.rmse, e.psnr, e.max, spp, "samples/px", true});
+                      e.rmse, e.psnr, e.max, spp, "samples/px", true, e.banding});
   }
 }
 
@@ -272,9 +302,9 @@ void jpeg_knobs(Context& c, const RenderOutput& image) {
     exit_on_error(decoded.status(), "jpeg decode");
     std::vector<float> back(decoded->pixels.size());
     for (std::size_t i = 0; i < back.size(); ++i) back[i] = decoded->pixels[i] / 255.0f;
-    const Error e = image_error(back, exact);
+    const Error e = image_error(back, exact, image.width);
     c.rows.push_back({"jpeg", setting, summarise(ms), e.rmse, e.psnr, e.max, double(bytes.size()),
-                      "bytes", false});
+                      "bytes", false, e.banding});
   };
   for (ChromaSubsampling sub : {ChromaSubsampling::k420, ChromaSubsampling::k444}) {
     for (int q : {50, 75, 90, 95}) {
@@ -486,6 +516,7 @@ int bench_accuracy(int argc, char** argv) {
   c.base.width = size.width;
   c.base.height = size.height;
   c.base.camera = framing_camera(volume_layout(c.scene->series->grid()));
+  c.base.effects = all_effects();
   // The reference: always the CPU backend, at the reference preset.
   auto cpu = make_cpu_backend();
   {
@@ -514,6 +545,18 @@ int bench_accuracy(int argc, char** argv) {
     q.step_voxels = 2;
   });
   knob(c, "empty-space skipping", "off", [](QualitySettings& q) { q.skip_empty = false; });
+  // The preset jitters each ray's start; these rows show the rings without it (the banding
+  // column), at the preset's step and at coarser ones.
+  for (float s : {0.75f, 1.0f, 2.0f}) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "off (fixed start), step %g voxel", s);
+    knob(c, "ray jitter", buf, [s](QualitySettings& q) {
+      q.jitter = false;
+      q.step_voxels = s;
+    });
+    std::snprintf(buf, sizeof buf, "interleaved gradient, step %g voxel", s);
+    knob(c, "ray jitter", buf, [s](QualitySettings& q) { q.step_voxels = s; });
+  }
   for (float m : {0.0f, 0.25f, 1.0f}) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "margin %g voxel", m);
@@ -586,32 +629,33 @@ int bench_accuracy(int argc, char** argv) {
   // Outputs.
   const auto front = pareto(c.rows);
   std::ofstream csv(out_dir + "/accuracy.csv");
-  csv << "knob,setting,time_median_ms,time_min_ms,time_max_ms,rmse,psnr_db,max_error,extra,extra_"
-         "unit,"
-         "pareto\n";
+  csv << "knob,setting,time_median_ms,time_min_ms,time_max_ms,rmse,psnr_db,max_error,banding,"
+         "extra,extra_unit,pareto\n";
   std::ofstream md(out_dir + "/accuracy.md");
   md << "Backend: " << (*backend)->describe() << "; image " << size.width << "x" << size.height
      << ", built-in scene at t = 0.6, all effects; reference: CPU backend, reference preset.\n"
      << "Time: median (min..max) of " << repeat << " runs; GPU rows are kernel time. Image "
-     << "error in [0, 1] units per channel.\n\n"
-     << "| knob | setting | time ms | RMSE | PSNR dB | max err | other | front |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+     << "error in [0, 1] units per channel; banding: RMS of the error averaged over 3x3 pixels "
+     << "(rings survive it, per-pixel noise does not).\n\n"
+     << "| knob | setting | time ms | RMSE | PSNR dB | max err | banding | other | front |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < c.rows.size(); ++i) {
     const Row& r = c.rows[i];
     const bool audio = r.knob.rfind("audio", 0) == 0;
     csv << '"' << r.knob << "\",\"" << r.setting << "\"," << r.time.median << "," << r.time.min
         << "," << r.time.max << "," << r.rmse << "," << r.psnr << "," << r.max_error << ","
-        << r.extra << "," << r.extra_name << "," << (front[i] ? 1 : 0) << "\n";
+        << r.banding << "," << r.extra << "," << r.extra_name << "," << (front[i] ? 1 : 0) << "\n";
     char line[512];
     if (audio) {
-      std::snprintf(
-          line, sizeof line, "| %s | %s | %.1f us CPU per s of audio | - | - | - | %.3f %s | |\n",
-          r.knob.c_str(), r.setting.c_str(), r.time.median, r.extra, r.extra_name.c_str());
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %.1f us CPU per s of audio | - | - | - | - | %.3f %s | |\n",
+                    r.knob.c_str(), r.setting.c_str(), r.time.median, r.extra,
+                    r.extra_name.c_str());
     } else {
       std::snprintf(line, sizeof line,
-                    "| %s | %s | %.3f (%.3f..%.3f) | %.5f | %.1f | %.4f | %.1f %s | %s |\n",
+                    "| %s | %s | %.3f (%.3f..%.3f) | %.5f | %.1f | %.4f | %.5f | %.1f %s | %s |\n",
                     r.knob.c_str(), r.setting.c_str(), r.time.median, r.time.min, r.time.max,
-                    r.rmse, r.psnr, r.max_error, r.extra, r.extra_name.c_str(),
+                    r.rmse, r.psnr, r.max_error, r.banding, r.extra, r.extra_name.c_str(),
                     front[i] ? "yes" : "");
     }
     md << line;

@@ -141,6 +141,7 @@ int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
   for (int r = 0; r <= repeat; ++r) {
     hvc::EvalRequest req;
     req.time = 0.05 + 0.9 * r / (repeat + 1.0);
+    req.effects = hvc::bench::all_effects();
     const double t0 = now_ms();
     if (!ev.evaluate(req).ok()) return 1;
     if (r > 0) times.push_back(now_ms() - t0);  // the first run loads nothing new but warms up

@@ -217,6 +217,7 @@ int bench_render(int argc, char** argv) {
   r.quality = QualityPreset::kReference;
   r.outputs.rgb_float = true;
   std::string effects_name = "all effects";
+  r.effects = all_effects();
   if (!o.effects.empty()) {
     hvcast::v1::Effects fx;
     exit_on_error(parse_effects(o.effects, fx), "--effects");

@@ -11,8 +11,20 @@
 
 #include "core/backend/backend.h"
 #include "core/util/status.h"
+#include "hvcast/v1/scene.pb.h"
 
 namespace hvc::bench {
+
+// Every optical effect on (single scattering, shading, the highlight, balls and sticks): what the
+// benchmarks measure, whatever a scene's own defaults turn off.
+inline hvcast::v1::Effects all_effects() {
+  hvcast::v1::Effects fx;
+  fx.set_optical_model(hvcast::v1::Effects::SINGLE_SCATTERING);
+  fx.set_shading(true);
+  fx.set_isosurface_highlight(true);
+  fx.set_balls_and_sticks(true);
+  return fx;
+}
 
 struct Timing {
   double median = 0, min = 0, max = 0;

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 
 namespace hvc {
 
@@ -48,6 +49,12 @@ int split_tokens(std::string_view line, std::string_view* out, int max) {
     out[n++] = line.substr(start, i - start);
   }
   return n;
+}
+
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
 }
 
 }  // namespace hvc

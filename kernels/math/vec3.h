@@ -38,6 +38,11 @@ template <typename T>
 HVC_HD constexpr Vec3<T> operator*(T s, Vec3<T> a) {
   return a * s;
 }
+// Component by component: a colour lit by a coloured light.
+template <typename T>
+HVC_HD constexpr Vec3<T> hadamard(Vec3<T> a, Vec3<T> b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
 template <typename T>
 HVC_HD constexpr T dot(Vec3<T> a, Vec3<T> b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;

@@ -4,7 +4,8 @@
 // outside, so the image keeps its look when the grid or the step changes (all lengths in bohr).
 // The support is compact on both sides: the renderer sphere traces through empty space outside
 // and through the hollow interior alike, and only marches the shell.
-// The isosurface highlight puts f bright bands over the shell (see highlight_coefficient).
+// The isosurface highlight puts f bands over the shell (see highlight_coefficient) and shapes the
+// opacity there: inside the surface it is o_h times the surface's (highlighted_extinction).
 #pragma once
 
 #include <cmath>
@@ -26,10 +27,12 @@ struct TransferFunctionParams {
   float outside_ramp = 0.25f;       // bohr
   float band_count = 0.0f;
   float colour_min = -0.1f, colour_max = 0.1f;  // ESP range of the colour map, hartree/e
-  // Highlight: o_0, the threshold above which a band is shaded as a surface, and the formula.
+  // Highlight: o_0, the threshold above which a band is shaded as a surface, d_max (the depth
+  // over which the bands lie, bohr, at most the shell's thickness; 0: the shell's thickness) and
+  // the formula.
   float highlight_base = 0.6f;
   float highlight_threshold = 0.5f;
-  float highlight_gain = 1.0f;  // a band's extra extinction, in units of surface_extinction
+  float highlight_depth = 0.0f;
   HighlightFormula highlight_formula = HighlightFormula::kBanded;
 };
 
@@ -61,12 +64,12 @@ struct HighlightShape {
 };
 
 HVC_HD inline HighlightShape highlight_shape(const TransferFunctionParams& tf) {
-  return {std::log2(tf.highlight_base), tf.band_count, 1.0f / tf.shell_thickness,
-          tf.highlight_formula};
+  const float d_max = tf.highlight_depth > 0.0f ? tf.highlight_depth : tf.shell_thickness;
+  return {std::log2(tf.highlight_base), tf.band_count, 1.0f / d_max, tf.highlight_formula};
 }
 
-// The highlight coefficient o_h in [0, 1] at SDF value d: u = depth into the shell over its
-// thickness, d/d_max of the paper. Zero outside the surface and beyond the shell.
+// The highlight coefficient o_h in [0, 1] at SDF value d: u = depth into the shell over d_max,
+// d/d_max of the paper. Zero outside the surface and below d_max.
 template <typename F>
 HVC_HD inline F highlight_coefficient(const HighlightShape& shape, F sdf) {
   const F u = -sdf * shape.inverse_shell;
@@ -81,6 +84,15 @@ HVC_HD inline F highlight_coefficient(const HighlightShape& shape, F sdf) {
 
 HVC_HD inline float highlight_coefficient(const TransferFunctionParams& tf, float sdf) {
   return highlight_coefficient(highlight_shape(tf), sdf);
+}
+
+// The extinction where the highlight is on: inside the surface the transfer function's opacity
+// is shaped by o_h, sigma = surface_extinction * o_h, so the shell shows as f nested isosurfaces
+// with clear space between them (the paper's highlight); outside the surface the ramp stays.
+template <typename F>
+HVC_HD inline F highlighted_extinction(const TransferFunctionParams& tf, F sigma, F sdf,
+                                       F highlight) {
+  return select(sdf < 0.0f, tf.surface_extinction * highlight, sigma);
 }
 
 }  // namespace hvc

@@ -10,6 +10,8 @@
 //    is farther away (outside, or deep in the hollow interior), the march jumps there in one
 //    step. The band is widened by a margin covering the SDF's bounded overestimate.
 // 4. Early termination once transmittance falls to the stated threshold.
+// Each ray may start a per-pixel fraction of a step late (jitter), which turns the rings a fixed
+// step draws over a smooth shell ("wood grain") into fine noise of the same energy.
 #pragma once
 
 #include "kernels/hd.h"
@@ -17,6 +19,7 @@
 #include "kernels/math/vec3.h"
 #include "kernels/optics/colour_map.h"
 #include "kernels/optics/compositing.h"
+#include "kernels/optics/scattering.h"
 #include "kernels/optics/shading.h"
 #include "kernels/optics/transfer_function.h"
 #include "kernels/render/camera.h"
@@ -33,6 +36,8 @@ struct MarchParams {
   float skip_margin = 0.125f;      // bohr added to the TF support (covers the SDF overestimate)
   float trace_epsilon = 0.01f;     // bohr: overlay hits within this of the surface
   bool opacity_correction = true;  // alpha = 1 - exp(-sigma dt); false: sigma dt (for comparison)
+  bool jitter = false;             // start each ray ray_jitter(x, y, frame) of a step late
+  int jitter_frame = 0;            // varies the pattern from frame to frame where wanted
   // Where the volumes can show anything, in the geometry grid's index space: the transfer
   // function's band widened by the margin (marched only under skip_empty, since it is empty-space
   // skipping too), and where the overlay lies within trace_epsilon of its surface (traced). Rays
@@ -70,9 +75,10 @@ struct RenderParams {
   RenderEffects effects;
   TransferFunctionParams tf;
   ShadingParams shading;
+  ScatteringParams scattering;
   GradientMethod gradient = GradientMethod::kCentralDifference;
-  Vec3f to_light{0, 0, 1};  // unit vector toward the light
-  float light_intensity = 1.0f;
+  Vec3f to_light{0, 0, 1};                 // unit vector toward the light
+  Vec3f light_radiance{1.0f, 1.0f, 1.0f};  // the light's colour times its intensity
   Vec3f background{0.06f, 0.06f, 0.08f};
 };
 
@@ -118,22 +124,54 @@ HVC_HD inline bool lighting_on(const RenderParams& rp, const Volumes& v) {
   return rp.effects.single_scattering && v.lighting.present();
 }
 
-// The light reaching world position p: the lighting volume's transmittance under single
+// The light reaching world position p (RGB): the lighting volume's transmittance under single
 // scattering, else all of it. F: float or a packet of lanes.
 template <typename Volumes, typename F>
-HVC_HD inline F light_at(const RenderParams& rp, const Volumes& v, Vec3<F> p) {
-  if (!lighting_on(rp, v)) return F(rp.light_intensity);
-  return v.lighting.sample(p) * rp.light_intensity;
+HVC_HD inline Vec3<F> light_at(const RenderParams& rp, const Volumes& v, Vec3<F> p) {
+  const Vec3<F> all = broadcast<F>(rp.light_radiance);
+  if (!lighting_on(rp, v)) return all;
+  return all * v.lighting.sample(p);
 }
 // The same for a march sample, read in its cell on the geometry grid where the lighting volume
 // shares that grid.
 template <typename Volumes, typename F, typename Cell>
-HVC_HD inline F light_in_cell(const RenderParams& rp, const Volumes& v, Vec3<F> p,
-                              const Cell& cell) {
-  if (!lighting_on(rp, v)) return F(rp.light_intensity);
+HVC_HD inline Vec3<F> light_in_cell(const RenderParams& rp, const Volumes& v, Vec3<F> p,
+                                    const Cell& cell) {
+  const Vec3<F> all = broadcast<F>(rp.light_radiance);
+  if (!lighting_on(rp, v)) return all;
   const F transmittance =
       v.lighting_on_geometry_grid ? v.lighting.sample_cell(cell) : v.lighting.sample(p);
-  return transmittance * rp.light_intensity;
+  return all * transmittance;
+}
+
+// How far p is toward the nearest atom's centre for the shading coefficients: 1 at a centre,
+// 0 from near_radius on (and everywhere when the scene does not vary them).
+template <typename Volumes, typename F>
+HVC_HD inline F near_atom_weight(const RenderParams& rp, const Volumes& v, Vec3<F> p) {
+  const float r = rp.shading.near_radius;
+  if (!(r > 0.0f) || v.atom_count == 0) return F(0.0f);
+  F best(INFINITY);
+  for (int i = 0; i < v.atom_count; ++i) {
+    const Vec3<F> d = p - broadcast<F>(v.atoms[i].centre);
+    best = lane_min(best, dot(d, d));
+  }
+  const F w = 1.0f - lane_sqrt(best) * (1.0f / r);
+  return select(w > 0.0f, w, F(0.0f));
+}
+
+// The per-ray constants of the sample colour: the phase of light scattered toward the eye, and
+// the perpendicular depth per unit of t (the ray's cosine with the camera's axis).
+template <typename F>
+struct RayOpticsT {
+  F phase;
+  F depth_per_t;
+};
+template <typename F>
+HVC_HD inline RayOpticsT<F> ray_optics(const RenderParams& rp, Vec3<F> to_eye) {
+  const F cos_theta = -dot(broadcast<F>(rp.to_light), to_eye);  // light's travel . toward eye
+  return {
+      rp.effects.single_scattering ? henyey_greenstein(rp.scattering.phase_g, cos_theta) : F(1.0f),
+      -dot(to_eye, broadcast<F>(rp.camera.forward))};
 }
 
 // The gradient a volume sample reads: the one asked for, except precomputed where no stored
@@ -156,21 +194,31 @@ HVC_HD inline int volume_sample_cost(const RenderParams& rp, const Volumes& v) {
   return n + gradient_cost(gradient_read(rp.gradient, v.gradient[0].present()));
 }
 
-// Colour emitted by the volume sample at world position p with SDF value d, seen along to_eye
-// at distance t: index-space u on the geometry's grid, which the colour and gradient volumes
-// share, and its cell there with the geometry's corners (read once for the value and the
-// interpolant's gradient).
+// Radiance leaving the volume sample toward the eye per unit opacity, at world position p with
+// SDF value d, seen along to_eye at perpendicular depth `depth`: index-space u on the geometry's
+// grid, which the colour and gradient volumes share, and its cell there with the geometry's
+// corners (read once for the value and the interpolant's gradient).
+//   emission-absorption (eq. 1): c_p, or eq. 4 where shaded;
+//   single scattering (eq. 2): c_p k_a plus the in-scattered light (1 - k_a) a p(theta) c_p L_i,
+//   with eq. 4's surface terms where shaded, which take over from the in-scattering toward the
+//   isosurface (the interface reflects, the shell's medium scatters).
 template <typename Volumes, typename F, typename Cell, typename Corners>
 HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
-                                           F t, Vec3<F> p, Vec3<F> u, const Cell& cell,
-                                           const Corners& corners, F d, F highlight) {
+                                           const RayOpticsT<F>& ray, F depth, Vec3<F> p, Vec3<F> u,
+                                           const Cell& cell, const Corners& corners, F d,
+                                           F highlight) {
   const Vec3<F> base =
       diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
-  const F light = light_in_cell(rp, v, p, cell);
-  if (!rp.effects.shading) {
-    const float k = rp.shading.ambient;
-    return base * (k + (1.0f - k) * light);
-  }
+  const bool scattering = rp.effects.single_scattering;
+  if (!rp.effects.shading && !scattering) return base;
+  const Vec3<F> light = light_in_cell(rp, v, p, cell);
+  const SurfaceCoefficientsT<F> k =
+      surface_coefficients(rp.shading, d, rp.tf.shell_thickness, highlight,
+                           rp.tf.highlight_threshold, near_atom_weight(rp, v, p));
+  const Vec3<F> in_scattered =
+      scattering ? hadamard(base, light) * ((1.0f - k.ambient) * (rp.scattering.albedo * ray.phase))
+                 : Vec3<F>{F(0.0f), F(0.0f), F(0.0f)};
+  if (!rp.effects.shading) return base * k.ambient + in_scattered;
   Vec3<F> g;
   if (rp.gradient == GradientMethod::kPrecomputed && v.gradient[0].present()) {
     g = {v.gradient[0].sample_cell(cell), v.gradient[1].sample_cell(cell),
@@ -181,9 +229,8 @@ HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes
     g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
   }
   const Vec3<F> n = safe_normal(g, to_eye);
-  const SurfaceCoefficientsT<F> k = surface_coefficients(rp.shading, d, rp.tf.shell_thickness,
-                                                         highlight, rp.tf.highlight_threshold);
-  return blinn_phong(rp.shading, k, base, n, rp.to_light, to_eye, light, depth_cue(rp.shading, t));
+  return blinn_phong(k, base, n, rp.to_light, to_eye, light, depth_cue(rp.shading, depth)) +
+         in_scattered;
 }
 
 template <typename Volumes>
@@ -195,9 +242,21 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
   const GradientMethod m = gradient_read(rp.gradient, false);
   samples += gradient_cost(m) + (lighting_on(rp, v) ? 1 : 0);
   const Vec3f n = safe_normal(v.overlay.gradient(p, m), -ray.direction);
-  const SurfaceCoefficients k{rp.shading.ambient, rp.shading.diffuse, rp.shading.specular};
-  return blinn_phong(rp.shading, k, base, n, rp.to_light, -ray.direction, light_at(rp, v, p),
-                     depth_cue(rp.shading, t));
+  const SurfaceCoefficients k = phong_at(rp.shading, near_atom_weight(rp, v, p));
+  const float depth = t * dot(ray.direction, rp.camera.forward);
+  return blinn_phong(k, base, n, rp.to_light, -ray.direction, light_at(rp, v, p),
+                     depth_cue(rp.shading, depth));
+}
+
+// The jitter of pixel (x, y) in [0, 1): interleaved gradient noise (Jimenez 2014), whose
+// neighbouring pixels differ by large steps, so the rings become fine noise rather than blotches.
+// In double, so that the host and the device agree to far below a step's resolution.
+HVC_HD inline float ray_jitter(int x, int y, int frame) {
+  const double fx = double(x) + 5.588238 * double(frame & 63),
+               fy = double(y) + 5.588238 * double(frame & 63);
+  const double inner = 0.06711056 * fx + 0.00583715 * fy;
+  const double outer = 52.9829189 * (inner - std::floor(inner));
+  return static_cast<float>(outer - std::floor(outer));
 }
 
 // A ray's part before the volume integral: where it meets the grid (in the geometry grid's
@@ -207,12 +266,14 @@ struct RaySetup {
   bool hit = false;  // the ray meets the grid's box
   Vec3f u_origin, u_direction;
   float t = 0.0f, t_end = 0.0f;  // the march, ending at the overlay's surface where it is nearer
+  float jitter = 0.0f;           // the fraction of a step each landing in the band is delayed by
   SurfaceHit surface;
   int samples = 0;
 };
 
 template <typename Volumes>
-HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
+HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const Ray& ray, int x,
+                                 int y) {
   RaySetup s;
   s.u_origin = v.geometry.geometry.index_from_world(ray.origin);
   s.u_direction = v.geometry.geometry.inverse_axes * ray.direction;
@@ -224,6 +285,10 @@ HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const
       rp.march.skip_empty ? clip_span(span, s.u_origin, s.u_direction, rp.march.band_box) : span;
   s.t = band.t_enter;
   s.t_end = band.hit() ? band.t_exit : band.t_enter;
+  if (rp.march.jitter) {
+    s.jitter = ray_jitter(x, y, rp.march.jitter_frame);
+    s.t += rp.march.step * s.jitter;
+  }
   if (rp.effects.overlay && v.overlay.present()) {
     const RaySpan near = clip_span(span, s.u_origin, s.u_direction, rp.march.overlay_box);
     if (near.hit()) {
@@ -238,11 +303,13 @@ HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const
 // The volume integral along rays from t to t_end, in the geometry grid's index space (u =
 // u_origin + u_direction t), front to back into acc, counting each lane's samples. Written once
 // for F = float (one ray) and for a packet of rays in SIMD lanes; lanes finish independently.
-// Empty-space skipping jumps a lane to the band where the SDF says it is farther than a step.
+// Empty-space skipping jumps a lane to the band where the SDF says it is farther than a step,
+// and `jitter` of a step beyond: a skip lands on a level set of the SDF, so without it every
+// ray's samples would sit at the same depths under the surface and draw rings along the shell.
 template <typename Volumes, typename F>
 HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
                                 Vec3<F> origin, Vec3<F> direction, Vec3<F> u_origin,
-                                Vec3<F> u_direction, F t, F t_end, AccumulatorT<F>& acc,
+                                Vec3<F> u_direction, F t, F t_end, F jitter, AccumulatorT<F>& acc,
                                 lane_int_t<F>& samples) {
   using Mask = lane_mask_t<F>;
   using Int = lane_int_t<F>;
@@ -250,6 +317,7 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
   const float step = rp.march.step;
   const HighlightShape highlight = highlight_shape(rp.tf);
   const int shade_cost = volume_sample_cost(rp, v);
+  const RayOpticsT<F> optics = ray_optics(rp, to_eye);
   Mask live = t < t_end;
   while (any(live)) {
     const Vec3<F> u = u_origin + u_direction * t;
@@ -262,15 +330,14 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
       const F clear = select(d > skip.outside, d - skip.outside,
                              select(-d > skip.inside, -d - skip.inside, F(0.0f)));
       const Mask skipping = live & (clear > 0.0f);
-      t = select(skipping, t + lane_max(clear, F(step)), t);
+      t = select(skipping, t + lane_max(clear + jitter * step, F(step)), t);
       marching = live & !skipping;
     }
     if (any(marching)) {
       const F segment = lane_min(t_end - t, F(step));
       F sigma = tf_extinction(rp.tf, d);
       const F h = rp.effects.highlight ? highlight_coefficient(highlight, d) : F(0.0f);
-      sigma = select(h > rp.tf.highlight_threshold,
-                     sigma + rp.tf.surface_extinction * rp.tf.highlight_gain * h, sigma);
+      if (rp.effects.highlight) sigma = highlighted_extinction(rp.tf, sigma, d, h);
       const F alpha = select(marching,
                              rp.march.opacity_correction ? step_opacity(sigma, segment)
                                                          : step_opacity_linear(sigma, segment),
@@ -278,7 +345,8 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
       const Mask shaded = alpha > 0.0f;
       if (any(shaded)) {
         const Vec3<F> p = origin + direction * t;
-        const Vec3<F> c = volume_sample_colour(rp, v, to_eye, t, p, u, cell, corners, d, h);
+        const Vec3<F> c = volume_sample_colour(rp, v, to_eye, optics, t * optics.depth_per_t, p, u,
+                                               cell, corners, d, h);
         acc.add(select(shaded, c, Vec3<F>{F(0.0f), F(0.0f), F(0.0f)}), alpha);
         samples = samples + select(shaded, Int(shade_cost), Int(0));
       }
@@ -305,8 +373,9 @@ HVC_HD inline PixelResult finish_ray(const RenderParams& rp, const Volumes& v, c
 }
 
 template <typename Volumes>
-HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray) {
-  const RaySetup s = setup_ray(rp, v, ray);
+HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, const Ray& ray,
+                                     int x, int y) {
+  const RaySetup s = setup_ray(rp, v, ray, x, y);
   if (!s.hit) {
     PixelResult out;
     out.colour = rp.background;
@@ -315,13 +384,13 @@ HVC_HD inline PixelResult render_ray(const RenderParams& rp, const Volumes& v, c
   Accumulator acc;
   int samples = s.samples;
   march_volume(rp, v, -ray.direction, ray.origin, ray.direction, s.u_origin, s.u_direction, s.t,
-               s.t_end, acc, samples);
+               s.t_end, s.jitter, acc, samples);
   return finish_ray(rp, v, ray, s, acc, samples);
 }
 
 template <typename Volumes>
 HVC_HD inline PixelResult render_pixel(const RenderParams& rp, const Volumes& v, int x, int y) {
-  return render_ray(rp, v, camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f));
+  return render_ray(rp, v, camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f), x, y);
 }
 
 // Display value of a linear colour channel in [0, 1]: clamped, rounded to 8 bits. NaN -> 0.

@@ -47,11 +47,15 @@ HVC_HD inline float combine_sdf(SdfCombine op, float a, float b, float smoothnes
 }
 
 // Extinction at voxel (i, j, k) of a lighting grid whose index steps are `ratio` steps of the
-// shape's grid (same origin): the shape SDF sampled there, through the transfer function.
+// shape's grid (same origin): the shape SDF sampled there, through the transfer function, with
+// the highlight's bands where the transfer function has any (the caller sets band_count to 0
+// where the view does not draw them).
 HVC_HD inline float extinction_voxel(const float* shape, GridDims shape_dims, Vec3f ratio,
                                      const TransferFunctionParams& tf, int i, int j, int k) {
   const float d = sample_trilinear(shape, shape_dims, Vec3f{i * ratio.x, j * ratio.y, k * ratio.z});
-  return tf_extinction(tf, d);
+  const float sigma = tf_extinction(tf, d);
+  if (tf.band_count <= 0.0f) return sigma;
+  return highlighted_extinction(tf, sigma, d, highlight_coefficient(tf, d));
 }
 
 }  // namespace hvc

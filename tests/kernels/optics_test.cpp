@@ -1,11 +1,13 @@
 // The transfer function's pieces: the diverging colour map, the isosurface highlight bands,
-// safe normals and Blinn-Phong shading never produce NaN or out-of-range values.
+// safe normals and Blinn-Phong shading never produce NaN or out-of-range values; the paper's
+// eq. 4 terms, the phase of single scattering and the highlight's shaping of the opacity.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "kernels/optics/colour_map.h"
+#include "kernels/optics/scattering.h"
 #include "kernels/optics/shading.h"
 #include "kernels/optics/transfer_function.h"
 
@@ -104,23 +106,95 @@ TEST(SafeNormal, ZeroOrNonFiniteGradientGivesTheFallbackNotNan) {
 }
 
 TEST(BlinnPhong, LightFromBehindLeavesOnlyAmbientAndNothingIsNan) {
-  ShadingParams s;
-  const SurfaceCoefficients k{s.ambient, s.diffuse, s.specular};
-  const Vec3f c{0.5f, 0.5f, 0.5f};
-  const Vec3f lit = blinn_phong(s, k, c, {0, 0, 1}, {0, 0, -1}, {0, 0, 1}, 1.0f, 1.0f);
-  EXPECT_FLOAT_EQ(lit.x, c.x * s.ambient);
+  const SurfaceCoefficients k = phong_at(ShadingParams{}, 0.0f);
+  const Vec3f c{0.5f, 0.5f, 0.5f}, white{1, 1, 1};
+  const Vec3f lit = blinn_phong(k, c, {0, 0, 1}, {0, 0, -1}, {0, 0, 1}, white, 1.0f);
+  EXPECT_FLOAT_EQ(lit.x, c.x * k.ambient);
   // Light exactly opposite the eye: the half vector vanishes.
-  const Vec3f odd = blinn_phong(s, k, c, {0, 1, 0}, {1, 0, 0}, {-1, 0, 0}, 1.0f, 1.0f);
+  const Vec3f odd = blinn_phong(k, c, {0, 1, 0}, {1, 0, 0}, {-1, 0, 0}, white, 1.0f);
   EXPECT_TRUE(std::isfinite(odd.x) && std::isfinite(odd.y) && std::isfinite(odd.z));
+}
+
+TEST(BlinnPhong, TheSpecularIsTintedByTheSampleAndTheLightsColour) {
+  // Light and eye along the normal: N.L = N.H = 1, so I = c (k_a + (k_d + k_s) L cue), per
+  // channel; a white specular would add k_s L to the blue channel of a red sample.
+  const SurfaceCoefficients k = phong_at(ShadingParams{}, 0.0f);
+  const Vec3f red{0.8f, 0.1f, 0.0f}, light{1.0f, 0.5f, 2.0f};
+  const Vec3f lit = blinn_phong(k, red, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, light, 0.5f);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(lit[c], red[c] * (k.ambient + (k.diffuse + k.specular) * light[c] * 0.5f), 1e-6f);
+  }
+  EXPECT_EQ(lit.z, 0.0f);
+}
+
+TEST(DepthCue, FallsWithTheDistanceFromThePicturePlaneAsOneOverK1PlusK2D) {
+  ShadingParams s;
+  s.depth_k1 = 2.0f;
+  s.depth_k2 = 3.0f;
+  s.depth_scale = 10.0f;
+  EXPECT_FLOAT_EQ(depth_cue(s, 0.0f), 0.5f);
+  EXPECT_FLOAT_EQ(depth_cue(s, 10.0f), 0.2f);
 }
 
 TEST(SurfaceCoefficients, HighlightAboveThresholdShadesAsASurface) {
   ShadingParams s;
-  const SurfaceCoefficients deep = surface_coefficients(s, -0.9f, 1.0f, 0.0f, 0.5f);
+  const SurfaceCoefficients deep = surface_coefficients(s, -0.9f, 1.0f, 0.0f, 0.5f, 0.0f);
   EXPECT_LT(deep.diffuse, 0.1f);
-  const SurfaceCoefficients band = surface_coefficients(s, -0.9f, 1.0f, 0.8f, 0.5f);
+  EXPECT_NEAR(deep.surface, 0.1f, 1e-6f);
+  const SurfaceCoefficients band = surface_coefficients(s, -0.9f, 1.0f, 0.8f, 0.5f, 0.0f);
   EXPECT_FLOAT_EQ(band.diffuse, 0.8f);
   EXPECT_FLOAT_EQ(band.specular, 0.8f);
+}
+
+TEST(SurfaceCoefficients, BlendFromTheNearSetAtAnAtomToTheFarSet) {
+  ShadingParams s;
+  s.near = {0.9f, 0.1f, 1.5f, 200.0f};
+  const SurfaceCoefficients at_atom = phong_at(s, 1.0f), half = phong_at(s, 0.5f),
+                            away = phong_at(s, 0.0f);
+  EXPECT_FLOAT_EQ(at_atom.ambient, 0.9f);
+  EXPECT_FLOAT_EQ(at_atom.shininess, 200.0f);
+  EXPECT_FLOAT_EQ(away.specular, s.far.specular);
+  EXPECT_FLOAT_EQ(half.diffuse, 0.5f * (s.far.diffuse + 0.1f));
+}
+
+TEST(HenyeyGreenstein, IsOneEverywhereWhenIsotropicAndAveragesToOneOverTheSphere) {
+  for (float c : {-1.0f, -0.3f, 0.0f, 0.7f, 1.0f})
+    EXPECT_FLOAT_EQ(henyey_greenstein(0.0f, c), 1.0f);
+  for (float g : {-0.8f, -0.3f, 0.5f, 0.9f}) {
+    // (1/2) integral over cos theta in [-1, 1] of 4 pi p: 1 for every g (energy conserved).
+    double mean = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) mean += henyey_greenstein(g, -1.0f + 2.0f * (i + 0.5f) / n);
+    EXPECT_NEAR(mean / n, 1.0, 2e-3) << g;
+    // Forward scattering (g > 0) is strongest along the light's travel.
+    EXPECT_EQ(henyey_greenstein(g, 1.0f) > henyey_greenstein(g, -1.0f), g > 0) << g;
+  }
+}
+
+TEST(Highlight, ShapesTheShellsOpacityIntoBandsAndLeavesTheOutsideRamp) {
+  TransferFunctionParams tf;
+  tf.band_count = 3;
+  for (float d : {-0.05f, -1.0f / 6.0f, -0.33f, -0.5f, -0.8f}) {
+    const float h = highlight_coefficient(tf, d);
+    EXPECT_FLOAT_EQ(highlighted_extinction(tf, tf_extinction(tf, d), d, h),
+                    tf.surface_extinction * h)
+        << d;
+  }
+  // Between two bands (u = 1/3) the shell is clear; outside, the ramp is the transfer function's.
+  EXPECT_NEAR(highlighted_extinction(tf, tf_extinction(tf, -1.0f / 3.0f), -1.0f / 3.0f,
+                                     highlight_coefficient(tf, -1.0f / 3.0f)),
+              0.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(highlighted_extinction(tf, tf_extinction(tf, 0.1f), 0.1f, 0.0f),
+                  tf_extinction(tf, 0.1f));
+}
+
+TEST(Highlight, TheBandsLieOverDMaxWhereItIsThinnerThanTheShell) {
+  TransferFunctionParams tf;
+  tf.band_count = 2;
+  tf.highlight_depth = 0.5f;  // d_max, the shell being 1 bohr
+  EXPECT_EQ(highlight_coefficient(tf, -0.6f), 0.0f);
+  const float u = 0.25f;  // a quarter of d_max: the first band's crest
+  EXPECT_NEAR(highlight_coefficient(tf, -u * 0.5f), std::pow(tf.highlight_base, u), 1e-6f);
 }
 
 }  // namespace

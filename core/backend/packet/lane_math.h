@@ -70,5 +70,10 @@ template <Packet F>
 inline F lane_pow(const F& x, float n) {
   return lane_exp2(lane_log2(x) * n);
 }
+// The same with an exponent per lane (a shininess that varies over the volume).
+template <Packet F>
+inline F lane_pow(const F& x, const F& n) {
+  return lane_exp2(lane_log2(x) * n);
+}
 
 }  // namespace hvc::simd

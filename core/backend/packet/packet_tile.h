@@ -22,13 +22,13 @@ struct TileRays {
 template <typename F>
 struct PacketRays {
   Vec3<F> origin, direction, u_origin, u_direction;
-  F t, t_end;
+  F t, t_end, jitter;
   lane_int_t<F> samples;
 };
 
 template <typename F, int kLanes>
 inline PacketRays<F> pack(const TileRays<kLanes>& tile) {
-  alignas(64) float f[14][kLanes];  // four vectors, then t and t_end
+  alignas(64) float f[15][kLanes];  // four vectors, then t, t_end and the jitter
   alignas(64) int samples[kLanes];
   for (int l = 0; l < kLanes; ++l) {
     const Ray& r = tile.ray[l];
@@ -42,6 +42,7 @@ inline PacketRays<F> pack(const TileRays<kLanes>& tile) {
     }
     f[12][l] = march ? s.t : 0.0f;  // an empty stretch: the lane never marches
     f[13][l] = march ? s.t_end : 0.0f;
+    f[14][l] = s.jitter;
     samples[l] = s.samples;
   }
   PacketRays<F> p;
@@ -53,6 +54,7 @@ inline PacketRays<F> pack(const TileRays<kLanes>& tile) {
   }
   load_lanes(f[12], p.t);
   load_lanes(f[13], p.t_end);
+  load_lanes(f[14], p.jitter);
   load_lanes(samples, p.samples);
   return p;
 }
@@ -69,13 +71,13 @@ inline std::uint64_t render_tile(const RenderParams& rp, const RenderVolumes& v,
     const int x = x0 + l % kTileWidth, y = y0 + l / kTileWidth;
     tile.in_image[l] = x < w && y < h;
     tile.ray[l] = camera_ray(rp.camera, float(x) + 0.5f, float(y) + 0.5f);
-    tile.setup[l] = tile.in_image[l] ? setup_ray(rp, v, tile.ray[l]) : RaySetup{};
+    tile.setup[l] = tile.in_image[l] ? setup_ray(rp, v, tile.ray[l], x, y) : RaySetup{};
   }
   const PacketRays<F> p = pack<F>(tile);
   AccumulatorT<F> acc;
   lane_int_t<F> samples = p.samples;
   march_volume(rp, v, -p.direction, p.origin, p.direction, p.u_origin, p.u_direction, p.t, p.t_end,
-               acc, samples);
+               p.jitter, acc, samples);
 
   alignas(64) double colour[3][kLanes], transmittance[kLanes];
   alignas(64) int counts[kLanes];

@@ -50,12 +50,13 @@ inline RenderRequest framed_request(const Scene& scene, int w, int h, double azi
   return r;
 }
 
-// The built-in scene's effects with changes, for comparisons over effects: 0 as the scene asks
-// (all, single scattering), 1 emission-absorption, 2 no shading, 3 no overlay or highlight,
-// 4 the bare integral (emission-absorption with none of them).
+// The built-in scene's effects with changes, for comparisons over effects: 0 all of them (the
+// scene's, with the highlight it leaves off by default), 1 emission-absorption, 2 no shading,
+// 3 no overlay or highlight, 4 the bare integral (emission-absorption with none of them).
 constexpr int kEffectVariants = 5;
 inline hvcast::v1::Effects effects_variant(int variant) {
   hvcast::v1::Effects fx = builtin_scene()->spec.effects();
+  fx.set_isosurface_highlight(true);
   if (variant == 1) fx.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
   if (variant == 2) fx.set_shading(false);
   if (variant == 3) {

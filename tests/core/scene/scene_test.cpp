@@ -21,6 +21,11 @@ std::string builtin_json() {
   return s.str();
 }
 
+StatusOr<Scene> load_json(const std::string& json) {
+  TempDir dir;
+  return load_scene_file(dir.write("scene.json", json));
+}
+
 std::string load_error(const std::string& json) {
   TempDir dir;
   auto s = load_scene_file(dir.write("scene.json", json));
@@ -94,6 +99,53 @@ TEST(Scene, RefusesOutOfRangeParameters) {
                                 "\"direction\": [0, 0, 0]"))
                 .find("light.direction: must not be the zero vector"),
             std::string::npos);
+}
+
+TEST(Scene, RefusesALookOutOfRangeNamingTheFieldAndItsRange) {
+  const std::string json = builtin_json();
+  EXPECT_NE(load_error(replaced(json, "\"ambient\": 0.35", "\"ambient\": 1.5"))
+                .find("look.shading.ambient must be in [0, 1], is 1.5"),
+            std::string::npos);
+  EXPECT_NE(load_error(replaced(json, "\"phase_g\": 0.0", "\"phase_g\": 1.0"))
+                .find("look.phase_g must be in [-0.99, 0.99]"),
+            std::string::npos);
+  EXPECT_NE(load_error(replaced(json, "\"depth_k1\": 1.0", "\"depth_k1\": 0"))
+                .find("look.depth_k1 must be in (0, 100]"),
+            std::string::npos);
+  EXPECT_NE(load_error(replaced(json, "\"highlight_threshold\": 0.5",
+                                "\"highlight_threshold\": 0.5, \"highlight_depth_bohr\": 1.5"))
+                .find("look.highlight_depth_bohr (the shell is 1 bohr thick) must be in (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(load_error(replaced(json, "\"colour\": [1.0, 1.0, 1.0]", "\"colour\": [1.0, 1.0]"))
+                .find("light.colour needs 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(load_error(replaced(json, "\"colour\": [1.0, 1.0, 1.0]", "\"colour\": [1, -1, 1]"))
+                .find("light.colour[1] must be in [0, 10]"),
+            std::string::npos);
+  EXPECT_NE(load_error(replaced(json, "\"shading\": {\"ambient\"",
+                                "\"near_atoms\": {\"shininess\": 0.5}, \"shading\": {\"ambient\""))
+                .find("look.near_atoms.shininess must be in [1, 1000]"),
+            std::string::npos);
+}
+
+TEST(Scene, ALookThatNamesTheDefaultsRendersAsOneThatNamesNothing) {
+  // The built-in scene spells its look out; without it every field keeps the same default.
+  auto with = load_json(builtin_json());
+  auto without = load_json(replaced(
+      builtin_json(),
+      "\"look\": {\"shading\": {\"ambient\": 0.35, \"diffuse\": 0.65, \"specular\": 0.35, "
+      "\"shininess\": 32},\n           \"depth_k1\": 1.0, \"depth_k2\": 0.6, \"albedo\": 1.0, "
+      "\"phase_g\": 0.0,\n           \"highlight_formula\": \"BANDED\", \"highlight_base\": 0.6, "
+      "\"highlight_threshold\": 0.5},",
+      ""));
+  ASSERT_TRUE(with.ok() && without.ok());
+  const SceneLook &a = with->look, &b = without->look;
+  EXPECT_EQ(a.shading.far.ambient, b.shading.far.ambient);
+  EXPECT_EQ(a.shading.far.shininess, b.shading.far.shininess);
+  EXPECT_EQ(a.shading.depth_k2, b.shading.depth_k2);
+  EXPECT_EQ(a.scattering.albedo, b.scattering.albedo);
+  EXPECT_EQ(a.highlight_base, b.highlight_base);
+  EXPECT_EQ(a.light_radiance.y, b.light_radiance.y);
 }
 
 TEST(Scene, RefusesDuplicateIdsAndEffectsWithoutTheirOutputs) {
