@@ -46,6 +46,7 @@ add_subdirectory(kernels)
 add_subdirectory(core)
 add_subdirectory(server)
 add_subdirectory(client)
+include(cmake/CheckLayers.cmake)
 
 if(HVCAST_BUILD_TESTS)
   enable_testing()

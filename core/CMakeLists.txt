@@ -56,7 +56,7 @@ target_link_libraries(hvcast_oggopus PUBLIC hvcast_status PkgConfig::OGG)
 hvcast_warnings(hvcast_oggopus)
 target_include_directories(hvcast_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(hvcast_core
-  PUBLIC hvcast::kernels hvcast::proto hvcast_status hvcast_base spdlog::spdlog Threads::Threads
+  PUBLIC hvcast::kernels hvcast::schema hvcast_status hvcast_base spdlog::spdlog Threads::Threads
   PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG PkgConfig::OPUS hvcast::oggopus)
 target_compile_definitions(hvcast_core
   PUBLIC HVCAST_HAVE_CUDA=$<IF:$<BOOL:${HVCAST_HAVE_CUDA}>,1,0>
