@@ -33,6 +33,7 @@ add_library(hvcast_core STATIC
   scene/evaluator.cpp
   scene/look.cpp
   backend/backend.cpp
+  backend/render_data.cpp
   backend/cpu_backend.cpp
   backend/thread_pool.cpp
   render/camera.cpp

@@ -1,5 +1,6 @@
 // The compute backend: the same per-sample functions (kernels/) run on CPU threads or as CUDA
-// kernels, chosen at run time. CPU is the reference and the fallback.
+// kernels, chosen at run time. CPU is the reference and the fallback. This header is the
+// interface only; the data it takes and returns is core/backend/render_data.h.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/backend/render_data.h"
 #include "core/backend/work_priority.h"
 #include "core/util/status.h"
 #include "kernels/field/grid_geometry.h"
@@ -25,61 +27,6 @@ enum class BackendKind { kCpu, kCuda, kAuto };
 const char* backend_kind_name(BackendKind kind);
 // "cpu", "cuda", "auto"; anything else is an error naming the value.
 StatusOr<BackendKind> parse_backend_kind(std::string_view text);
-
-// A volume's layout as the kernels see it: dimensions and float geometry (bohr).
-struct VolumeLayout {
-  GridDims dims;
-  GridGeometryT<float> geometry;
-};
-
-// The same dimensions and geometry (exactly: volumes made on one layout).
-bool same_layout(const VolumeLayout& a, const VolumeLayout& b);
-
-// A node's evaluated volume on its grid (float, x fastest). Immutable once made and shared by
-// pointer, so a backend may keep a device copy for as long as the volume lives.
-struct NodeVolume {
-  VolumeLayout layout;
-  std::vector<float> values;
-  std::size_t bytes() const { return values.size() * sizeof(float); }
-};
-
-// Everything one image needs: per-frame parameters (camera, march, effects, transfer function)
-// and the node volumes the kernels read. Plain data; no render state lives anywhere else.
-struct RenderFrame {
-  RenderParams params;
-  std::shared_ptr<const NodeVolume> geometry, colour;  // required, on one grid
-  std::shared_ptr<const NodeVolume> overlay;           // optional, same grid
-  std::shared_ptr<const NodeVolume> lighting;          // optional, its own grid
-  std::shared_ptr<const NodeVolume> gradient[3];       // optional, the geometry's grid
-  std::vector<AtomPaint> atoms;
-  // Interactive frames go before batch ones where both are rendering (the CPU pool's grains,
-  // CUDA's stream priorities), so a long batch frame never stalls a live view.
-  WorkPriority priority = WorkPriority::kInteractive;
-};
-
-// Which images a render returns; on CUDA each one is a device-to-host copy, so a server that
-// encodes 4:2:0 JPEG asks for the YUV planes alone (half the bytes of RGB).
-struct OutputFormats {
-  bool rgb8 = true;        // RenderOutput::rgb8
-  bool rgb_float = false;  // RenderOutput::rgb (tests, the accuracy report)
-  bool yuv420 = false;     // RenderOutput::yuv420
-  // 1..100: a baseline 4:2:0 JPEG of this quality encoded where the pixels are
-  // (RenderOutput::jpeg), so only the bitstream leaves the GPU. A backend without an encoder
-  // (Backend::jpeg_encoder() empty), or whose encoder fails on a frame, returns the YUV planes
-  // instead, for the caller to encode. 0: none.
-  int jpeg_quality = 0;
-};
-
-struct RenderOutput {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb8;    // width * height * 3, top row first, when asked for
-  std::vector<float> rgb;            // the same in float, when asked for
-  std::vector<std::uint8_t> yuv420;  // JFIF 4:2:0 planes (kernels/image/yuv420.h), when asked for
-  std::vector<std::uint8_t> jpeg;    // the backend's JPEG (OutputFormats::jpeg_quality), or empty
-  double jpeg_ms = 0.0;              // wall time of that encode and its copy back
-  std::uint64_t samples = 0;         // trilinear samples taken over the image
-  double kernel_ms = -1.0;           // device time of the ray-casting kernel; negative on CPU
-};
 
 struct DistanceTransformSettings {
   SeedParams seeds;

@@ -1,7 +1,7 @@
 // A grid as the kernels see it: dimensions plus float geometry.
 #pragma once
 
-#include "core/backend/backend.h"
+#include "core/backend/render_data.h"
 #include "core/field/grid.h"
 
 namespace hvc {

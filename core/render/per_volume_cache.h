@@ -8,7 +8,7 @@
 #include <mutex>
 #include <vector>
 
-#include "core/backend/backend.h"
+#include "core/backend/render_data.h"
 
 namespace hvc {
 

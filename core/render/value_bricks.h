@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "core/backend/backend.h"
+#include "core/backend/render_data.h"
 #include "kernels/render/ray_box.h"
 
 namespace hvc {
