@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 
 #include "client/connection.h"
 #include "core/audio/ogg_opus.h"
+#include "core/util/cli_args.h"
 #include "hvcast/v1/service.grpc.pb.h"
 
 namespace {
@@ -64,26 +66,40 @@ struct Args {
   std::exit(code);
 }
 
+// The flags each command takes (besides the connection flags): any other is an error, so a
+// mistyped flag is never silently ignored.
+const std::map<std::string, std::set<std::string>>& command_flags() {
+  static const std::map<std::string, std::set<std::string>> flags = {
+      {"list", {}},
+      {"describe", {"scene"}},
+      {"frame", {"scene", "time", "size", "orbit", "quality", "jpeg-quality", "out"}},
+      {"sweep",
+       {"scene", "from", "to", "frames", "orbit-deg", "size", "quality", "jpeg-quality",
+        "audio-probe", "audio-seconds", "out"}},
+      {"interact",
+       {"scene", "size", "seconds", "update-rate", "orbit-deg-per-s", "audio", "out", "quality",
+        "jpeg-quality"}},
+      {"create", {"scene", "size", "time", "quality", "jpeg-quality"}},
+      {"present", {"session", "token", "seconds", "orbit-deg-per-s", "play", "take-over", "out"}},
+      {"join", {"session", "token", "seconds", "out"}},
+      {"stats", {}},
+  };
+  return flags;
+}
+
+// Parsed as every hvcast tool parses numbers and sizes (core/util/cli_args.h).
 double number(const Args& a, const std::string& key, double fallback) {
   if (!a.has(key)) return fallback;
-  const std::string v = a.get(key);
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (end == v.c_str() || *end != '\0' || !std::isfinite(d)) {
-    die("--" + key + ": expected a number, got '" + v + "'");
-  }
-  return d;
+  auto v = hvc::parse_number_arg("--" + key, a.get(key));
+  if (!v.ok()) die(v.status().message());
+  return *v;
 }
 
 std::pair<int, int> image_size(const Args& a, int w, int h) {
   if (!a.has("size")) return {w, h};
-  const std::string v = a.get("size");
-  int x = 0, y = 0;
-  char tail = 0;
-  if (std::sscanf(v.c_str(), "%dx%d%c", &x, &y, &tail) != 2 || x < 1 || y < 1) {
-    die("--size: expected WxH, got '" + v + "'");
-  }
-  return {x, y};
+  auto v = hvc::parse_size_arg("--size", a.get("size"));
+  if (!v.ok()) die(v.status().message());
+  return {v->width, v->height};
 }
 
 v1::Quality quality(const Args& a) {
@@ -476,6 +492,11 @@ int main(int argc, char** argv) {
   if (!channel.ok()) die(channel.status().message());
   Client c(std::move(*channel));
   const std::string& cmd = a.positional[0];
+  if (const auto it = command_flags().find(cmd); it != command_flags().end()) {
+    for (const auto& [key, value] : a.values) {
+      if (!it->second.count(key)) die("'" + cmd + "' takes no --" + key + "\n" + usage());
+    }
+  }
   if (cmd == "list") return cmd_list(c);
   if (cmd == "describe") return cmd_describe(c, a);
   if (cmd == "frame") return cmd_frame(c, a);

@@ -93,6 +93,13 @@ TEST(ClientCli, ReportsAnUnreachableServerAndBadArguments) {
   EXPECT_NE(r.err.find("--size"), std::string::npos);
   r = run_tool("hvcast-client", "frobnicate");
   EXPECT_EQ(r.exit_code, 2);
+  // A mistyped flag is refused, not ignored (the frame would come out at the default size).
+  r = run_tool("hvcast-client", "frame --sise 320x240 --out x.jpg");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'frame' takes no --sise"), std::string::npos) << r.err;
+  r = run_tool("hvcast-client", "sweep --frames many --out d");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--frames"), std::string::npos) << r.err;
 }
 
 }  // namespace
