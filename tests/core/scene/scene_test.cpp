@@ -102,30 +102,27 @@ TEST(Scene, RefusesOutOfRangeParameters) {
 }
 
 TEST(Scene, RefusesALookOutOfRangeNamingTheFieldAndItsRange) {
-  const std::string json = builtin_json();
-  EXPECT_NE(load_error(replaced(json, "\"ambient\": 0.35", "\"ambient\": 1.5"))
-                .find("look.shading.ambient must be in [0, 1], is 1.5"),
-            std::string::npos);
-  EXPECT_NE(load_error(replaced(json, "\"phase_g\": 0.0", "\"phase_g\": 1.0"))
-                .find("look.phase_g must be in [-0.99, 0.99]"),
-            std::string::npos);
-  EXPECT_NE(load_error(replaced(json, "\"depth_k1\": 1.0", "\"depth_k1\": 0"))
-                .find("look.depth_k1 must be in (0, 100]"),
-            std::string::npos);
-  EXPECT_NE(load_error(replaced(json, "\"highlight_threshold\": 0.5",
-                                "\"highlight_threshold\": 0.5, \"highlight_depth_bohr\": 1.5"))
-                .find("look.highlight_depth_bohr (the shell is 1 bohr thick) must be in (0, 1]"),
-            std::string::npos);
-  EXPECT_NE(load_error(replaced(json, "\"colour\": [1.0, 1.0, 1.0]", "\"colour\": [1.0, 1.0]"))
-                .find("light.colour needs 3 numbers"),
-            std::string::npos);
-  EXPECT_NE(load_error(replaced(json, "\"colour\": [1.0, 1.0, 1.0]", "\"colour\": [1, -1, 1]"))
-                .find("light.colour[1] must be in [0, 10]"),
-            std::string::npos);
-  EXPECT_NE(load_error(replaced(json, "\"shading\": {\"ambient\"",
-                                "\"near_atoms\": {\"shininess\": 0.5}, \"shading\": {\"ambient\""))
-                .find("look.near_atoms.shininess must be in [1, 1000]"),
-            std::string::npos);
+  struct Case {
+    const char *from, *to, *message;
+  };
+  const Case cases[] = {
+      {"\"ambient\": 0.35", "\"ambient\": 1.5", "look.shading.ambient must be in [0, 1], is 1.5"},
+      {"\"phase_g\": 0.0", "\"phase_g\": 1.0", "look.phase_g must be in [-0.99, 0.99]"},
+      {"\"depth_k1\": 1.0", "\"depth_k1\": 0", "look.depth_k1 must be in (0, 100]"},
+      {"\"highlight_threshold\": 0.5",
+       "\"highlight_threshold\": 0.5, \"highlight_depth_bohr\": 1.5",
+       "look.highlight_depth_bohr (the shell is 1 bohr thick) must be in (0, 1]"},
+      {"\"colour\": [1.0, 1.0, 1.0]", "\"colour\": [1.0, 1.0]", "light.colour needs 3 numbers"},
+      {"\"colour\": [1.0, 1.0, 1.0]", "\"colour\": [1, -1, 1]",
+       "light.colour[1] must be in [0, 10]"},
+      {"\"shading\": {\"ambient\"",
+       "\"near_atoms\": {\"shininess\": 0.5}, \"shading\": {\"ambient\"",
+       "look.near_atoms.shininess must be in [1, 1000]"},
+  };
+  for (const Case& c : cases) {
+    const std::string error = load_error(replaced(builtin_json(), c.from, c.to));
+    EXPECT_NE(error.find(c.message), std::string::npos) << error;
+  }
 }
 
 TEST(Scene, ALookThatNamesTheDefaultsRendersAsOneThatNamesNothing) {
