@@ -252,8 +252,8 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
 // neighbouring pixels differ by large steps, so the rings become fine noise rather than blotches.
 // In double, so that the host and the device agree to far below a step's resolution.
 HVC_HD inline float ray_jitter(int x, int y, int frame) {
-  const double fx = double(x) + 5.588238 * double(frame & 63),
-               fy = double(y) + 5.588238 * double(frame & 63);
+  const double shift = 5.588238 * double(frame & 63);  // the pattern moves along the diagonal
+  const double fx = double(x) + shift, fy = double(y) + shift;
   const double inner = 0.06711056 * fx + 0.00583715 * fy;
   const double outer = 52.9829189 * (inner - std::floor(inner));
   return static_cast<float>(outer - std::floor(outer));

@@ -7,6 +7,7 @@
 
 #include "core/data/builtin.h"
 #include "core/field/cube_io.h"
+#include "core/field/sampled_field.h"
 #include "test_support.h"
 
 namespace hvc {
@@ -67,16 +68,10 @@ TEST(FindDensityMaxima, RecoversGaussianPeaksAtRandomSubVoxelPositionsOnASkewedG
       *Grid::create({20, 24, 28}, {0, 0, 0}, {0.3, 0, 0}, {0.05, 0.3, 0}, {0.02, 0.04, 0.3});
   for (int trial = 0; trial < 10; ++trial) {
     const Vec3d centre = grid.geometry.world_from_index({10 + u(rng), 12 + u(rng), 14 + u(rng)});
-    ScalarField f;
-    f.grid = grid;
-    f.values.resize(grid.dims.count());
-    for (int k = 0; k < 28; ++k)
-      for (int j = 0; j < 24; ++j)
-        for (int i = 0; i < 20; ++i) {
-          const Vec3d p = grid.world_from_voxel(i, j, k);
-          const Vec3d r = p - centre;
-          f.at(i, j, k) = 2.0 * std::exp(-4.0 * dot(r, r));
-        }
+    const ScalarField f = testing::sampled_field(grid, "", [&](Vec3d p) {
+      const Vec3d r = p - centre;
+      return 2.0 * std::exp(-4.0 * dot(r, r));
+    });
     const auto maxima = find_density_maxima(f);
     ASSERT_EQ(maxima.size(), 1u);
     // One Newton step on ln(density) is exact for a Gaussian, on a skewed grid too.

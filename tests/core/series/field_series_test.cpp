@@ -13,6 +13,7 @@
 #include "core/chem/elements.h"
 #include "core/chem/rigid_fit.h"
 #include "core/data/builtin.h"
+#include "core/field/sampled_field.h"
 #include "core/field/volume_layout.h"
 #include "core/scene/scene.h"
 #include "core/series/path_maxima.h"
@@ -150,22 +151,14 @@ TEST(FieldSeries, RefusesManifestsWithUnknownKeysOrMissingFiles) {
 
 // A Gaussian density peak per atom (what a basis set puts at a nucleus), sampled on `grid`.
 ScalarField molecule_density(const Grid& grid, const std::vector<Atom>& atoms) {
-  ScalarField f;
-  f.grid = grid;
-  f.name = "density";
-  f.values.resize(grid.dims.count());
-  std::size_t n = 0;
-  for (int k = 0; k < grid.dims.nz; ++k)
-    for (int j = 0; j < grid.dims.ny; ++j)
-      for (int i = 0; i < grid.dims.nx; ++i, ++n) {
-        double v = 0;
-        for (const Atom& a : atoms) {
-          const Vec3d r = grid.world_from_voxel(i, j, k) - a.pos_bohr;
-          v += a.z * std::exp(-dot(r, r) / 0.5);
-        }
-        f.values[n] = v;
-      }
-  return f;
+  return testing::sampled_field(grid, "density", [&](Vec3d p) {
+    double v = 0;
+    for (const Atom& a : atoms) {
+      const Vec3d r = p - a.pos_bohr;
+      v += a.z * std::exp(-dot(r, r) / 0.5);
+    }
+    return v;
+  });
 }
 
 TEST(FieldSeries, FramesOnDifferentGridsAreResampledOntoOneWorldGridAndSaySo) {

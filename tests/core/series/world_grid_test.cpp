@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/field/sampled_field.h"
+
 namespace hvc {
 namespace {
 
@@ -10,18 +12,8 @@ Grid box(Vec3d origin, double h, GridDims d) {
 }
 
 ScalarField linear_field(const Grid& g) {
-  ScalarField f;
-  f.grid = g;
-  f.name = "linear";
-  f.values.resize(g.dims.count());
-  std::size_t n = 0;
-  for (int k = 0; k < g.dims.nz; ++k)
-    for (int j = 0; j < g.dims.ny; ++j)
-      for (int i = 0; i < g.dims.nx; ++i, ++n) {
-        const Vec3d p = g.world_from_voxel(i, j, k);
-        f.values[n] = 1.0 + 0.5 * p.x - 0.25 * p.y + 2.0 * p.z;
-      }
-  return f;
+  return testing::sampled_field(g, "linear",
+                                [](Vec3d p) { return 1.0 + 0.5 * p.x - 0.25 * p.y + 2.0 * p.z; });
 }
 
 TEST(WorldGrid, IsTheUnionOfTheBoxesAtTheFinestSpacing) {
