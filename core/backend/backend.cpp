@@ -27,11 +27,11 @@ StatusOr<BackendKind> parse_backend_kind(std::string_view text) {
   return invalid_argument("backend must be cpu, cuda or auto, not '" + std::string(text) + "'");
 }
 
-Status check_volume(const VolumeLayout& layout, const std::vector<float>& values,
-                    const char* what) {
+Status check_volume(const NodeVolume& volume, const char* what) {
+  const VolumeLayout& layout = volume.layout;
   if (layout.dims.count() == 0) return invalid_argument(std::string(what) + ": empty grid");
-  if (values.size() != layout.dims.count()) {
-    return invalid_argument(std::string(what) + ": " + std::to_string(values.size()) +
+  if (volume.size() != layout.dims.count()) {
+    return invalid_argument(std::string(what) + ": " + std::to_string(volume.size()) +
                             " values for a grid of " + std::to_string(layout.dims.count()));
   }
   return ok_status();
@@ -44,9 +44,10 @@ float grid_diagonal(const VolumeLayout& layout) {
   return std::max(length(far - layout.geometry.origin), 1e-3f);
 }
 
-Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
-                                Vec3f light_direction, LightSweep& sweep, int& na, int& nb) {
-  HVC_RETURN_IF_ERROR(check_volume(layout, extinction, "lighting volume input"));
+Status plan_light_transmittance(const NodeVolume& extinction, Vec3f light_direction,
+                                LightSweep& sweep, int& na, int& nb) {
+  HVC_RETURN_IF_ERROR(check_volume(extinction, "lighting volume input"));
+  const VolumeLayout& layout = extinction.layout;
   if (!plan_light_sweep(layout.geometry, layout.dims, light_direction, sweep)) {
     return invalid_argument("light direction must be a finite, non-zero vector");
   }
@@ -67,7 +68,7 @@ Status check_output_formats(const OutputFormats& formats) {
   return ok_status();
 }
 
-Status check_combine_sdf(const std::vector<float>& a, const std::vector<float>& b) {
+Status check_combine_sdf(const NodeVolume& a, const NodeVolume& b) {
   if (a.size() != b.size()) {
     return invalid_argument("SDF operation: inputs of " + std::to_string(a.size()) + " and " +
                             std::to_string(b.size()) + " voxels");
@@ -75,9 +76,9 @@ Status check_combine_sdf(const std::vector<float>& a, const std::vector<float>& 
   return ok_status();
 }
 
-Status check_extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
-                               const VolumeLayout& lit, Vec3f ratio) {
-  HVC_RETURN_IF_ERROR(check_volume(shape_layout, shape, "extinction input"));
+Status check_extinction_volume(const NodeVolume& shape, const VolumeLayout& lit, Vec3f ratio) {
+  HVC_RETURN_IF_ERROR(check_volume(shape, "extinction input"));
+  const VolumeLayout& shape_layout = shape.layout;
   for (int a = 0; a < 3; ++a) {
     if (lit.dims[a] < 1 || !(ratio[a] > 0.0f) ||
         (lit.dims[a] - 1) * ratio[a] > float(shape_layout.dims[a] - 1) + 1e-3f) {
@@ -92,8 +93,8 @@ Status check_render_frame(const RenderFrame& frame) {
   if (!frame.geometry || !frame.colour) {
     return invalid_argument("render: the geometry and colour volumes are required");
   }
-  HVC_RETURN_IF_ERROR(check_volume(frame.geometry->layout, frame.geometry->values, "geometry"));
-  HVC_RETURN_IF_ERROR(check_volume(frame.colour->layout, frame.colour->values, "colour"));
+  HVC_RETURN_IF_ERROR(check_volume(*frame.geometry, "geometry"));
+  HVC_RETURN_IF_ERROR(check_volume(*frame.colour, "colour"));
   // The kernels index these volumes with the geometry's index-space position (one transform
   // per sample for all of them).
   auto same_grid = [&](const NodeVolume& v) {
@@ -102,18 +103,18 @@ Status check_render_frame(const RenderFrame& frame) {
   if (!same_grid(*frame.colour))
     return invalid_argument("render: colour volume is on another grid");
   if (frame.overlay) {
-    HVC_RETURN_IF_ERROR(check_volume(frame.overlay->layout, frame.overlay->values, "overlay"));
+    HVC_RETURN_IF_ERROR(check_volume(*frame.overlay, "overlay"));
     if (!same_grid(*frame.overlay)) {
       return invalid_argument("render: overlay volume is on another grid");
     }
   }
   for (const auto& g : frame.gradient) {
     if (!g) continue;
-    HVC_RETURN_IF_ERROR(check_volume(g->layout, g->values, "gradient"));
+    HVC_RETURN_IF_ERROR(check_volume(*g, "gradient"));
     if (!same_grid(*g)) return invalid_argument("render: gradient volume is on another grid");
   }
   if (frame.lighting) {
-    HVC_RETURN_IF_ERROR(check_volume(frame.lighting->layout, frame.lighting->values, "lighting"));
+    HVC_RETURN_IF_ERROR(check_volume(*frame.lighting, "lighting"));
   }
   if (p.camera.width < 1 || p.camera.height < 1 || p.camera.width > kMaxImageSide ||
       p.camera.height > kMaxImageSide) {
@@ -131,6 +132,64 @@ Status check_render_frame(const RenderFrame& frame) {
     return invalid_argument("render: trace epsilon must be > 0 and skip margin >= 0");
   }
   return ok_status();
+}
+
+namespace {
+// A host volume of `values` (copied: the host entry points below are for tests and tools).
+NodeVolume host_volume(const VolumeLayout& layout, const std::vector<float>& values) {
+  return NodeVolume(layout, values);
+}
+// The result's values into `out`.
+Status bring_back(const StatusOr<VolumePtr>& made, std::vector<float>& out) {
+  if (!made.ok()) return made.status();
+  const VolumePtr& v = *made;
+  HVC_RETURN_IF_ERROR(v->wait_ready());
+  out = v->values();
+  return ok_status();
+}
+}  // namespace
+
+Status Backend::signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
+                                const DistanceTransformSettings& settings,
+                                std::vector<float>& sdf) {
+  return bring_back(make_signed_distance(host_volume(layout, field), settings), sdf);
+}
+
+Status Backend::light_transmittance(const VolumeLayout& layout,
+                                    const std::vector<float>& extinction, Vec3f light_direction,
+                                    std::vector<float>& transmittance) {
+  return bring_back(make_transmittance(host_volume(layout, extinction), light_direction),
+                    transmittance);
+}
+
+Status Backend::warp_blend(const WarpBlend& blend, std::vector<float>& out) {
+  return bring_back(make_warp_blend(blend, volume_layout(blend.dims, blend.geometry), nullptr),
+                    out);
+}
+
+Status Backend::voxelise_primitives(const VolumeLayout& layout,
+                                    const std::vector<SdfPrimitive>& primitives, float empty,
+                                    std::vector<float>& out) {
+  return bring_back(make_primitives(layout, primitives, empty), out);
+}
+
+Status Backend::combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
+                            const std::vector<float>& b, std::vector<float>& out) {
+  // The inputs' own lengths are what the operation checks; their layouts are only a carrier.
+  VolumeLayout la, lb;
+  la.dims = {static_cast<int>(a.size()), 1, 1};
+  lb.dims = {static_cast<int>(b.size()), 1, 1};
+  if (a.empty() && b.empty()) {
+    out.clear();
+    return ok_status();
+  }
+  return bring_back(make_combination(op, smoothness, host_volume(la, a), host_volume(lb, b)), out);
+}
+
+Status Backend::extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
+                                  const VolumeLayout& lit, Vec3f ratio,
+                                  const TransferFunctionParams& tf, std::vector<float>& sigma) {
+  return bring_back(make_extinction(host_volume(shape_layout, shape), lit, ratio, tf), sigma);
 }
 
 void log_backend_info(const std::string& message) { log::get("backend")->info(message); }

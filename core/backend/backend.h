@@ -33,6 +33,8 @@ struct DistanceTransformSettings {
   int correction_passes = 2;  // feature-transform corrections over the 26 neighbours
 };
 
+using VolumePtr = std::shared_ptr<const NodeVolume>;
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -47,40 +49,61 @@ class Backend {
   virtual Status sample_points(const std::vector<float>& volume, GridDims dims,
                                const std::vector<Vec3f>& points, std::vector<float>& out) = 0;
 
+  // The scene tree's node operations (kernels/sdf/node_ops.h and the passes they call), each
+  // returning a new node volume. A backend with a device keeps it resident there (inputs made
+  // by the same backend are read where they are; host inputs are uploaded for the call), so a
+  // chain of nodes runs device to device and its work is queued without waiting: values() or
+  // wait_ready() on the result waits for it. The CPU backend returns host volumes.
+  //
   // Signed distance (bohr, negative inside) to the isosurface of `field`: exact separable EDT
   // (feature transform) from sub-voxel seeds, then correction passes. Where no voxel crosses the
   // isovalue, +/- the grid's diagonal (outside / inside everywhere).
-  virtual Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
-                                 const DistanceTransformSettings& settings,
-                                 std::vector<float>& sdf) = 0;
-
+  virtual StatusOr<VolumePtr> make_signed_distance(const NodeVolume& field,
+                                                   const DistanceTransformSettings& settings) = 0;
   // Transmittance in [0, 1] toward a directional light travelling along `light_direction`
   // (world), through `extinction` (per bohr), by one sweep of slices.
-  // Device time of the kernels of the last signed_distance / light_transmittance call, ms
-  // (transfers excluded); negative where the backend does not measure it (CPU).
+  virtual StatusOr<VolumePtr> make_transmittance(const NodeVolume& extinction,
+                                                 Vec3f light_direction) = 0;
+  // The field at a time between two frames of a series, warped so its nuclei follow the atoms
+  // (kernels/field/motion_warp.h; FieldSeries::warp_plan makes the request), on `layout` (the
+  // points of blend.dims). `frames_owner` owns the frames blend points into, and keeps them
+  // unchanged while it lives: a backend may keep its copies of them until it is gone (null:
+  // copied for this call only).
+  virtual StatusOr<VolumePtr> make_warp_blend(const WarpBlend& blend, const VolumeLayout& layout,
+                                              const std::shared_ptr<const void>& frames_owner) = 0;
+  // The union of `primitives` voxelised on `layout` (`empty` where there are none).
+  virtual StatusOr<VolumePtr> make_primitives(const VolumeLayout& layout,
+                                              const std::vector<SdfPrimitive>& primitives,
+                                              float empty) = 0;
+  // a and b combined voxel by voxel.
+  virtual StatusOr<VolumePtr> make_combination(SdfCombine op, float smoothness, const NodeVolume& a,
+                                               const NodeVolume& b) = 0;
+  // The transfer function's extinction of `shape` on the lighting grid `lit`, whose index steps
+  // are `ratio` shape steps.
+  virtual StatusOr<VolumePtr> make_extinction(const NodeVolume& shape, const VolumeLayout& lit,
+                                              Vec3f ratio, const TransferFunctionParams& tf) = 0;
+  // `volume` where this backend computes: a resident copy on a device, the volume itself on the
+  // CPU (or where it is already resident here).
+  virtual StatusOr<VolumePtr> make_resident(const VolumePtr& volume) { return volume; }
+
+  // Device time of the kernels of the last node operation, ms (transfers excluded; waits for
+  // that operation); negative where the backend does not measure it (CPU).
   virtual double last_kernel_ms() const { return -1.0; }
 
-  virtual Status light_transmittance(const VolumeLayout& layout,
-                                     const std::vector<float>& extinction, Vec3f light_direction,
-                                     std::vector<float>& transmittance) = 0;
-
-  // The scene tree's geometric nodes (kernels/sdf/node_ops.h), so that every node runs on the
-  // backend: the union of `primitives` voxelised on `layout` (`empty` where there are none);
-  // a and b combined voxel by voxel; and the transfer function's extinction of `shape` (on
-  // shape_layout) on the lighting grid `lit`, whose index steps are `ratio` shape steps.
-  // The field at a time between two frames of a series, warped so its nuclei follow the atoms
-  // (kernels/field/motion_warp.h; FieldSeries::warp_plan makes the request), as floats at the
-  // points of blend.dims.
-  virtual Status warp_blend(const WarpBlend& blend, std::vector<float>& out) = 0;
-  virtual Status voxelise_primitives(const VolumeLayout& layout,
-                                     const std::vector<SdfPrimitive>& primitives, float empty,
-                                     std::vector<float>& out) = 0;
-  virtual Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
-                             const std::vector<float>& b, std::vector<float>& out) = 0;
-  virtual Status extinction_volume(const VolumeLayout& shape_layout,
-                                   const std::vector<float>& shape, const VolumeLayout& lit,
-                                   Vec3f ratio, const TransferFunctionParams& tf,
-                                   std::vector<float>& sigma) = 0;
+  // The same operations from and to host vectors (tests, tools): each result is brought back.
+  Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
+                         const DistanceTransformSettings& settings, std::vector<float>& sdf);
+  Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
+                             Vec3f light_direction, std::vector<float>& transmittance);
+  Status warp_blend(const WarpBlend& blend, std::vector<float>& out);
+  Status voxelise_primitives(const VolumeLayout& layout,
+                             const std::vector<SdfPrimitive>& primitives, float empty,
+                             std::vector<float>& out);
+  Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
+                     const std::vector<float>& b, std::vector<float>& out);
+  Status extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
+                           const VolumeLayout& lit, Vec3f ratio, const TransferFunctionParams& tf,
+                           std::vector<float>& sigma);
 
   // Ray casts one image (kernels/render/ray_march.h per pixel) and fills the outputs `formats`
   // asks for (at least one); the others are left empty. Safe to call from several threads.
@@ -118,17 +141,16 @@ inline constexpr int kMaxImageSide = 8192;
 Status check_render_frame(const RenderFrame& frame);
 Status check_output_formats(const OutputFormats& formats);
 // Input checks of the node operations above, shared by both backends.
-Status check_combine_sdf(const std::vector<float>& a, const std::vector<float>& b);
-Status check_extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
-                               const VolumeLayout& lit, Vec3f ratio);
+Status check_combine_sdf(const NodeVolume& a, const NodeVolume& b);
+Status check_extinction_volume(const NodeVolume& shape, const VolumeLayout& lit, Vec3f ratio);
 
 // Checks shared by every backend before it runs a distance transform or a light sweep.
-Status check_volume(const VolumeLayout& layout, const std::vector<float>& values, const char* what);
+Status check_volume(const NodeVolume& volume, const char* what);
 struct LightSweep;
 // Checks the input and plans the slice sweep for both backends: the sweep, and the extents na, nb
 // of the two axes within a slice.
-Status plan_light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
-                                Vec3f light_direction, LightSweep& sweep, int& na, int& nb);
+Status plan_light_transmittance(const NodeVolume& extinction, Vec3f light_direction,
+                                LightSweep& sweep, int& na, int& nb);
 // The grid's diagonal length, bohr: the distance reported where a field has no surface.
 float grid_diagonal(const VolumeLayout& layout);
 

@@ -82,10 +82,11 @@ class CpuBackend final : public Backend {
     return ok_status();
   }
 
-  Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
-                         const DistanceTransformSettings& settings,
-                         std::vector<float>& sdf) override {
-    HVC_RETURN_IF_ERROR(check_volume(layout, field, "distance transform input"));
+  StatusOr<VolumePtr> make_signed_distance(const NodeVolume& input,
+                                           const DistanceTransformSettings& settings) override {
+    HVC_RETURN_IF_ERROR(check_volume(input, "distance transform input"));
+    const VolumeLayout& layout = input.layout;
+    const std::vector<float>& field = input.values();
     const GridDims d = layout.dims;
     const std::size_t n = d.count();
     std::vector<float> d2a(n), d2b(n);
@@ -119,23 +120,20 @@ class CpuBackend final : public Backend {
       });
       std::swap(current, spare);
     }
-    sdf.resize(n);
     const float empty = grid_diagonal(layout);
-    for_each_voxel(d, [&](int i, int j, int k) {
-      sdf[voxel_index(d, i, j, k)] = signed_distance_from_feature(
-          current, seeds.data(), field.data(), settings.seeds, d, layout.geometry, empty, i, j, k);
+    return volume_of(layout, [&](int i, int j, int k) {
+      return signed_distance_from_feature(current, seeds.data(), field.data(), settings.seeds, d,
+                                          layout.geometry, empty, i, j, k);
     });
-    return ok_status();
   }
 
-  Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
-                             Vec3f light_direction, std::vector<float>& transmittance) override {
+  StatusOr<VolumePtr> make_transmittance(const NodeVolume& input, Vec3f light_direction) override {
     LightSweep sweep;
     int na = 0, nb = 0;
-    HVC_RETURN_IF_ERROR(
-        plan_light_transmittance(layout, extinction, light_direction, sweep, na, nb));
-    const GridDims d = layout.dims;
-    transmittance.assign(d.count(), 1.0f);
+    HVC_RETURN_IF_ERROR(plan_light_transmittance(input, light_direction, sweep, na, nb));
+    const std::vector<float>& extinction = input.values();
+    const GridDims d = input.layout.dims;
+    std::vector<float> transmittance(d.count(), 1.0f);
     for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
       pool_.parallel_for(nb, [&](long long b0, long long b1) {
         for (long long b = b0; b < b1; ++b)
@@ -145,48 +143,45 @@ class CpuBackend final : public Backend {
           }
       });
     }
-    return ok_status();
+    return VolumePtr(std::make_shared<NodeVolume>(input.layout, std::move(transmittance)));
   }
 
-  Status warp_blend(const WarpBlend& blend, std::vector<float>& out) override {
-    out.resize(blend.dims.count());
-    for_each_voxel(blend.dims, [&](int i, int j, int k) {
-      out[voxel_index(blend.dims, i, j, k)] = static_cast<float>(warp_blend_value(blend, i, j, k));
+  StatusOr<VolumePtr> make_warp_blend(const WarpBlend& blend, const VolumeLayout& layout,
+                                      const std::shared_ptr<const void>&) override {
+    if (!(layout.dims == blend.dims)) return invalid_argument("warp: layout and blend differ");
+    return volume_of(layout, [&](int i, int j, int k) {
+      return static_cast<float>(warp_blend_value(blend, i, j, k));
     });
-    return ok_status();
   }
 
-  Status voxelise_primitives(const VolumeLayout& layout,
-                             const std::vector<SdfPrimitive>& primitives, float empty,
-                             std::vector<float>& out) override {
-    out.resize(layout.dims.count());
-    for_each_voxel(layout.dims, [&](int i, int j, int k) {
-      out[voxel_index(layout.dims, i, j, k)] = primitives_voxel(
-          layout.geometry, primitives.data(), static_cast<int>(primitives.size()), empty, i, j, k);
+  StatusOr<VolumePtr> make_primitives(const VolumeLayout& layout,
+                                      const std::vector<SdfPrimitive>& primitives,
+                                      float empty) override {
+    return volume_of(layout, [&](int i, int j, int k) {
+      return primitives_voxel(layout.geometry, primitives.data(),
+                              static_cast<int>(primitives.size()), empty, i, j, k);
     });
-    return ok_status();
   }
 
-  Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
-                     const std::vector<float>& b, std::vector<float>& out) override {
-    HVC_RETURN_IF_ERROR(check_combine_sdf(a, b));
-    out.resize(a.size());
+  StatusOr<VolumePtr> make_combination(SdfCombine op, float smoothness, const NodeVolume& va,
+                                       const NodeVolume& vb) override {
+    HVC_RETURN_IF_ERROR(check_combine_sdf(va, vb));
+    const std::vector<float>& a = va.values();
+    const std::vector<float>& b = vb.values();
+    std::vector<float> out(a.size());
     pool_.parallel_for(static_cast<long long>(a.size()), [&](long long lo, long long hi) {
       for (long long i = lo; i < hi; ++i) out[i] = hvc::combine_sdf(op, a[i], b[i], smoothness);
     });
-    return ok_status();
+    return VolumePtr(std::make_shared<NodeVolume>(va.layout, std::move(out)));
   }
 
-  Status extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
-                           const VolumeLayout& lit, Vec3f ratio, const TransferFunctionParams& tf,
-                           std::vector<float>& sigma) override {
-    HVC_RETURN_IF_ERROR(check_extinction_volume(shape_layout, shape, lit, ratio));
-    sigma.resize(lit.dims.count());
-    for_each_voxel(lit.dims, [&](int i, int j, int k) {
-      sigma[voxel_index(lit.dims, i, j, k)] =
-          extinction_voxel(shape.data(), shape_layout.dims, ratio, tf, i, j, k);
+  StatusOr<VolumePtr> make_extinction(const NodeVolume& shape, const VolumeLayout& lit, Vec3f ratio,
+                                      const TransferFunctionParams& tf) override {
+    HVC_RETURN_IF_ERROR(check_extinction_volume(shape, lit, ratio));
+    const std::vector<float>& values = shape.values();
+    return volume_of(lit, [&](int i, int j, int k) {
+      return extinction_voxel(values.data(), shape.layout.dims, ratio, tf, i, j, k);
     });
-    return ok_status();
   }
 
   Status render(const RenderFrame& frame, const OutputFormats& formats,
@@ -194,7 +189,7 @@ class CpuBackend final : public Backend {
     HVC_RETURN_IF_ERROR(check_output_formats(formats));
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
     const RenderVolumes volumes = make_render_volumes(
-        frame, [](const NodeVolume& v) { return v.values.data(); },
+        frame, [](const NodeVolume& v) { return v.values().data(); },
         [](const NodeVolume&) { return 0ull; }, frame.atoms.data());
     const RenderParams& rp = frame.params;
     const int w = rp.camera.width, h = rp.camera.height;
@@ -243,6 +238,15 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  // A host volume on `layout` whose voxel (i, j, k) is value(i, j, k), z slabs over the pool.
+  template <typename Value>
+  VolumePtr volume_of(const VolumeLayout& layout, Value&& value) {
+    std::vector<float> out(layout.dims.count());
+    for_each_voxel(layout.dims, [&](int i, int j, int k) {
+      out[voxel_index(layout.dims, i, j, k)] = value(i, j, k);
+    });
+    return std::make_shared<NodeVolume>(layout, std::move(out));
+  }
   // Runs fn(i, j, k) over the grid, z slabs spread over the pool.
   template <typename Fn>
   void for_each_voxel(GridDims d, Fn&& fn) {

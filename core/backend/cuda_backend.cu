@@ -21,54 +21,104 @@
 namespace hvc {
 namespace {
 
-// Device memory owned for the duration of one call.
-template <typename T>
-struct DeviceBuffer {
-  T* ptr = nullptr;
-  ~DeviceBuffer() {
-    if (ptr != nullptr) cudaFree(ptr);
-  }
-  Status allocate(std::size_t count) {
-    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&ptr, count * sizeof(T)));
-    return ok_status();
-  }
-  Status upload(const std::vector<T>& host) {
-    HVC_RETURN_IF_ERROR(allocate(host.size()));
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMemcpy(ptr, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice));
-    return ok_status();
-  }
-  Status download(std::vector<T>& host, std::size_t count) const {
-    host.resize(count);
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMemcpy(host.data(), ptr, count * sizeof(T), cudaMemcpyDeviceToHost));
-    return ok_status();
-  }
-};
-
-// Device time between start() and stop() on a stream (the default one unless given).
-struct KernelTimer {
-  cudaEvent_t begin = nullptr, end = nullptr;
+// The stream every node operation runs on, in order, with the lock that keeps one thread's
+// enqueues (and the light sweep's graph capture) from interleaving with another's, and the
+// events that time the last operation. Node volumes made on it hold it, so it outlives them.
+struct NodeStream {
   cudaStream_t stream = nullptr;
-  ~KernelTimer() {
+  cudaEvent_t begin = nullptr, end = nullptr;
+  bool timed = false;  // begin and end were recorded around an operation
+  // Recursive: a volume dropped while an operation holds the lock frees its memory on the
+  // stream from the same thread.
+  std::recursive_mutex mutex;
+  ~NodeStream() {
     if (begin) cudaEventDestroy(begin);
     if (end) cudaEventDestroy(end);
+    if (stream) cudaStreamDestroy(stream);
   }
-  Status start() {
+  // Non-blocking: a capturing stream that synchronised implicitly with the legacy default
+  // stream would make other threads' work on that stream fail during the capture.
+  Status create() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&begin));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&end));
-    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(begin, stream));
-    return ok_status();
-  }
-  Status stop(double& ms) {
-    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(end, stream));
-    HVC_CUDA_RETURN_IF_ERROR(cudaEventSynchronize(end));
-    float f = 0;
-    HVC_CUDA_RETURN_IF_ERROR(cudaEventElapsedTime(&f, begin, end));
-    ms = f;
     return ok_status();
   }
 };
+using NodeLock = std::lock_guard<std::recursive_mutex>;
+
+// Device memory of one operation, allocated and freed in the stream's order (the memory pool
+// reuses it; nothing waits): freed once the work queued before the free is done.
+template <typename T>
+struct StreamBuffer {
+  explicit StreamBuffer(cudaStream_t s) : stream(s) {}
+  StreamBuffer(const StreamBuffer&) = delete;
+  StreamBuffer& operator=(const StreamBuffer&) = delete;
+  ~StreamBuffer() {
+    if (ptr != nullptr) cudaFreeAsync(ptr, stream);
+  }
+  Status allocate(std::size_t count) {
+    void* p = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMallocAsync(&p, std::max<std::size_t>(count, 1) * sizeof(T), stream));
+    ptr = static_cast<T*>(p);
+    return ok_status();
+  }
+  // From pageable memory: the copy is staged before the call returns, so `host` may go.
+  Status upload(const T* host, std::size_t count) {
+    HVC_RETURN_IF_ERROR(allocate(count));
+    if (count > 0) {
+      HVC_CUDA_RETURN_IF_ERROR(
+          cudaMemcpyAsync(ptr, host, count * sizeof(T), cudaMemcpyHostToDevice, stream));
+    }
+    return ok_status();
+  }
+  T* ptr = nullptr;
+  cudaStream_t stream;
+};
+
+// A node volume resident on the device: made on the node stream and read there by later
+// operations (in stream order) and by renders (after ready); freed in stream order.
+class CudaVolume final : public VolumeStorage {
+ public:
+  CudaVolume(std::shared_ptr<NodeStream> node, float* data) : node_(std::move(node)), data_(data) {}
+  ~CudaVolume() override {
+    NodeLock lock(node_->mutex);
+    if (ready_) cudaEventDestroy(ready_);
+    cudaFreeAsync(data_, node_->stream);
+  }
+  Status download(float* host, std::size_t count) const override {
+    NodeLock lock(node_->mutex);
+    // To pageable memory: returns once the copy (and the stream's work before it) is done.
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMemcpyAsync(host, data_, count * sizeof(float), cudaMemcpyDeviceToHost, node_->stream));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(node_->stream));
+    return ok_status();
+  }
+  Status wait() const override {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventSynchronize(ready_));
+    return ok_status();
+  }
+  // After the kernels that fill it were queued.
+  Status mark_ready() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventCreateWithFlags(&ready_, cudaEventDisableTiming));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(ready_, node_->stream));
+    return ok_status();
+  }
+  float* data() const { return data_; }
+  const NodeStream* node() const { return node_.get(); }
+
+ private:
+  std::shared_ptr<NodeStream> node_;
+  float* data_;
+  cudaEvent_t ready_ = nullptr;
+};
+
+// The device copy of `v` where it is resident on `node`'s backend, else null.
+const CudaVolume* resident_on(const NodeVolume& v, const NodeStream* node) {
+  const auto* c = dynamic_cast<const CudaVolume*>(v.resident());
+  return c != nullptr && c->node() == node ? c : nullptr;
+}
 
 // A node volume on the device: its values in global memory, and where textures are on, the same
 // values in a 3D array behind a texture object.
@@ -82,7 +132,7 @@ struct DeviceVolume {
 // it (a new time, an eviction). Expired entries are freed at the next lookup.
 class DeviceVolumeCache {
  public:
-  explicit DeviceVolumeCache(bool textures) : textures_(textures) {}
+  DeviceVolumeCache(bool textures, const NodeStream* node) : textures_(textures), node_(node) {}
   ~DeviceVolumeCache() {
     for (auto& [key, e] : entries_) release(e);
   }
@@ -90,8 +140,8 @@ class DeviceVolumeCache {
     purge_expired();
     auto it = entries_.find(volume.get());
     if (it != entries_.end()) return it->second.view();
-    Entry e{volume, nullptr, nullptr, 0};
-    const Status made = upload(*volume, e);
+    Entry e{volume, nullptr, nullptr, 0, false};
+    const Status made = copy_of(*volume, e);
     if (!made.ok()) {
       release(e);
       return made;
@@ -106,12 +156,20 @@ class DeviceVolumeCache {
     float* data;
     cudaArray_t array;
     cudaTextureObject_t texture;
+    bool borrowed;  // data is the resident volume's own
     DeviceVolume view() const { return {data, static_cast<unsigned long long>(texture)}; }
   };
-  Status upload(const NodeVolume& volume, Entry& e) {
-    HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume.bytes()));
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMemcpy(e.data, volume.values.data(), volume.bytes(), cudaMemcpyHostToDevice));
+  Status copy_of(const NodeVolume& volume, Entry& e) {
+    if (const CudaVolume* resident = resident_on(volume, node_)) {
+      // Made by a node operation: read where it is, once that work is done.
+      HVC_RETURN_IF_ERROR(resident->wait());
+      e.data = resident->data();
+      e.borrowed = true;
+    } else {
+      HVC_CUDA_RETURN_IF_ERROR(cudaMalloc(&e.data, volume.bytes()));
+      HVC_CUDA_RETURN_IF_ERROR(
+          cudaMemcpy(e.data, volume.values().data(), volume.bytes(), cudaMemcpyHostToDevice));
+    }
     if (textures_) HVC_RETURN_IF_ERROR(make_texture(volume, e));
     // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copies
     // from their own non-blocking streams, so wait for them here (once per volume).
@@ -119,16 +177,16 @@ class DeviceVolumeCache {
     return ok_status();
   }
   static Status make_texture(const NodeVolume& volume, Entry& e) {
+    // From the device copy just made (or borrowed).
     const GridDims d = volume.layout.dims;
     const cudaExtent extent = make_cudaExtent(d.nx, d.ny, d.nz);
     const cudaChannelFormatDesc format = cudaCreateChannelDesc<float>();
     HVC_CUDA_RETURN_IF_ERROR(cudaMalloc3DArray(&e.array, &format, extent));
     cudaMemcpy3DParms copy{};
-    copy.srcPtr = make_cudaPitchedPtr(const_cast<float*>(volume.values.data()),
-                                      d.nx * sizeof(float), d.nx, d.ny);
+    copy.srcPtr = make_cudaPitchedPtr(e.data, d.nx * sizeof(float), d.nx, d.ny);
     copy.dstArray = e.array;
     copy.extent = extent;
-    copy.kind = cudaMemcpyHostToDevice;
+    copy.kind = cudaMemcpyDeviceToDevice;
     HVC_CUDA_RETURN_IF_ERROR(cudaMemcpy3D(&copy));
     cudaResourceDesc resource{};
     resource.resType = cudaResourceTypeArray;
@@ -144,7 +202,7 @@ class DeviceVolumeCache {
   static void release(Entry& e) {
     if (e.texture != 0) cudaDestroyTextureObject(e.texture);
     if (e.array != nullptr) cudaFreeArray(e.array);
-    if (e.data != nullptr) cudaFree(e.data);
+    if (e.data != nullptr && !e.borrowed) cudaFree(e.data);
     e = Entry{};
   }
   void purge_expired() {
@@ -158,6 +216,7 @@ class DeviceVolumeCache {
     }
   }
   bool textures_;
+  const NodeStream* node_;  // the backend's: volumes resident there are borrowed
   std::map<const NodeVolume*, Entry> entries_;
 };
 
@@ -178,30 +237,22 @@ class SweepGraph {
  public:
   ~SweepGraph() {
     for (auto& [shape, exec] : execs_) cudaGraphExecDestroy(exec);
-    if (stream_) cudaStreamDestroy(stream_);
   }
-  cudaStream_t stream() { return stream_; }
-  // Non-blocking: a capturing stream that synchronised implicitly with the legacy default
-  // stream would make other threads' work on that stream fail during the capture.
-  Status ensure_stream() {
-    if (stream_ == nullptr) {
-      HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
-    }
-    return ok_status();
-  }
-  // Records `launches` and makes the executable graph of `shape` current; launch() runs it.
+  // Records `launches` on `stream` (the node stream, under its lock: nothing else may enqueue
+  // there during the capture) and makes the executable graph of `shape` current; launch() runs
+  // it there.
   template <typename Launches>
-  Status capture(SweepShape shape, Launches&& launches) {
+  Status capture(cudaStream_t stream, SweepShape shape, Launches&& launches) {
     cudaGraph_t graph = nullptr;
-    HVC_CUDA_RETURN_IF_ERROR(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
-    launches(stream_);
-    HVC_CUDA_RETURN_IF_ERROR(cudaStreamEndCapture(stream_, &graph));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
+    launches(stream);
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamEndCapture(stream, &graph));
     const Status made = make_current(shape, graph);
     cudaGraphDestroy(graph);
     return made;
   }
-  Status launch() {
-    HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(current_, stream_));
+  Status launch(cudaStream_t stream) {
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(current_, stream));
     return ok_status();
   }
 
@@ -234,7 +285,6 @@ class SweepGraph {
     return ok_status();
   }
 
-  cudaStream_t stream_ = nullptr;
   std::map<SweepShape, cudaGraphExec_t> execs_;
   cudaGraphExec_t current_ = nullptr;
 };
@@ -306,11 +356,17 @@ dim3 voxel_blocks(GridDims d, dim3 block) {
 
 class CudaBackend final : public Backend {
  public:
-  CudaBackend(cudaDeviceProp prop, BackendOptions options, std::shared_ptr<NvjpegLibrary> nvjpeg)
+  CudaBackend(cudaDeviceProp prop, BackendOptions options, std::shared_ptr<NvjpegLibrary> nvjpeg,
+              std::shared_ptr<NodeStream> node)
       : prop_(prop),
         options_(options),
         nvjpeg_(std::move(nvjpeg)),
-        volumes_(options.cuda_textures) {}
+        node_(std::move(node)),
+        volumes_(options.cuda_textures, node_.get()) {}
+  ~CudaBackend() override {
+    NodeLock lock(node_->mutex);
+    for (auto& [key, f] : frames_) cudaFreeAsync(f.data, node_->stream);
+  }
   BackendKind kind() const override { return BackendKind::kCuda; }
   std::string describe() const override {
     return std::string("cuda (") + prop_.name + ", sm_" + std::to_string(prop_.major) +
@@ -325,55 +381,53 @@ class CudaBackend final : public Backend {
     if (volume.size() != dims.count()) return invalid_argument("volume size does not match dims");
     out.resize(points.size());
     if (points.empty()) return ok_status();
-    DeviceBuffer<float> d_volume, d_out;
-    DeviceBuffer<Vec3f> d_points;
-    HVC_RETURN_IF_ERROR(d_volume.allocate(volume.size()));
-    HVC_RETURN_IF_ERROR(d_points.allocate(points.size()));
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<float> d_volume(st), d_out(st);
+    StreamBuffer<Vec3f> d_points(st);
+    HVC_RETURN_IF_ERROR(d_volume.upload(volume.data(), volume.size()));
+    HVC_RETURN_IF_ERROR(d_points.upload(points.data(), points.size()));
     HVC_RETURN_IF_ERROR(d_out.allocate(points.size()));
-    HVC_CUDA_RETURN_IF_ERROR(cudaMemcpy(d_volume.ptr, volume.data(), volume.size() * sizeof(float),
-                                        cudaMemcpyHostToDevice));
-    HVC_CUDA_RETURN_IF_ERROR(cudaMemcpy(d_points.ptr, points.data(), points.size() * sizeof(Vec3f),
-                                        cudaMemcpyHostToDevice));
     const int count = static_cast<int>(points.size());
     const int block = 256;
-    cuda::sample_points_kernel<<<(count + block - 1) / block, block>>>(
+    cuda::sample_points_kernel<<<(count + block - 1) / block, block, 0, st>>>(
         d_volume.ptr, dims, d_points.ptr, d_out.ptr, count);
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMemcpy(out.data(), d_out.ptr, points.size() * sizeof(float), cudaMemcpyDeviceToHost));
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(out.data(), d_out.ptr, points.size() * sizeof(float),
+                                             cudaMemcpyDeviceToHost, st));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(st));
     return ok_status();
   }
 
-  Status signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
-                         const DistanceTransformSettings& settings,
-                         std::vector<float>& sdf) override {
-    HVC_RETURN_IF_ERROR(check_volume(layout, field, "distance transform input"));
+  StatusOr<VolumePtr> make_signed_distance(const NodeVolume& input,
+                                           const DistanceTransformSettings& settings) override {
+    HVC_RETURN_IF_ERROR(check_volume(input, "distance transform input"));
+    const VolumeLayout& layout = input.layout;
     const GridDims d = layout.dims;
     const std::size_t n = d.count();
-    DeviceBuffer<float> d_field, d2a, d2b, d_sdf;
-    DeviceBuffer<int> fa, fb;
-    DeviceBuffer<Vec3f> seeds;
-    HVC_RETURN_IF_ERROR(d_field.upload(field));
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<float> uploaded(st), d2a(st), d2b(st), z_scratch(st);
+    StreamBuffer<int> fa(st), fb(st), v_scratch(st);
+    StreamBuffer<Vec3f> seeds(st);
+    HVC_ASSIGN_OR_RETURN(const float* field, device_input(input, uploaded));
     HVC_RETURN_IF_ERROR(d2a.allocate(n));
     HVC_RETURN_IF_ERROR(d2b.allocate(n));
     HVC_RETURN_IF_ERROR(fa.allocate(n));
     HVC_RETURN_IF_ERROR(fb.allocate(n));
     HVC_RETURN_IF_ERROR(seeds.allocate(n));
-    HVC_RETURN_IF_ERROR(d_sdf.allocate(n));
     const int longest = std::max(d.nx, std::max(d.ny, d.nz));
     long long most_lines = 0;
     for (int a = 0; a < 3; ++a) most_lines = std::max(most_lines, edt_line_count(a, d));
-    DeviceBuffer<int> v_scratch;
-    DeviceBuffer<float> z_scratch;
     HVC_RETURN_IF_ERROR(v_scratch.allocate(static_cast<std::size_t>(most_lines) * longest));
     HVC_RETURN_IF_ERROR(z_scratch.allocate(static_cast<std::size_t>(most_lines) * (longest + 1)));
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(n));
 
     const dim3 block(8, 8, 4);
     const dim3 grid = voxel_blocks(d, block);
-    KernelTimer timer;
-    HVC_RETURN_IF_ERROR(timer.start());
-    cuda::seed_kernel<<<grid, block>>>(d_field.ptr, d, layout.geometry, settings.seeds, d2a.ptr,
-                                       fa.ptr, seeds.ptr);
+    HVC_RETURN_IF_ERROR(timer_start());
+    cuda::seed_kernel<<<grid, block, 0, st>>>(field, d, layout.geometry, settings.seeds, d2a.ptr,
+                                              fa.ptr, seeds.ptr);
     float* d2[2] = {d2a.ptr, d2b.ptr};
     int* feat[2] = {fa.ptr, fb.ptr};
     for (int axis = 0; axis < 3; ++axis) {
@@ -384,141 +438,152 @@ class CudaBackend final : public Backend {
       const std::size_t shared = static_cast<std::size_t>(d.nx) * (sizeof(float) + sizeof(int));
       if (axis == 0 && options_.cuda_edt_block_lines && shared <= 48 * 1024) {
         const int threads = std::min(256, (d.nx + 31) / 32 * 32);
-        cuda::edt_x_pass_kernel<<<static_cast<unsigned>(lines), threads, shared>>>(
+        cuda::edt_x_pass_kernel<<<static_cast<unsigned>(lines), threads, shared, st>>>(
             d, spacing, d2[src], feat[src], d2[dst], feat[dst]);
         continue;
       }
-      cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128>>>(
+      cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128, 0, st>>>(
           axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], v_scratch.ptr, z_scratch.ptr);
     }
     int* current = fb.ptr;
     int* spare = fa.ptr;
     for (int pass = 0; pass < settings.correction_passes; ++pass) {
-      cuda::correct_kernel<<<grid, block>>>(current, spare, seeds.ptr, d, layout.geometry);
+      cuda::correct_kernel<<<grid, block, 0, st>>>(current, spare, seeds.ptr, d, layout.geometry);
       std::swap(current, spare);
     }
-    cuda::finalize_kernel<<<grid, block>>>(current, seeds.ptr, d_field.ptr, settings.seeds, d,
-                                           layout.geometry, grid_diagonal(layout), d_sdf.ptr);
+    cuda::finalize_kernel<<<grid, block, 0, st>>>(current, seeds.ptr, field, settings.seeds, d,
+                                                  layout.geometry, grid_diagonal(layout),
+                                                  out->data());
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
-    return d_sdf.download(sdf, n);
+    HVC_RETURN_IF_ERROR(timer_stop());
+    return finish(layout, std::move(out));
   }
 
-  Status light_transmittance(const VolumeLayout& layout, const std::vector<float>& extinction,
-                             Vec3f light_direction, std::vector<float>& transmittance) override {
+  StatusOr<VolumePtr> make_transmittance(const NodeVolume& input, Vec3f light_direction) override {
     LightSweep sweep;
     int na = 0, nb = 0;
-    HVC_RETURN_IF_ERROR(
-        plan_light_transmittance(layout, extinction, light_direction, sweep, na, nb));
-    const GridDims d = layout.dims;
-    DeviceBuffer<float> d_sigma, d_t;
-    HVC_RETURN_IF_ERROR(d_sigma.upload(extinction));
-    HVC_RETURN_IF_ERROR(d_t.allocate(d.count()));
+    HVC_RETURN_IF_ERROR(plan_light_transmittance(input, light_direction, sweep, na, nb));
+    const GridDims d = input.layout.dims;
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<float> uploaded(st);
+    HVC_ASSIGN_OR_RETURN(const float* sigma, device_input(input, uploaded));
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
+    float* t = out->data();
     const dim3 block(16, 16);
     const dim3 grid((na + 15) / 16, (nb + 15) / 16);
     auto launches = [&](cudaStream_t stream) {
       for (int s = 0, slice = sweep.first_slice; s < d[sweep.axis]; ++s, slice += sweep.step) {
-        cuda::light_slice_kernel<<<grid, block, 0, stream>>>(d_sigma.ptr, d_t.ptr, d, sweep, slice,
-                                                             na, nb);
+        cuda::light_slice_kernel<<<grid, block, 0, stream>>>(sigma, t, d, sweep, slice, na, nb);
       }
     };
-    KernelTimer timer;
-    if (!options_.cuda_graphs) {
-      HVC_RETURN_IF_ERROR(timer.start());
-      launches(nullptr);
-      HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-      HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
-      return d_t.download(transmittance, d.count());
+    if (options_.cuda_graphs) {
+      // Captured outside the timed span: the kernels alone are timed, as for the slice loop.
+      HVC_RETURN_IF_ERROR(
+          sweep_graph_.capture(st, SweepShape{d[sweep.axis], grid.x, grid.y}, launches));
     }
-    std::lock_guard<std::mutex> lock(sweep_mutex_);
-    HVC_RETURN_IF_ERROR(sweep_graph_.ensure_stream());
-    // The upload ran on the legacy stream, which the non-blocking sweep stream does not wait for.
-    HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(nullptr));
-    const SweepShape shape{d[sweep.axis], grid.x, grid.y};
-    HVC_RETURN_IF_ERROR(sweep_graph_.capture(shape, launches));
-    timer.stream = sweep_graph_.stream();
-    HVC_RETURN_IF_ERROR(timer.start());
-    HVC_RETURN_IF_ERROR(sweep_graph_.launch());
-    HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
-    return d_t.download(transmittance, d.count());
+    HVC_RETURN_IF_ERROR(timer_start());
+    if (options_.cuda_graphs) {
+      HVC_RETURN_IF_ERROR(sweep_graph_.launch(st));
+    } else {
+      launches(st);
+    }
+    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(timer_stop());
+    return finish(input.layout, std::move(out));
   }
 
-  Status warp_blend(const WarpBlend& blend, std::vector<float>& out) override {
+  StatusOr<VolumePtr> make_warp_blend(const WarpBlend& blend, const VolumeLayout& layout,
+                                      const std::shared_ptr<const void>& frames_owner) override {
+    if (!(layout.dims == blend.dims)) return invalid_argument("warp: layout and blend differ");
     const GridDims d = blend.dims;
     const std::size_t atoms = static_cast<std::size_t>(std::max(0, blend.atom_count));
-    DeviceBuffer<double> d_lo, d_hi;
-    DeviceBuffer<Vec3d> d_interpolated, d_lo_atoms, d_hi_atoms;
-    DeviceBuffer<float> d_out;
-    auto upload = [](auto& buffer, const auto* host, std::size_t count) -> Status {
-      using T = std::remove_cv_t<std::remove_pointer_t<decltype(host)>>;
-      return buffer.upload(std::vector<T>(host, host + count));
-    };
-    HVC_RETURN_IF_ERROR(upload(d_lo, blend.lo.values, blend.lo.dims.count()));
-    HVC_RETURN_IF_ERROR(upload(d_hi, blend.hi.values, blend.hi.dims.count()));
-    if (atoms > 0) {
-      HVC_RETURN_IF_ERROR(upload(d_interpolated, blend.interpolated, atoms));
-      HVC_RETURN_IF_ERROR(upload(d_lo_atoms, blend.lo.atoms, atoms));
-      HVC_RETURN_IF_ERROR(upload(d_hi_atoms, blend.hi.atoms, atoms));
-    }
-    HVC_RETURN_IF_ERROR(d_out.allocate(d.count()));
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<double> lo_copy(st), hi_copy(st);
+    StreamBuffer<Vec3d> d_interpolated(st), d_lo_atoms(st), d_hi_atoms(st);
     WarpBlend on_device = blend;
-    on_device.lo.values = d_lo.ptr;
-    on_device.hi.values = d_hi.ptr;
-    on_device.interpolated = d_interpolated.ptr;
-    on_device.lo.atoms = d_lo_atoms.ptr;
-    on_device.hi.atoms = d_hi_atoms.ptr;
+    HVC_ASSIGN_OR_RETURN(on_device.lo.values, frame_on_device(blend.lo, frames_owner, lo_copy));
+    HVC_ASSIGN_OR_RETURN(on_device.hi.values, frame_on_device(blend.hi, frames_owner, hi_copy));
+    on_device.interpolated = nullptr;
+    on_device.lo.atoms = on_device.hi.atoms = nullptr;
+    if (atoms > 0) {
+      HVC_RETURN_IF_ERROR(d_interpolated.upload(blend.interpolated, atoms));
+      HVC_RETURN_IF_ERROR(d_lo_atoms.upload(blend.lo.atoms, atoms));
+      HVC_RETURN_IF_ERROR(d_hi_atoms.upload(blend.hi.atoms, atoms));
+      on_device.interpolated = d_interpolated.ptr;
+      on_device.lo.atoms = d_lo_atoms.ptr;
+      on_device.hi.atoms = d_hi_atoms.ptr;
+    }
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
     const dim3 block(8, 8, 4);
-    KernelTimer timer;
-    HVC_RETURN_IF_ERROR(timer.start());
-    cuda::warp_blend_kernel<<<voxel_blocks(d, block), block>>>(on_device, d_out.ptr);
+    HVC_RETURN_IF_ERROR(timer_start());
+    cuda::warp_blend_kernel<<<voxel_blocks(d, block), block, 0, st>>>(on_device, out->data());
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    HVC_RETURN_IF_ERROR(timer.stop(last_kernel_ms_));
-    return d_out.download(out, d.count());
+    HVC_RETURN_IF_ERROR(timer_stop());
+    return finish(layout, std::move(out));
   }
 
-  Status voxelise_primitives(const VolumeLayout& layout,
-                             const std::vector<SdfPrimitive>& primitives, float empty,
-                             std::vector<float>& out) override {
+  StatusOr<VolumePtr> make_primitives(const VolumeLayout& layout,
+                                      const std::vector<SdfPrimitive>& primitives,
+                                      float empty) override {
     const GridDims d = layout.dims;
-    DeviceBuffer<SdfPrimitive> d_prims;
-    DeviceBuffer<float> d_out;
-    if (!primitives.empty()) HVC_RETURN_IF_ERROR(d_prims.upload(primitives));
-    HVC_RETURN_IF_ERROR(d_out.allocate(d.count()));
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<SdfPrimitive> d_prims(st);
+    HVC_RETURN_IF_ERROR(d_prims.upload(primitives.data(), primitives.size()));
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
     const dim3 block(8, 8, 4);
-    cuda::primitives_kernel<<<voxel_blocks(d, block), block>>>(
-        layout.geometry, d, d_prims.ptr, static_cast<int>(primitives.size()), empty, d_out.ptr);
+    cuda::primitives_kernel<<<voxel_blocks(d, block), block, 0, st>>>(
+        layout.geometry, d, d_prims.ptr, static_cast<int>(primitives.size()), empty, out->data());
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    return d_out.download(out, d.count());
+    return finish(layout, std::move(out));
   }
 
-  Status combine_sdf(SdfCombine op, float smoothness, const std::vector<float>& a,
-                     const std::vector<float>& b, std::vector<float>& out) override {
+  StatusOr<VolumePtr> make_combination(SdfCombine op, float smoothness, const NodeVolume& a,
+                                       const NodeVolume& b) override {
     HVC_RETURN_IF_ERROR(check_combine_sdf(a, b));
-    out.resize(a.size());
-    if (a.empty()) return ok_status();
-    DeviceBuffer<float> d_a, d_b, d_out;
-    HVC_RETURN_IF_ERROR(d_a.upload(a));
-    HVC_RETURN_IF_ERROR(d_b.upload(b));
-    HVC_RETURN_IF_ERROR(d_out.allocate(a.size()));
     const long long n = static_cast<long long>(a.size());
-    cuda::combine_kernel<<<static_cast<unsigned>((n + 255) / 256), 256>>>(op, smoothness, d_a.ptr,
-                                                                          d_b.ptr, d_out.ptr, n);
-    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    return d_out.download(out, a.size());
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<float> a_copy(st), b_copy(st);
+    HVC_ASSIGN_OR_RETURN(const float* d_a, device_input(a, a_copy));
+    HVC_ASSIGN_OR_RETURN(const float* d_b, device_input(b, b_copy));
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(a.size()));
+    if (n > 0) {
+      cuda::combine_kernel<<<static_cast<unsigned>((n + 255) / 256), 256, 0, st>>>(
+          op, smoothness, d_a, d_b, out->data(), n);
+      HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    }
+    return finish(a.layout, std::move(out));
   }
 
-  Status extinction_volume(const VolumeLayout& shape_layout, const std::vector<float>& shape,
-                           const VolumeLayout& lit, Vec3f ratio, const TransferFunctionParams& tf,
-                           std::vector<float>& sigma) override {
-    HVC_RETURN_IF_ERROR(check_extinction_volume(shape_layout, shape, lit, ratio));
-    DeviceBuffer<float> d_shape, d_sigma;
-    HVC_RETURN_IF_ERROR(d_shape.upload(shape));
-    HVC_RETURN_IF_ERROR(d_sigma.allocate(lit.dims.count()));
+  StatusOr<VolumePtr> make_extinction(const NodeVolume& shape, const VolumeLayout& lit, Vec3f ratio,
+                                      const TransferFunctionParams& tf) override {
+    HVC_RETURN_IF_ERROR(check_extinction_volume(shape, lit, ratio));
+    NodeLock lock(node_->mutex);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<float> shape_copy(st);
+    HVC_ASSIGN_OR_RETURN(const float* d_shape, device_input(shape, shape_copy));
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(lit.dims.count()));
     const dim3 block(8, 8, 4);
-    cuda::extinction_kernel<<<voxel_blocks(lit.dims, block), block>>>(
-        d_shape.ptr, shape_layout.dims, lit.dims, ratio, tf, d_sigma.ptr);
+    cuda::extinction_kernel<<<voxel_blocks(lit.dims, block), block, 0, st>>>(
+        d_shape, shape.layout.dims, lit.dims, ratio, tf, out->data());
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    return d_sigma.download(sigma, lit.dims.count());
+    return finish(lit, std::move(out));
+  }
+
+  StatusOr<VolumePtr> make_resident(const VolumePtr& volume) override {
+    if (!volume) return invalid_argument("make_resident: no volume");
+    if (resident_on(*volume, node_.get()) != nullptr) return volume;
+    HVC_RETURN_IF_ERROR(check_volume(*volume, "resident copy"));
+    const std::vector<float>& values = volume->values();
+    NodeLock lock(node_->mutex);
+    HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(values.size()));
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(out->data(), values.data(),
+                                             values.size() * sizeof(float), cudaMemcpyHostToDevice,
+                                             node_->stream));
+    return finish(volume->layout, std::move(out));
   }
 
   Status render(const RenderFrame& frame, const OutputFormats& formats,
@@ -540,9 +605,76 @@ class CudaBackend final : public Backend {
     return s;
   }
 
-  double last_kernel_ms() const override { return last_kernel_ms_; }
+  double last_kernel_ms() const override {
+    NodeLock lock(node_->mutex);
+    float ms = 0;
+    if (!node_->timed || cudaEventSynchronize(node_->end) != cudaSuccess ||
+        cudaEventElapsedTime(&ms, node_->begin, node_->end) != cudaSuccess) {
+      return -1.0;
+    }
+    return ms;
+  }
 
  private:
+  // Node operations' pieces; each runs with the node lock held.
+  //
+  // `v`'s values on the device: its own where resident here, else uploaded into `copy`.
+  StatusOr<const float*> device_input(const NodeVolume& v, StreamBuffer<float>& copy) {
+    if (const CudaVolume* resident = resident_on(v, node_.get())) return resident->data();
+    const std::vector<float>& values = v.values();
+    HVC_RETURN_IF_ERROR(copy.upload(values.data(), values.size()));
+    return static_cast<const float*>(copy.ptr);
+  }
+  StatusOr<std::unique_ptr<CudaVolume>> new_volume(std::size_t count) {
+    void* p = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMallocAsync(&p, std::max<std::size_t>(count, 1) * sizeof(float), node_->stream));
+    return std::make_unique<CudaVolume>(node_, static_cast<float*>(p));
+  }
+  StatusOr<VolumePtr> finish(const VolumeLayout& layout, std::unique_ptr<CudaVolume> out) {
+    HVC_RETURN_IF_ERROR(out->mark_ready());
+    return VolumePtr(std::make_shared<NodeVolume>(layout, std::move(out)));
+  }
+  // A series frame's values on the device: kept while `owner` lives (the series is immutable),
+  // so each frame is uploaded once; without an owner, copied into `copy` for this call.
+  StatusOr<const double*> frame_on_device(const WarpFrame& frame,
+                                          const std::shared_ptr<const void>& owner,
+                                          StreamBuffer<double>& copy) {
+    const std::size_t count = frame.dims.count();
+    if (!owner) {
+      HVC_RETURN_IF_ERROR(copy.upload(frame.values, count));
+      return static_cast<const double*>(copy.ptr);
+    }
+    for (auto it = frames_.begin(); it != frames_.end();) {
+      if (it->second.owner.expired()) {
+        cudaFreeAsync(it->second.data, node_->stream);
+        it = frames_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    auto it = frames_.find(frame.values);
+    if (it != frames_.end() && it->second.count == count)
+      return static_cast<const double*>(it->second.data);
+    void* p = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(
+        cudaMallocAsync(&p, std::max<std::size_t>(count, 1) * sizeof(double), node_->stream));
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(p, frame.values, count * sizeof(double),
+                                             cudaMemcpyHostToDevice, node_->stream));
+    if (it != frames_.end()) cudaFreeAsync(it->second.data, node_->stream);
+    frames_[frame.values] = {owner, static_cast<double*>(p), count};
+    return static_cast<const double*>(p);
+  }
+  Status timer_start() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(node_->begin, node_->stream));
+    return ok_status();
+  }
+  Status timer_stop() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(node_->end, node_->stream));
+    node_->timed = true;
+    return ok_status();
+  }
+
   StatusOr<std::unique_ptr<RenderSlot>> take_slot(WorkPriority priority) {
     {
       std::lock_guard<std::mutex> lock(slots_mutex_);
@@ -692,14 +824,20 @@ class CudaBackend final : public Backend {
   cudaDeviceProp prop_;
   BackendOptions options_;
   std::shared_ptr<NvjpegLibrary> nvjpeg_;  // null: JPEG on the CPU
-  std::mutex sweep_mutex_;
-  SweepGraph sweep_graph_;  // guarded by sweep_mutex_
+  std::shared_ptr<NodeStream> node_;
+  SweepGraph sweep_graph_;  // guarded by node_->mutex
+  // Series frames on the device, by their host values; guarded by node_->mutex.
+  struct DeviceFrame {
+    std::weak_ptr<const void> owner;
+    double* data;
+    std::size_t count;
+  };
+  std::map<const double*, DeviceFrame> frames_;
   std::mutex volumes_mutex_;
   DeviceVolumeCache volumes_;  // guarded by volumes_mutex_
   std::mutex slots_mutex_;
   // Per priority (WorkPriority's values); guarded by slots_mutex_.
   std::vector<std::unique_ptr<RenderSlot>> free_slots_[2];
-  double last_kernel_ms_ = -1.0;
 };
 
 }  // namespace
@@ -730,7 +868,16 @@ StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& optio
       log_backend_info("JPEG on the CPU with libjpeg-turbo: " + loaded.status().message());
     }
   }
-  return std::unique_ptr<Backend>(std::make_unique<CudaBackend>(prop, options, std::move(nvjpeg)));
+  // Node operations allocate in stream order from the device's pool; keep what they free
+  // (up to 4 GiB) for the next time change rather than giving it back to the driver.
+  cudaMemPool_t pool = nullptr;
+  HVC_CUDA_RETURN_IF_ERROR(cudaDeviceGetDefaultMemPool(&pool, 0));
+  std::uint64_t keep = std::uint64_t(4) << 30;
+  HVC_CUDA_RETURN_IF_ERROR(cudaMemPoolSetAttribute(pool, cudaMemPoolAttrReleaseThreshold, &keep));
+  auto node = std::make_shared<NodeStream>();
+  HVC_RETURN_IF_ERROR(node->create());
+  return std::unique_ptr<Backend>(
+      std::make_unique<CudaBackend>(prop, options, std::move(nvjpeg), std::move(node)));
 }
 
 }  // namespace hvc

@@ -3,12 +3,15 @@
 // so that field and scene code can speak of volumes without depending on a backend.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "core/backend/work_priority.h"
+#include "core/util/status.h"
 #include "kernels/field/grid_geometry.h"
 #include "kernels/field/grid_index.h"
 #include "kernels/render/ray_march.h"
@@ -24,13 +27,57 @@ struct VolumeLayout {
 // The same dimensions and geometry (exactly: volumes made on one layout).
 bool same_layout(const VolumeLayout& a, const VolumeLayout& b);
 
-// A node's evaluated volume on its grid (float, x fastest). Immutable once made and shared by
-// pointer, so a backend may keep a device copy for as long as the volume lives.
-struct NodeVolume {
-  VolumeLayout layout;
-  std::vector<float> values;
-  std::size_t bytes() const { return values.size() * sizeof(float); }
+// Where a backend keeps a volume it computed (device memory): read there by the same backend
+// without a copy, and brought to the host only where a host reader asks (NodeVolume::values).
+class VolumeStorage {
+ public:
+  virtual ~VolumeStorage() = default;
+  // Copies the values to `host` (count floats), once the work that makes them is done.
+  virtual Status download(float* host, std::size_t count) const = 0;
+  // Returns once the work that makes the values is done (the backend's work is asynchronous).
+  virtual Status wait() const = 0;
 };
+
+// A node's evaluated volume on its grid (float, x fastest). Immutable once made and shared by
+// pointer, so a backend may keep a device copy for as long as the volume lives. Its values live
+// on the host, or (made by a backend with a device) resident in the backend's storage, with a
+// host copy made on the first values() call.
+class NodeVolume {
+ public:
+  NodeVolume() = default;
+  NodeVolume(VolumeLayout layout, std::vector<float> values);
+  // A resident volume of layout.dims.count() values.
+  NodeVolume(VolumeLayout layout, std::unique_ptr<const VolumeStorage> resident);
+  // A copy on the host (values() of the original).
+  NodeVolume(const NodeVolume& other);
+  NodeVolume(NodeVolume&& other) noexcept;
+  NodeVolume& operator=(const NodeVolume&) = delete;
+  NodeVolume& operator=(NodeVolume&&) = delete;
+
+  VolumeLayout layout;
+
+  // The values on the host. For a resident volume the first call downloads them (thread-safe);
+  // should that fail (a lost device), the failure is logged and the values are NaN, which every
+  // renderer draws as nothing and every check reports.
+  const std::vector<float>& values() const;
+  // The values of a host volume, for building it. Not for a resident one.
+  std::vector<float>& mutable_values() { return values_; }
+  // The backend's copy, or null for a host volume.
+  const VolumeStorage* resident() const { return resident_.get(); }
+  // Returns once the values are made (at once for a host volume).
+  Status wait_ready() const;
+  std::size_t size() const { return resident_ ? layout.dims.count() : values_.size(); }
+  std::size_t bytes() const { return size() * sizeof(float); }
+
+ private:
+  std::unique_ptr<const VolumeStorage> resident_;
+  mutable std::mutex host_mutex_;
+  mutable std::atomic<bool> on_host_{true};
+  mutable std::vector<float> values_;
+};
+
+// The float layout of a grid given in double (a series grid, a warp's output).
+VolumeLayout volume_layout(GridDims dims, const GridGeometry& geometry);
 
 // Everything one image needs: per-frame parameters (camera, march, effects, transfer function)
 // and the node volumes the kernels read. Plain data; no render state lives anywhere else.

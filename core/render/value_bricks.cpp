@@ -70,7 +70,7 @@ BrickRanges summarise_bricks(const NodeVolume& volume, int size) {
       columns.reset();
       for (int k = first_voxel(bk, size); k <= last_voxel(bk, size, d.nz); ++k)
         for (int j = first_voxel(bj, size); j <= last_voxel(bj, size, d.ny); ++j)
-          fold_row(volume.values.data() + voxel_index(d, 0, j, k), columns);
+          fold_row(volume.values().data() + voxel_index(d, 0, j, k), columns);
       for (int bi = 0; bi < r.bricks.nx; ++bi) {
         float lo = INFINITY, hi = -INFINITY;
         bool nan = false;

@@ -198,8 +198,13 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
   auto input = [&](int k) -> const NodeVolume& {
     return *inputs.at(node.inputs[static_cast<std::size_t>(k)]);
   };
-  auto v = std::make_shared<NodeVolume>();
-  v->layout = layout_;
+  const std::string context = "node '" + node.id + "'";
+  // Each node's volume is made by the backend (resident on its device where it has one, so the
+  // chain below runs device to device), or taken from the series as it is.
+  auto made = [&](StatusOr<VolumePtr> v) -> StatusOr<VolumePtr> {
+    if (!v.ok()) return v.status().with_context(context);
+    return v;
+  };
   switch (node.kind) {
     case NodeKind::kField: {
       const bool density = node.spec.field().quantity() == hvcast::v1::FieldLeaf::DENSITY;
@@ -207,15 +212,12 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
       // Between frames the backend warps them (motion compensation); elsewhere the series has
       // the field (a frame's own, or a crossfade).
       HVC_ASSIGN_OR_RETURN(const auto plan, scene_->series->warp_plan(request.time, how, density));
-      if (plan) {
-        HVC_RETURN_IF_ERROR(backend_.warp_blend(plan->blend, v->values).with_context(node.id));
-        return std::shared_ptr<const NodeVolume>(v);
-      }
+      if (plan) return made(backend_.make_warp_blend(plan->blend, layout_, scene_->series));
       HVC_ASSIGN_OR_RETURN(const ScalarField f, density
                                                     ? scene_->series->density_at(request.time, how)
                                                     : scene_->series->esp_at(request.time, how));
-      v->values.assign(f.values.begin(), f.values.end());
-      return std::shared_ptr<const NodeVolume>(v);
+      return VolumePtr(std::make_shared<NodeVolume>(
+          layout_, std::vector<float>(f.values.begin(), f.values.end())));
     }
     case NodeKind::kDistanceTransform: {
       const auto& spec = node.spec.distance_transform();
@@ -223,9 +225,7 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
       settings.seeds.isovalue = static_cast<float>(spec.isovalue());
       settings.seeds.log_space = spec.isovalue() > 0.0;
       settings.seeds.subvoxel = spec.seeding() != hvcast::v1::DistanceTransform::VOXEL;
-      HVC_RETURN_IF_ERROR(backend_.signed_distance(layout_, input(0).values, settings, v->values)
-                              .with_context("node '" + node.id + "'"));
-      return std::shared_ptr<const NodeVolume>(v);
+      return made(backend_.make_signed_distance(input(0), settings));
     }
     case NodeKind::kAtomSpheres: {
       const double scale = node.spec.atom_spheres().radius_scale() > 0
@@ -237,10 +237,7 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
         spheres.push_back(
             {c, c, static_cast<float>(scale * covalent_radius_angstrom(a.z) * kBohrPerAngstrom)});
       }
-      HVC_RETURN_IF_ERROR(
-          backend_.voxelise_primitives(layout_, spheres, grid_diagonal(layout_), v->values)
-              .with_context("node '" + node.id + "'"));
-      return std::shared_ptr<const NodeVolume>(v);
+      return made(backend_.make_primitives(layout_, spheres, grid_diagonal(layout_)));
     }
     case NodeKind::kBondSticks: {
       const float r = static_cast<float>(
@@ -250,10 +247,7 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
         sticks.push_back(
             {vec_cast<float>(atoms[b.a].pos_bohr), vec_cast<float>(atoms[b.b].pos_bohr), r});
       }
-      HVC_RETURN_IF_ERROR(
-          backend_.voxelise_primitives(layout_, sticks, grid_diagonal(layout_), v->values)
-              .with_context("node '" + node.id + "'"));
-      return std::shared_ptr<const NodeVolume>(v);
+      return made(backend_.make_primitives(layout_, sticks, grid_diagonal(layout_)));
     }
     case NodeKind::kSdfOperation: {
       const auto& spec = node.spec.sdf_operation();
@@ -262,17 +256,13 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
           : spec.op() == hvcast::v1::SdfOperation::INTERSECTION ? SdfCombine::kIntersection
           : spec.op() == hvcast::v1::SdfOperation::DIFFERENCE   ? SdfCombine::kDifference
                                                                 : SdfCombine::kSmoothUnion;
-      v->values = input(0).values;
-      std::vector<float> combined;
+      VolumePtr combined = inputs.at(node.inputs[0]);
       for (std::size_t in = 1; in < node.inputs.size(); ++in) {
-        HVC_RETURN_IF_ERROR(backend_
-                                .combine_sdf(op, static_cast<float>(spec.smoothness_bohr()),
-                                             v->values, input(static_cast<int>(in)).values,
-                                             combined)
-                                .with_context("node '" + node.id + "'"));
-        v->values.swap(combined);
+        HVC_ASSIGN_OR_RETURN(
+            combined, made(backend_.make_combination(op, static_cast<float>(spec.smoothness_bohr()),
+                                                     *combined, input(static_cast<int>(in)))));
       }
-      return std::shared_ptr<const NodeVolume>(v);
+      return combined;
     }
     case NodeKind::kLightingVolume: {
       const SceneTreeNode& tf = scene_->nodes[static_cast<std::size_t>(node.inputs[0])];
@@ -294,14 +284,9 @@ StatusOr<std::shared_ptr<const NodeVolume>> SceneEvaluator::compute(
           lit.geometry.axes.m[r][c] = layout_.geometry.axes.m[r][c] * ratio[c];
           lit.geometry.inverse_axes.m[c][r] = layout_.geometry.inverse_axes.m[c][r] / ratio[c];
         }
-      std::vector<float> sigma;
-      HVC_RETURN_IF_ERROR(
-          backend_.extinction_volume(layout_, shape.values, lit, ratio, params, sigma)
-              .with_context("node '" + node.id + "'"));
-      v->layout = lit;
-      HVC_RETURN_IF_ERROR(backend_.light_transmittance(lit, sigma, light, v->values)
-                              .with_context("node '" + node.id + "'"));
-      return std::shared_ptr<const NodeVolume>(v);
+      HVC_ASSIGN_OR_RETURN(const VolumePtr sigma,
+                           made(backend_.make_extinction(shape, lit, ratio, params)));
+      return made(backend_.make_transmittance(*sigma, light));
     }
     case NodeKind::kTransferFunction:
       break;

@@ -266,7 +266,7 @@ void storage_precision(Context& c) {
       for (auto* v : {&f.geometry, &f.colour, &f.overlay, &f.lighting}) {
         if (!*v) continue;
         auto copy = std::make_shared<NodeVolume>(**v);
-        for (float& x : copy->values) x = round_to_half(x);
+        for (float& x : copy->mutable_values()) x = round_to_half(x);
         *v = copy;
       }
     }

@@ -81,13 +81,34 @@ int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
       "== signed distance transform, %d^3 (%zu voxels), sphere r = 2.5 bohr, spacing %.4f bohr, "
       "%s\n",
       n, l.dims.count(), h, backend.describe().c_str());
+  // Each node operation two ways: device to device (the input resident where the backend
+  // computes, the result left there and waited for: what the evaluator's chain does), and
+  // through host copies (uploaded, computed, brought back: what every call did before volumes
+  // stayed on the device), the baseline in the same run. On the CPU the two are one path.
+  const auto field_volume = std::make_shared<const hvc::NodeVolume>(l, field);
+  auto resident_field = backend.make_resident(field_volume);
+  if (!resident_field.ok()) {
+    std::fprintf(stderr, "hvcast-bench: %s\n", resident_field.status().to_string().c_str());
+    return 1;
+  }
+  // Runs `op` and waits for its result; `host` also brings the values back.
+  auto run_op = [](const std::function<hvc::StatusOr<hvc::VolumePtr>()>& op, bool host,
+                   hvc::VolumePtr& out) -> hvc::Status {
+    HVC_ASSIGN_OR_RETURN(out, op());
+    if (host) (void)out->values();
+    return out->wait_ready();
+  };
+  const bool device = backend.kind() == hvc::BackendKind::kCuda;
   for (const bool subvoxel : {true, false}) {
     hvc::DistanceTransformSettings s;
     s.seeds.isovalue = 1e-3f;
     s.seeds.subvoxel = subvoxel;
-    std::vector<float> sdf;
-    const auto t =
-        time_runs(repeat, backend, [&] { return backend.signed_distance(l, field, s, sdf); });
+    hvc::VolumePtr result;
+    const auto t = time_runs(repeat, backend, [&] {
+      return run_op([&] { return backend.make_signed_distance(**resident_field, s); }, false,
+                    result);
+    });
+    const std::vector<float>& sdf = result->values();
     double sum = 0, worst = 0, over = 0;
     int count = 0;
     for (std::size_t i = 0; i < sdf.size(); ++i) {
@@ -103,30 +124,47 @@ int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
                   "near-surface error mean %.4f max %.4f voxel (largest overestimate %.4f)",
                   sum / count, worst, over);
     print_row(subvoxel ? "EDT, sub-voxel seeds" : "EDT, binary mask (voxel seeds)", t, extra);
+    if (device && subvoxel) {
+      hvc::VolumePtr copied;
+      const auto th = time_runs(repeat, backend, [&] {
+        return run_op([&] { return backend.make_signed_distance(*field_volume, s); }, true, copied);
+      });
+      print_row("EDT, sub-voxel seeds", th, "through host copies (baseline)");
+    }
     if (loop != nullptr && subvoxel) {
-      std::vector<float> baseline;
-      const auto tb =
-          time_runs(repeat, *loop, [&] { return loop->signed_distance(l, field, s, baseline); });
+      hvc::VolumePtr baseline;
+      const auto tb = time_runs(repeat, *loop, [&] {
+        return run_op([&] { return loop->make_signed_distance(*field_volume, s); }, true, baseline);
+      });
       double differs = 0;
       for (std::size_t i = 0; i < sdf.size(); ++i)
-        differs = std::max(differs, double(std::fabs(sdf[i] - baseline[i])));
-      std::snprintf(extra, sizeof extra,
-                    "x pass a thread per line (baseline); largest difference %.3g bohr", differs);
+        differs = std::max(differs, double(std::fabs(sdf[i] - baseline->values()[i])));
+      std::snprintf(
+          extra, sizeof extra,
+          "x pass a thread per line, host copies (baseline); largest difference %.3g bohr",
+          differs);
       print_row("EDT, sub-voxel seeds", tb, extra);
     }
   }
   std::printf("== lighting volume, %d^3\n", n);
   std::vector<float> sigma(l.dims.count());
   for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = exact[i] < 0 ? 2.0f : 0.0f;
+  const auto sigma_volume = std::make_shared<const hvc::NodeVolume>(l, sigma);
   for (const auto& [name, dir] :
        {std::pair<const char*, hvc::Vec3f>{"sweep, axis-aligned light", {0, 0, 1}},
         {"sweep, oblique light", {0.4f, -0.5f, 0.77f}}}) {
-    std::vector<float> t;
-    const auto sweep = [&](hvc::Backend& b) {
-      return time_runs(repeat, b, [&] { return b.light_transmittance(l, sigma, dir, t); });
+    const auto sweep = [&](hvc::Backend& b, bool host) {
+      auto input =
+          host ? hvc::StatusOr<hvc::VolumePtr>(sigma_volume) : b.make_resident(sigma_volume);
+      if (!input.ok()) std::exit(1);
+      hvc::VolumePtr t;
+      return time_runs(repeat, b, [&] {
+        return run_op([&] { return b.make_transmittance(**input, dir); }, host, t);
+      });
     };
-    print_row(name, sweep(backend), loop != nullptr ? "one CUDA graph" : "");
-    if (loop != nullptr) print_row(name, sweep(*loop), "a launch per slice (baseline)");
+    print_row(name, sweep(backend, false), device ? "one CUDA graph, device to device" : "");
+    if (device) print_row(name, sweep(backend, true), "one CUDA graph, host copies (baseline)");
+    if (loop != nullptr) print_row(name, sweep(*loop, false), "a launch per slice (baseline)");
   }
   // Re-evaluation of the built-in scene after a time change.
   auto scene = hvc::load_builtin_scene("hcn-hnc");
@@ -143,7 +181,11 @@ int bench_sdf(hvc::Backend& backend, hvc::Backend* loop, int n, int repeat) {
     req.time = 0.05 + 0.9 * r / (repeat + 1.0);
     req.effects = hvc::bench::all_effects();
     const double t0 = now_ms();
-    if (!ev.evaluate(req).ok()) return 1;
+    auto evaluated = ev.evaluate(req);
+    if (!evaluated.ok()) return 1;
+    // Until the work is done, not only queued.
+    for (const auto& [node, volume] : evaluated->volumes)
+      if (!volume->wait_ready().ok()) return 1;
     if (r > 0) times.push_back(now_ms() - t0);  // the first run loads nothing new but warms up
   }
   const Timing t = summarise(times);

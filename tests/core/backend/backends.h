@@ -97,6 +97,17 @@ class OnEveryRenderPath : public ::testing::TestWithParam<std::string> {
 #define HVC_ON_EVERY_RENDER_PATH(Fixture)                                            \
   INSTANTIATE_TEST_SUITE_P(Paths, Fixture,                                           \
                            ::testing::ValuesIn(::hvc::testing::render_path_names()), \
-                           [](const auto& info) { return info.param; })
+                           [](const auto& path) { return path.param; })
+
+// The backends by name ("cpu", "cuda"), for tests of what every backend does whatever its render
+// path: instantiate a fixture of OnEveryRenderPath with HVC_ON_EVERY_BACKEND(Fixture).
+inline const std::vector<std::string>& backend_names() {
+  static const std::vector<std::string> names{"cpu", "cuda"};
+  return names;
+}
+#define HVC_ON_EVERY_BACKEND(Fixture)                                            \
+  INSTANTIATE_TEST_SUITE_P(Backends, Fixture,                                    \
+                           ::testing::ValuesIn(::hvc::testing::backend_names()), \
+                           [](const auto& path) { return path.param; })
 
 }  // namespace hvc::testing

@@ -273,8 +273,8 @@ TEST_F(DistanceTransform, CudaMatchesTheCpuReferenceOnTheBuiltInDensity) {
   auto a = cpu.evaluate(r), b = gpu.evaluate(r);
   ASSERT_TRUE(a.ok() && b.ok());
   for (const char* node : {"surface", "light"}) {
-    const auto& va = a->volume(shared->find(node))->values;
-    const auto& vb = b->volume(shared->find(node))->values;
+    const auto& va = a->volume(shared->find(node))->values();
+    const auto& vb = b->volume(shared->find(node))->values();
     ASSERT_EQ(va.size(), vb.size());
     double worst = 0;
     for (std::size_t i = 0; i < va.size(); ++i)

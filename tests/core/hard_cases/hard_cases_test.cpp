@@ -146,8 +146,8 @@ TEST(HardCases, SdfBetweenTimeFramesStaysOneLipschitz) {
     for (int k = 0; k < d.nz; ++k)
       for (int j = 0; j < d.ny; ++j)
         for (int i = 0; i + 1 < d.nx; ++i) {
-          const double g = std::fabs(sdf.values[voxel_index(d, i + 1, j, k)] -
-                                     sdf.values[voxel_index(d, i, j, k)]) /
+          const double g = std::fabs(sdf.values()[voxel_index(d, i + 1, j, k)] -
+                                     sdf.values()[voxel_index(d, i, j, k)]) /
                            h;
           worst = std::max(worst, g);
         }

@@ -24,19 +24,19 @@ TEST(GradientVolume, IsTheExactWorldGradientOfALinearFieldOnASkewedGrid) {
   sdf.layout = volume_layout(*grid);
   const Vec3f slope{0.6f, -0.3f, 0.74f};
   const GridDims d = sdf.layout.dims;
-  sdf.values.resize(d.count());
+  sdf.mutable_values().resize(d.count());
   for (int k = 0; k < d.nz; ++k)
     for (int j = 0; j < d.ny; ++j)
       for (int i = 0; i < d.nx; ++i) {
         const Vec3f p = sdf.layout.geometry.world_from_index(Vec3f{float(i), float(j), float(k)});
-        sdf.values[voxel_index(d, i, j, k)] = dot(slope, p) - 0.2f;
+        sdf.mutable_values()[voxel_index(d, i, j, k)] = dot(slope, p) - 0.2f;
       }
   const auto g = precompute_gradient(sdf);
   for (int k = 1; k + 1 < d.nz; ++k)
     for (int j = 1; j + 1 < d.ny; ++j)
       for (int i = 1; i + 1 < d.nx; ++i)
         for (int a = 0; a < 3; ++a) {
-          EXPECT_NEAR(g[a]->values[voxel_index(d, i, j, k)], slope[a], 1e-4f)
+          EXPECT_NEAR(g[a]->values()[voxel_index(d, i, j, k)], slope[a], 1e-4f)
               << "voxel " << i << "," << j << "," << k << " axis " << a;
         }
   for (const auto& v : g) EXPECT_EQ(v->layout.dims.count(), d.count());
@@ -47,9 +47,9 @@ TEST(GradientVolume, ZeroGradientOfAConstantFieldIsZeroNotNaN) {
   ASSERT_TRUE(grid.ok());
   NodeVolume sdf;
   sdf.layout = volume_layout(*grid);
-  sdf.values.assign(sdf.layout.dims.count(), 1.5f);
+  sdf.mutable_values().assign(sdf.layout.dims.count(), 1.5f);
   for (const auto& v : precompute_gradient(sdf))
-    for (float x : v->values) EXPECT_EQ(x, 0.0f);
+    for (float x : v->values()) EXPECT_EQ(x, 0.0f);
 }
 
 TEST(GradientVolume, PrecomputedNormalsDrawTheCentralDifferenceImageFromFewerSamples) {

@@ -19,11 +19,11 @@ std::shared_ptr<NodeVolume> volume(int n, float h, Fn&& fn, Vec3f shear = {0, 0,
   v->layout.geometry.axes = mat3_from_columns(Vec3f{h, 0, 0}, Vec3f{shear.x * h, h, 0},
                                               Vec3f{shear.y * h, shear.z * h, h});
   v->layout.geometry.inverse_axes = inverse(v->layout.geometry.axes);
-  v->values.resize(v->layout.dims.count());
+  v->mutable_values().resize(v->layout.dims.count());
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        v->values[voxel_index(v->layout.dims, i, j, k)] =
+        v->mutable_values()[voxel_index(v->layout.dims, i, j, k)] =
             fn(v->layout.geometry.world_from_index({float(i), float(j), float(k)}));
       }
   return v;

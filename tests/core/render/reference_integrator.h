@@ -43,7 +43,7 @@ inline double reference_trilinear(const NodeVolume& v, const double u[3]) {
     w[a] = x - i0[a];
   }
   auto at = [&](int i, int j, int k) {
-    return double(v.values[(std::size_t(k) * n[1] + j) * n[0] + i]);
+    return double(v.values()[(std::size_t(k) * n[1] + j) * n[0] + i]);
   };
   double s = 0;
   for (int c = 0; c < 8; ++c) {

@@ -17,12 +17,12 @@ namespace {
 NodeVolume sphere_sdf(GridDims d, Vec3f c, float r) {
   NodeVolume v;
   v.layout.dims = d;
-  v.values.resize(d.count());
+  v.mutable_values().resize(d.count());
   for (int k = 0; k < d.nz; ++k)
     for (int j = 0; j < d.ny; ++j)
       for (int i = 0; i < d.nx; ++i) {
         const Vec3f p{float(i), float(j), float(k)};
-        v.values[voxel_index(d, i, j, k)] = length(p - c) - r;
+        v.mutable_values()[voxel_index(d, i, j, k)] = length(p - c) - r;
       }
   return v;
 }
@@ -46,7 +46,7 @@ TEST(ValueBricks, BoxHoldsEveryInterpolatedPointWhoseValueLiesInTheRange) {
       ASSERT_FALSE(box.empty());
       for (int n = 0; n < 20000; ++n) {
         const Vec3f p{ux(rng), uy(rng), uz(rng)};
-        const float value = trilinear_value(v.values.data(), trilinear_cell(d, p));
+        const float value = trilinear_value(v.values().data(), trilinear_cell(d, p));
         if (value >= lo && value <= hi) {
           ASSERT_TRUE(inside(box, p)) << "size " << size << " range " << lo << ".." << hi;
         }
@@ -63,7 +63,7 @@ TEST(ValueBricks, BoxIsNoLooserThanOneBrickAroundTheVoxelsInTheRange) {
   for (int k = 0; k < d.nz; ++k)
     for (int j = 0; j < d.ny; ++j)
       for (int i = 0; i < d.nx; ++i) {
-        const float x = v.values[voxel_index(d, i, j, k)];
+        const float x = v.values()[voxel_index(d, i, j, k)];
         if (x < lo || x > hi) continue;
         const float at[3] = {float(i), float(j), float(k)};
         for (int a = 0; a < 3; ++a) {
@@ -96,7 +96,7 @@ TEST(ValueBricks, RangeThatNoValueReachesGivesAnEmptyBox) {
 
 TEST(ValueBricks, NanVoxelCountsAsInEveryRange) {
   NodeVolume v = sphere_sdf({30, 30, 30}, {5, 5, 5}, 2);
-  v.values[voxel_index(v.layout.dims, 25, 26, 27)] = NAN;
+  v.mutable_values()[voxel_index(v.layout.dims, 25, 26, 27)] = NAN;
   const IndexBox box = index_box_where(summarise_bricks(v, 4), 1000.0f, 2000.0f);
   ASSERT_FALSE(box.empty());
   EXPECT_TRUE(inside(box, {25, 26, 27}));
@@ -106,7 +106,7 @@ TEST(ValueBricks, OnePointAxesAndTinyGridsAreCovered) {
   for (GridDims d : {GridDims{1, 1, 1}, GridDims{2, 1, 5}, GridDims{9, 1, 1}}) {
     NodeVolume v;
     v.layout.dims = d;
-    v.values.assign(d.count(), 0.5f);
+    v.mutable_values().assign(d.count(), 0.5f);
     const IndexBox box = index_box_where(summarise_bricks(v, 4), 0.0f, 1.0f);
     ASSERT_FALSE(box.empty());
     for (int a = 0; a < 3; ++a) {
@@ -119,7 +119,7 @@ TEST(ValueBricks, OnePointAxesAndTinyGridsAreCovered) {
 TEST(ValueBricks, LargeGridsGetBricksBigEnoughForACheapQuery) {
   NodeVolume v;
   v.layout.dims = {130, 130, 130};
-  v.values.assign(v.layout.dims.count(), 1.0f);
+  v.mutable_values().assign(v.layout.dims.count(), 1.0f);
   const BrickRanges r = summarise_bricks(v);
   EXPECT_LE(r.bricks.count(), kMaxBricksPerQuery);
   EXPECT_EQ(r.size, 8);  // 4 would give 33^3 bricks

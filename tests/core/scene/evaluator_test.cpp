@@ -161,12 +161,12 @@ TEST(SceneEvaluator, ProducesFiniteVolumesWithTheSurfaceWhereTheDensityIsTheIsov
   auto out = e.evaluate(r);
   ASSERT_TRUE(out.ok());
   for (const auto& [node, v] : out->volumes)
-    for (float x : v->values)
+    for (float x : v->values())
       ASSERT_TRUE(std::isfinite(x)) << builtin()->nodes[static_cast<std::size_t>(node)].id;
-  const auto& density = out->volume(builtin()->find("density"))->values;
-  const auto& sdf = out->volume(builtin()->find("surface"))->values;
+  const auto& density = out->volume(builtin()->find("density"))->values();
+  const auto& sdf = out->volume(builtin()->find("surface"))->values();
   for (std::size_t i = 0; i < sdf.size(); ++i) EXPECT_EQ(sdf[i]<0.0f, density[i]> 0.001f) << i;
-  const auto& t = out->volume(builtin()->lighting)->values;
+  const auto& t = out->volume(builtin()->lighting)->values();
   for (float x : t) ASSERT_TRUE(x >= 0.0f && x <= 1.0f);
   EXPECT_LT(*std::min_element(t.begin(), t.end()), 0.5f);  // the molecule casts a shadow
 }
@@ -211,9 +211,9 @@ TEST(SceneEvaluator, LightingVolumeAtHalfResolutionCoversTheGridAndAgreesWithFul
     for (int j = 0; j < d.ny; j += 3)
       for (int i = 0; i < d.nx; i += 3) {
         const Vec3f p = full.layout.geometry.world_from_index({float(i), float(j), float(k)});
-        const float t_low = sample_trilinear(low.values.data(), low.layout.dims,
+        const float t_low = sample_trilinear(low.values().data(), low.layout.dims,
                                              low.layout.geometry.index_from_world(p));
-        const float t_full = full.values[voxel_index(d, i, j, k)];
+        const float t_full = full.values()[voxel_index(d, i, j, k)];
         ASSERT_GE(t_low, 0.0f);
         ASSERT_LE(t_low, 1.0f);
         sum += std::fabs(t_low - t_full);
