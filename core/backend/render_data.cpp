@@ -30,11 +30,11 @@ VolumeLayout volume_layout(GridDims dims, const GridGeometry& geometry) {
   return l;
 }
 
-NodeVolume::NodeVolume(VolumeLayout layout, std::vector<float> values)
-    : layout(layout), values_(std::move(values)) {}
+NodeVolume::NodeVolume(VolumeLayout grid, std::vector<float> values)
+    : layout(grid), values_(std::move(values)) {}
 
-NodeVolume::NodeVolume(VolumeLayout layout, std::unique_ptr<const VolumeStorage> resident)
-    : layout(layout), resident_(std::move(resident)), on_host_(resident_ == nullptr) {}
+NodeVolume::NodeVolume(VolumeLayout grid, std::unique_ptr<const VolumeStorage> resident)
+    : layout(grid), resident_(std::move(resident)), on_host_(resident_ == nullptr) {}
 
 NodeVolume::NodeVolume(const NodeVolume& other) : layout(other.layout), values_(other.values()) {}
 
