@@ -90,6 +90,7 @@ gtest_discover_tests(hvcast_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 # server (the page itself is tested in a real browser: tests/client/web/browser/).
 add_executable(hvcast_web_tests
   client/web/wire_test.cpp
+  client/web/url_path_test.cpp
   client/web/tab_outbox_test.cpp
   client/web/page_assets_test.cpp
   client/web/gateway_test.cpp

@@ -21,6 +21,7 @@ add_library(hvcast_web STATIC
   gateway_stats.cpp
   page_assets.cpp
   tab_bridge.cpp
+  url_path.cpp
   http_session.cpp
   gateway.cpp
   "${page_cpp}"

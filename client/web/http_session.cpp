@@ -10,6 +10,7 @@
 
 #include "client/web/page_assets.h"
 #include "client/web/tab_bridge.h"
+#include "client/web/url_path.h"
 #include "client/web/wire.h"
 #include "core/util/json_message.h"
 #include "core/util/json_writer.h"
@@ -226,8 +227,13 @@ void HttpSession::route(HttpRequest request) {
           stub->async()->ListScenes(ctx, req, res, std::move(done));
         });
   } else if (path.rfind("/api/scenes/", 0) == 0) {
+    auto name = decode_path_segment(path.substr(std::string("/api/scenes/").size()));
+    if (!name.ok()) {
+      send(error_response(400, 3, request, "scene name: " + name.status().message()));
+      return;
+    }
     v1::DescribeSceneRequest describe;
-    describe.set_scene(path.substr(std::string("/api/scenes/").size()));
+    describe.set_scene(*name);
     unary<v1::DescribeSceneRequest, v1::SceneDescription>(
         request, describe, [stub](auto* ctx, auto* req, auto* res, auto done) {
           stub->async()->DescribeScene(ctx, req, res, std::move(done));

@@ -33,6 +33,10 @@ TEST_F(GatewayTest, ServesThePageAndTheScenesOfTheServer) {
   EXPECT_NE(scene.body.find("\"hartree/e\""), std::string::npos);
   EXPECT_NE(scene.body.find("\"framing\""), std::string::npos);
   EXPECT_EQ(http_get(port(), "/healthz").status, 200);
+  // The scene's name as a browser may escape it.
+  const auto escaped = http_get(port(), "/api/scenes/hcn%2Dhnc");
+  EXPECT_EQ(escaped.status, 200) << escaped.body;
+  EXPECT_NE(escaped.body.find("\"legend\""), std::string::npos);
 }
 
 TEST_F(GatewayTest, ServerErrorsBecomeHttpStatusesWithTheServersMessage) {
@@ -43,6 +47,9 @@ TEST_F(GatewayTest, ServerErrorsBecomeHttpStatusesWithTheServersMessage) {
   EXPECT_EQ(bad.status, 400);
   EXPECT_NE(bad.body.find("CreateSessionRequest"), std::string::npos) << bad.body;
   EXPECT_EQ(http_get(port(), "/no/such/page").status, 404);
+  const auto malformed = http_get(port(), "/api/scenes/hcn%zz");
+  EXPECT_EQ(malformed.status, 400);
+  EXPECT_NE(malformed.body.find("%zz"), std::string::npos) << malformed.body;
   EXPECT_EQ(http_request(port(), http::verb::delete_, "/api/scenes").status, 405);
 }
 
