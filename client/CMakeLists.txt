@@ -14,3 +14,7 @@ hvcast_warnings(hvcast-client)
 
 # hvcast-web: the browser client's gateway and page.
 add_subdirectory(web)
+
+# The Python package (client/python): its modules and the ones protoc and grpc_python_plugin
+# generate from proto/, copied into BUILD/python, where the tests import it from.
+add_subdirectory(python)

@@ -116,3 +116,13 @@ endif()
 set_tests_properties(BrowserClient.InChromium PROPERTIES
   ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
   SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The Python client against a real server (pytest; tests/client/python starts the server from
+# this build). Skips, saying why, where Python's grpcio or pytest is missing.
+set(python_check "import grpc, google.protobuf, pytest")
+add_test(NAME PythonClient.Pytest
+  COMMAND sh -c "\"$1\" -c '${python_check}' 2>/dev/null || { echo \"SKIP: the Python client's tests need python3-grpcio, python3-protobuf and python3-pytest for $1\"; exit 77; }; exec \"$1\" -m pytest -q -p no:cacheprovider \"$2\""
+    sh "${HVCAST_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/client/python")
+set_tests_properties(PythonClient.Pytest PROPERTIES
+  ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
+  SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
