@@ -47,6 +47,7 @@ add_subdirectory(core)
 add_subdirectory(server)
 add_subdirectory(client)
 include(cmake/CheckLayers.cmake)
+include(cmake/CheckIncludes.cmake)
 
 if(HVCAST_BUILD_TESTS)
   enable_testing()
@@ -54,5 +55,16 @@ if(HVCAST_BUILD_TESTS)
 elseif(HVCAST_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+
+# Every library and program of the product (tests are checked too where they are built).
+set(hvcast_checked_targets hvcast_status hvcast_base hvcast_oggopus hvcast_schema hvcast_proto
+  hvcast_kernels hvcast_packet hvcast_packet_avx2 hvcast_core hvcast-inspect hvcast-bench
+  hvcast-render hvcast-sonify hvcast_server hvcast-server hvcast-bench-stream hvcast-soak
+  hvcast_client_connection hvcast-client hvcast_web hvcast-web)
+if(HVCAST_BUILD_TESTS)
+  list(APPEND hvcast_checked_targets hvcast_core_tests hvcast_server_tests hvcast_web_tests)
+endif()
+hvcast_check_includes(${hvcast_checked_targets})
 
 message(STATUS "hvcast: CUDA backend ${HVCAST_HAVE_CUDA} (architectures: ${CMAKE_CUDA_ARCHITECTURES})")

@@ -78,6 +78,8 @@ hvcast_warnings(hvcast_core)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_library(hvcast_packet OBJECT backend/packet/packet_render.cpp)
   add_library(hvcast_packet_avx2 OBJECT backend/packet/packet_render_avx2.cpp)
+  # The AVX2 variant is the same packet code (packet_render.h) compiled for another ISA.
+  target_link_libraries(hvcast_packet_avx2 PRIVATE hvcast_packet)
   foreach(packet hvcast_packet hvcast_packet_avx2)
     target_link_libraries(${packet} PRIVATE hvcast::kernels)
     hvcast_warnings(${packet})

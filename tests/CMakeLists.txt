@@ -126,3 +126,7 @@ add_test(NAME PythonClient.Pytest
 set_tests_properties(PythonClient.Pytest PROPERTIES
   ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
   SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The include rule's checker (scripts/check-includes.py, run at configure time) on a small tree.
+add_test(NAME IncludeRule.CheckerFailsOnAHeaderOfATargetNotLinked
+  COMMAND "${HVCAST_CHECK_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_includes_test.py")

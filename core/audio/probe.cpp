@@ -109,13 +109,12 @@ StatusOr<hvcast::v1::Probe> parse_probe_arg(const std::string& text) {
     if (colon == std::string::npos) {
       return invalid_argument("--probe: a ray reads ray:X,Y,Z:DX,DY,DZ");
     }
-    HVC_ASSIGN_OR_RETURN(const Vec3d o, parse_vec3_arg("--probe origin", rest.substr(0, colon)));
-    HVC_ASSIGN_OR_RETURN(const Vec3d d,
-                         parse_vec3_arg("--probe direction", rest.substr(colon + 1)));
+    HVC_ASSIGN_OR_RETURN(const auto o, parse_vec3_arg("--probe origin", rest.substr(0, colon)));
+    HVC_ASSIGN_OR_RETURN(const auto d, parse_vec3_arg("--probe direction", rest.substr(colon + 1)));
     p.set_id("cli-ray");
     for (int a = 0; a < 3; ++a) {
-      p.mutable_ray()->add_origin(o[a]);
-      p.mutable_ray()->add_direction(d[a]);
+      p.mutable_ray()->add_origin(o[static_cast<std::size_t>(a)]);
+      p.mutable_ray()->add_direction(d[static_cast<std::size_t>(a)]);
     }
     return p;
   }

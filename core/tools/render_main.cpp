@@ -10,6 +10,12 @@
 
 namespace {
 
+// "x,y,z" as a vector (the shared parser gives plain numbers).
+hvc::StatusOr<hvc::Vec3d> vec3_arg(std::string_view flag, std::string_view text) {
+  HVC_ASSIGN_OR_RETURN(const auto xyz, hvc::parse_vec3_arg(flag, text));
+  return hvc::Vec3d{xyz[0], xyz[1], xyz[2]};
+}
+
 constexpr const char* kUsage =
     "usage: hvcast-render [--scene NAME|FILE] [--time T] [--size WxH] [--backend cpu|cuda|auto]\n"
     "                     [--quality draft|interactive|final|reference]\n"
@@ -69,13 +75,13 @@ hvc::Status parse(int argc, char** argv, Options& o) {
     } else if (flag == "--quality") {
       HVC_ASSIGN_OR_RETURN(o.request.quality, hvc::parse_quality(v));
     } else if (flag == "--eye") {
-      HVC_ASSIGN_OR_RETURN(o.eye, hvc::parse_vec3_arg(flag, v));
+      HVC_ASSIGN_OR_RETURN(o.eye, vec3_arg(flag, v));
       o.eye_given = true;
     } else if (flag == "--target") {
-      HVC_ASSIGN_OR_RETURN(o.target, hvc::parse_vec3_arg(flag, v));
+      HVC_ASSIGN_OR_RETURN(o.target, vec3_arg(flag, v));
       o.target_given = true;
     } else if (flag == "--up") {
-      HVC_ASSIGN_OR_RETURN(o.up, hvc::parse_vec3_arg(flag, v));
+      HVC_ASSIGN_OR_RETURN(o.up, vec3_arg(flag, v));
     } else if (flag == "--fov") {
       HVC_ASSIGN_OR_RETURN(o.fov, hvc::parse_number_arg(flag, v));
     } else if (flag == "--orbit") {

@@ -26,8 +26,8 @@ StatusOr<long long> parse_integer_arg(std::string_view flag, std::string_view te
   return *v;
 }
 
-StatusOr<Vec3d> parse_vec3_arg(std::string_view flag, std::string_view text) {
-  Vec3d out;
+StatusOr<std::array<double, 3>> parse_vec3_arg(std::string_view flag, std::string_view text) {
+  std::array<double, 3> out{};
   std::size_t start = 0;
   for (int a = 0; a < 3; ++a) {
     const std::size_t comma = text.find(',', start);
@@ -37,7 +37,7 @@ StatusOr<Vec3d> parse_vec3_arg(std::string_view flag, std::string_view text) {
                               "'");
     }
     const std::string_view part = text.substr(start, last ? std::string_view::npos : comma - start);
-    HVC_ASSIGN_OR_RETURN(out[a], parse_number_arg(flag, part));
+    HVC_ASSIGN_OR_RETURN(out[static_cast<std::size_t>(a)], parse_number_arg(flag, part));
     start = comma + 1;
   }
   return out;

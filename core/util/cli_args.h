@@ -2,11 +2,11 @@
 // flag and what it expected.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
 
 #include "core/util/status.h"
-#include "kernels/math/vec3.h"
 
 namespace hvc {
 
@@ -15,8 +15,8 @@ StatusOr<double> parse_number_arg(std::string_view flag, std::string_view text);
 // A whole number in [lo, hi].
 StatusOr<long long> parse_integer_arg(std::string_view flag, std::string_view text, long long lo,
                                       long long hi);
-// "x,y,z", finite.
-StatusOr<Vec3d> parse_vec3_arg(std::string_view flag, std::string_view text);
+// "x,y,z", finite (plain numbers: this bottom library knows no kernel types).
+StatusOr<std::array<double, 3>> parse_vec3_arg(std::string_view flag, std::string_view text);
 // "WxH".
 struct ImageSize {
   int width = 0, height = 0;

@@ -1,0 +1,50 @@
+# The include rule (scripts/check-includes.py says it in full): a target's files include only
+# headers of the target itself and of the targets it links. Checked at configure time over every
+# target below, so a file that includes another layer's private header fails the build, naming
+# the file, the header and the targets. Needs cmake/CheckLayers.cmake's hvcast_link_closure.
+find_program(HVCAST_CHECK_PYTHON NAMES python3 REQUIRED)
+
+function(hvcast_check_includes)
+  set(lines "")
+  foreach(t ${ARGN})
+    if(NOT TARGET "${t}")
+      continue()
+    endif()
+    get_target_property(sources "${t}" SOURCES)
+    get_target_property(dir "${t}" SOURCE_DIR)
+    if(NOT sources)
+      set(sources "")
+    endif()
+    set(absolute "")
+    set(objects_of "")  # $<TARGET_OBJECTS:x> in the sources: x's objects are linked in
+    foreach(s ${sources})
+      if(s MATCHES "^\\$<TARGET_OBJECTS:([^>]+)>$")
+        list(APPEND objects_of "${CMAKE_MATCH_1}")
+        continue()
+      elseif(s MATCHES "^\\$<")
+        continue()
+      endif()
+      if(NOT IS_ABSOLUTE "${s}")
+        set(s "${dir}/${s}")
+      endif()
+      list(APPEND absolute "${s}")
+    endforeach()
+    hvcast_link_closure(${t} closure)
+    set(names ${objects_of})
+    foreach(c ${closure})
+      list(APPEND names "${c}")
+    endforeach()
+    list(JOIN absolute ";" absolute_field)
+    list(JOIN names ";" names_field)
+    string(APPEND lines "${t}\t${absolute_field}\t${names_field}\t${dir}\n")
+  endforeach()
+  set(file "${PROJECT_BINARY_DIR}/include-rule-targets.txt")
+  file(WRITE "${file}" "${lines}")
+  execute_process(
+    COMMAND "${HVCAST_CHECK_PYTHON}" "${PROJECT_SOURCE_DIR}/scripts/check-includes.py" "${file}"
+      "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}/proto/gen"
+    RESULT_VARIABLE failed OUTPUT_VARIABLE report ERROR_VARIABLE report)
+  if(failed)
+    message(FATAL_ERROR "${report}")
+  endif()
+endfunction()
