@@ -23,6 +23,7 @@
 #include "client/connection.h"
 #include "core/audio/ogg_opus.h"
 #include "core/util/cli_args.h"
+#include "core/util/tool_main.h"
 #include "hvcast/v1/service.grpc.pb.h"
 
 namespace {
@@ -464,47 +465,49 @@ int cmd_stats(Client& c) {
 int main(int argc, char** argv) {
   Args a;
   hvc::client::ServerConnection connection;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(usage().c_str(), stdout);
-      return 0;
-    }
-    if (arg.rfind("--", 0) == 0) {
-      const std::string key = arg.substr(2);
-      const bool is_switch = key == "audio" || key == "take-over";
-      if (is_switch) {
-        a.values[key] = "1";
-        continue;
+  static const std::set<std::string> kCommands = {
+      "list", "describe", "frame", "sweep", "interact", "create", "present", "join", "stats"};
+  auto parse = [&]() -> hvc::Status {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg.rfind("--", 0) == 0) {
+        const std::string key = arg.substr(2);
+        const bool is_switch = key == "audio" || key == "take-over";
+        if (is_switch) {
+          a.values[key] = "1";
+          continue;
+        }
+        if (i + 1 >= argc) return hvc::invalid_argument(arg + " needs a value");
+        if (!connection.set(arg, argv[i + 1])) a.values[key] = argv[i + 1];
+        ++i;
+      } else {
+        a.positional.push_back(arg);
       }
-      if (i + 1 >= argc) die(arg + " needs a value");
-      if (!connection.set(arg, argv[i + 1])) a.values[key] = argv[i + 1];
-      ++i;
-    } else {
-      a.positional.push_back(arg);
     }
-  }
-  if (a.positional.empty()) {
-    std::fputs(usage().c_str(), stderr);
-    return 2;
-  }
-  auto channel = hvc::client::open_channel(connection);
-  if (!channel.ok()) die(channel.status().message());
-  Client c(std::move(*channel));
-  const std::string& cmd = a.positional[0];
-  if (const auto it = command_flags().find(cmd); it != command_flags().end()) {
-    for (const auto& [key, value] : a.values) {
-      if (!it->second.count(key)) die("'" + cmd + "' takes no --" + key + "\n" + usage());
+    if (a.positional.empty()) return hvc::invalid_argument("no command given");
+    const std::string& cmd = a.positional[0];
+    if (!kCommands.count(cmd)) return hvc::invalid_argument("unknown command '" + cmd + "'");
+    if (const auto it = command_flags().find(cmd); it != command_flags().end()) {
+      for (const auto& [key, value] : a.values) {
+        if (!it->second.count(key)) return hvc::invalid_argument("'" + cmd + "' takes no --" + key);
+      }
     }
-  }
-  if (cmd == "list") return cmd_list(c);
-  if (cmd == "describe") return cmd_describe(c, a);
-  if (cmd == "frame") return cmd_frame(c, a);
-  if (cmd == "sweep") return cmd_sweep(c, a);
-  if (cmd == "interact") return cmd_interact(c, a);
-  if (cmd == "create") return cmd_create(c, a);
-  if (cmd == "present") return cmd_join(c, a, true);
-  if (cmd == "join") return cmd_join(c, a, false);
-  if (cmd == "stats") return cmd_stats(c);
-  die("unknown command '" + cmd + "'\n" + usage());
+    return hvc::ok_status();
+  };
+  auto run = [&] {
+    auto channel = hvc::client::open_channel(connection);
+    if (!channel.ok()) die(channel.status().message());
+    Client c(std::move(*channel));
+    const std::string& cmd = a.positional[0];
+    if (cmd == "list") return cmd_list(c);
+    if (cmd == "describe") return cmd_describe(c, a);
+    if (cmd == "frame") return cmd_frame(c, a);
+    if (cmd == "sweep") return cmd_sweep(c, a);
+    if (cmd == "interact") return cmd_interact(c, a);
+    if (cmd == "create") return cmd_create(c, a);
+    if (cmd == "present") return cmd_join(c, a, true);
+    if (cmd == "join") return cmd_join(c, a, false);
+    return cmd_stats(c);
+  };
+  return hvc::tool_main("hvcast-client", usage(), argc, argv, parse, run);
 }

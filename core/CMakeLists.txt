@@ -6,7 +6,7 @@ hvcast_warnings(hvcast_status)
 
 # hvcast::base: what every program shares, thin clients included: number and command-line
 # parsing, the API token, protobuf JSON with located errors, a JSON writer.
-add_library(hvcast_base STATIC util/numbers.cpp util/cli_args.cpp util/api_token.cpp
+add_library(hvcast_base STATIC util/numbers.cpp util/cli_args.cpp util/api_token.cpp util/tool_main.cpp
   util/json_message.cpp util/json_writer.cpp)
 add_library(hvcast::base ALIAS hvcast_base)
 target_include_directories(hvcast_base PUBLIC "${PROJECT_SOURCE_DIR}")

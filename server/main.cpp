@@ -7,6 +7,7 @@
 #include "core/util/api_token.h"
 #include "core/util/cli_args.h"
 #include "core/util/log.h"
+#include "core/util/tool_main.h"
 #include "server/server.h"
 
 namespace {
@@ -39,10 +40,6 @@ int main(int argc, char** argv) {
   auto parse = [&]() -> hvc::Status {
     while (!args.done()) {
       const std::string flag(args.flag());
-      if (flag == "--help" || flag == "-h") {
-        std::fputs(kUsage, stdout);
-        std::exit(0);
-      }
       HVC_ASSIGN_OR_RETURN(const std::string_view v, args.value());
       if (flag == "--listen") {
         config.listen = v;
@@ -102,27 +99,20 @@ int main(int argc, char** argv) {
     HVC_ASSIGN_OR_RETURN(config.api_token, hvc::resolve_api_token(token_flag, token_file));
     return hvc::ok_status();
   };
-  if (const hvc::Status s = parse(); !s.ok()) {
-    std::fprintf(stderr, "hvcast-server: %s\n%s", s.message().c_str(), kUsage);
-    return 2;
-  }
-  hvc::log::init(level);
-  hvc::server::keep_large_buffers_mapped();
-  auto backend = hvc::make_backend(config.backend);
-  if (!backend.ok()) {
-    std::fprintf(stderr, "hvcast-server: %s\n", backend.status().to_string().c_str());
-    return 1;
-  }
-  hvc::log::get("server")->info("rendering on {}", (*backend)->describe());
-  auto server = hvc::server::RunningServer::start(config, **backend);
-  if (!server.ok()) {
-    std::fprintf(stderr, "hvcast-server: %s\n", server.status().to_string().c_str());
-    return 1;
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  hvc::log::get("server")->info("shutting down");
-  (*server)->shutdown();
-  return 0;
+  auto run = [&] {
+    hvc::log::init(level);
+    hvc::server::keep_large_buffers_mapped();
+    auto backend = hvc::make_backend(config.backend);
+    if (!backend.ok()) return hvc::tool_failure("hvcast-server", backend.status());
+    hvc::log::get("server")->info("rendering on {}", (*backend)->describe());
+    auto server = hvc::server::RunningServer::start(config, **backend);
+    if (!server.ok()) return hvc::tool_failure("hvcast-server", server.status());
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    hvc::log::get("server")->info("shutting down");
+    (*server)->shutdown();
+    return 0;
+  };
+  return hvc::tool_main("hvcast-server", kUsage, argc, argv, parse, run);
 }

@@ -10,6 +10,7 @@
 
 #include "client/web/gateway.h"
 #include "core/util/cli_args.h"
+#include "core/util/tool_main.h"
 
 namespace {
 
@@ -26,74 +27,67 @@ constexpr const char* kUsage =
     "Open http://HOST:PORT/?scene=hcn-hnc for a private session.\n"
     "connection flags (to the hvcast server):\n";
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "hvcast-web: %s\n%s%s", message.c_str(), kUsage,
-               hvc::client::kConnectionUsage);
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   hvc::web::GatewayConfig config;
   std::string log_level = "info";
-  hvc::ArgCursor args(argc, argv);
-  while (!args.done()) {
-    const std::string flag(args.flag());
-    if (flag == "--help" || flag == "-h") {
-      std::printf("%s%s", kUsage, hvc::client::kConnectionUsage);
-      return 0;
+  auto parse = [&]() -> hvc::Status {
+    hvc::ArgCursor args(argc, argv);
+    while (!args.done()) {
+      const std::string flag(args.flag());
+      HVC_ASSIGN_OR_RETURN(const std::string_view value, args.value());
+      const std::string v(value);
+      if (config.server.set(flag, v)) continue;
+      if (flag == "--listen") {
+        config.listen = v;
+      } else if (flag == "--web-root") {
+        config.web_root = v;
+      } else if (flag == "--allow-origin") {
+        config.allowed_origins.push_back(v);
+      } else if (flag == "--log-level") {
+        log_level = v;
+      } else if (flag == "--threads" || flag == "--max-tabs") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 0, 100000));
+        (flag == "--threads" ? config.threads : config.max_tabs) = static_cast<int>(n);
+      } else {
+        return hvc::invalid_argument("unknown flag " + flag);
+      }
     }
-    auto value = args.value();
-    if (!value.ok()) return usage_error(value.status().message());
-    const std::string v(*value);
-    if (config.server.set(flag, v)) continue;
-    if (flag == "--listen") {
-      config.listen = v;
-    } else if (flag == "--web-root") {
-      config.web_root = v;
-    } else if (flag == "--allow-origin") {
-      config.allowed_origins.push_back(v);
-    } else if (flag == "--log-level") {
-      log_level = v;
-    } else if (flag == "--threads" || flag == "--max-tabs") {
-      auto n = hvc::parse_integer_arg(flag, v, 0, 100000);
-      if (!n.ok()) return usage_error(n.status().message());
-      (flag == "--threads" ? config.threads : config.max_tabs) = static_cast<int>(*n);
-    } else {
-      return usage_error("unknown flag " + flag);
+    if (spdlog::level::from_str(log_level) == spdlog::level::off && log_level != "off") {
+      return hvc::invalid_argument(
+          "--log-level: expected trace, debug, info, warn, error or off, got '" + log_level + "'");
     }
-  }
-  const auto level = spdlog::level::from_str(log_level);
-  if (level == spdlog::level::off && log_level != "off") {
-    return usage_error("--log-level: expected trace, debug, info, warn, error or off, got '" +
-                       log_level + "'");
-  }
-  spdlog::set_level(level);
+    return hvc::ok_status();
+  };
+  auto run = [&] {
+    spdlog::set_level(spdlog::level::from_str(log_level));
+    // Signals are waited for on a thread of their own, so that stopping is ordinary code.
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  // Signals are waited for on a thread of their own, so that stopping is ordinary code.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
-  auto gateway = hvc::web::Gateway::start(config);
-  if (!gateway.ok()) {
-    std::fprintf(stderr, "hvcast-web: %s\n", gateway.status().message().c_str());
-    return 1;
-  }
-  const auto listen = hvc::web::parse_listen_address(config.listen);
-  std::printf("hvcast-web: serving http://%s:%d/ for %s\n", listen->host.c_str(),
-              (*gateway)->port(), config.server.address.c_str());
-  std::fflush(stdout);
-  std::thread waiter([&] {
-    int signal = 0;
-    sigwait(&signals, &signal);
-    spdlog::info("signal {}: stopping", signal);
-    (*gateway)->stop();
-  });
-  (*gateway)->wait();
-  waiter.join();
-  return 0;
+    auto gateway = hvc::web::Gateway::start(config);
+    if (!gateway.ok()) {
+      std::fprintf(stderr, "hvcast-web: %s\n", gateway.status().message().c_str());
+      return 1;
+    }
+    const auto listen = hvc::web::parse_listen_address(config.listen);
+    std::printf("hvcast-web: serving http://%s:%d/ for %s\n", listen->host.c_str(),
+                (*gateway)->port(), config.server.address.c_str());
+    std::fflush(stdout);
+    std::thread waiter([&] {
+      int signal = 0;
+      sigwait(&signals, &signal);
+      spdlog::info("signal {}: stopping", signal);
+      (*gateway)->stop();
+    });
+    (*gateway)->wait();
+    waiter.join();
+    return 0;
+  };
+  const std::string usage = std::string(kUsage) + hvc::client::kConnectionUsage;
+  return hvc::tool_main("hvcast-web", usage, argc, argv, parse, run);
 }

@@ -11,6 +11,7 @@
 #include "core/field/cube_io.h"
 #include "core/util/json_writer.h"
 #include "core/util/numbers.h"
+#include "core/util/tool_main.h"
 
 namespace {
 
@@ -92,46 +93,42 @@ int main(int argc, char** argv) {
   bool json = false;
   hvc::CubeReadOptions options;
   std::vector<std::string> files;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--json") {
-      json = true;
-    } else if (arg == "--max-bytes") {
-      const auto v = i + 1 < argc ? hvc::parse_integer(argv[i + 1]) : std::nullopt;
-      if (!v || *v <= 0) {
-        std::fprintf(stderr, "hvcast-inspect: --max-bytes needs a positive integer\n%s", kUsage);
-        return 2;
+  auto parse = [&]() -> hvc::Status {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--json") {
+        json = true;
+      } else if (arg == "--max-bytes") {
+        const auto v = i + 1 < argc ? hvc::parse_integer(argv[i + 1]) : std::nullopt;
+        if (!v || *v <= 0) return hvc::invalid_argument("--max-bytes needs a positive integer");
+        options.max_bytes = static_cast<std::size_t>(*v);
+        ++i;
+      } else if (!arg.empty() && arg[0] == '-') {
+        return hvc::invalid_argument("unknown option '" + arg + "'");
+      } else {
+        files.push_back(arg);
       }
-      options.max_bytes = static_cast<std::size_t>(*v);
-      ++i;
-    } else if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (!arg.empty() && arg[0] == '-') {
-      std::fprintf(stderr, "hvcast-inspect: unknown option '%s'\n%s", arg.c_str(), kUsage);
-      return 2;
-    } else {
-      files.push_back(arg);
     }
-  }
-  if (files.empty()) {
-    std::fprintf(stderr, "hvcast-inspect: no cube file given\n%s", kUsage);
-    return 2;
-  }
-  int failures = 0;
-  for (const std::string& path : files) {
-    auto cube = hvc::read_cube_file(path, options);
-    if (!cube.ok()) {
-      std::fprintf(stderr, "hvcast-inspect: %s\n", cube.status().message().c_str());
-      ++failures;
-      continue;
+    if (files.empty()) return hvc::invalid_argument("no cube file given");
+    return hvc::ok_status();
+  };
+  auto run = [&] {
+    int failures = 0;
+    for (const std::string& path : files) {
+      auto cube = hvc::read_cube_file(path, options);
+      if (!cube.ok()) {
+        std::fprintf(stderr, "hvcast-inspect: %s\n", cube.status().message().c_str());
+        ++failures;
+        continue;
+      }
+      if (json) {
+        std::cout << json_summary(*cube) << "\n";
+      } else {
+        print_text(path, *cube);
+      }
     }
-    if (json) {
-      std::cout << json_summary(*cube) << "\n";
-    } else {
-      print_text(path, *cube);
-    }
-  }
-  std::cout.flush();
-  return failures == 0 ? 0 : 1;
+    std::cout.flush();
+    return failures == 0 ? 0 : 1;
+  };
+  return hvc::tool_main("hvcast-inspect", kUsage, argc, argv, parse, run);
 }

@@ -7,6 +7,7 @@
 #include "core/render/renderer.h"
 #include "core/util/cli_args.h"
 #include "core/util/log.h"
+#include "core/util/tool_main.h"
 
 namespace {
 
@@ -41,7 +42,6 @@ struct Options {
   double ortho_height = 0.0;
   std::string optical, shading, highlight, overlay, jitter;
   int jpeg_quality = 92;
-  bool help = false;
 };
 
 hvc::StatusOr<bool> parse_switch(std::string_view flag, std::string_view v) {
@@ -55,10 +55,6 @@ hvc::Status parse(int argc, char** argv, Options& o) {
   hvc::ArgCursor args(argc, argv);
   while (!args.done()) {
     const std::string flag(args.flag());
-    if (flag == "--help" || flag == "-h") {
-      o.help = true;
-      return hvc::ok_status();
-    }
     HVC_ASSIGN_OR_RETURN(const std::string_view v, args.value());
     if (flag == "--scene") {
       o.scene = v;
@@ -192,14 +188,7 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   hvc::log::init("warn");
   Options o;
-  const hvc::Status s = parse(argc, argv, o);
-  if (s.ok() && o.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!s.ok()) {
-    std::fprintf(stderr, "hvcast-render: %s\n%s", s.message().c_str(), kUsage);
-    return 2;
-  }
-  return run(o);
+  return hvc::tool_main(
+      "hvcast-render", kUsage, argc, argv, [&] { return parse(argc, argv, o); },
+      [&] { return run(o); });
 }

@@ -8,6 +8,7 @@
 #include "core/image/image_io.h"
 #include "core/util/cli_args.h"
 #include "core/util/log.h"
+#include "core/util/tool_main.h"
 
 namespace {
 
@@ -23,7 +24,6 @@ struct Options {
   std::string scene = "hcn-hnc", probe, out;
   double from = 0.0, to = 1.0, duration = -1.0;
   int rate = 0;
-  bool help = false;
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -35,10 +35,6 @@ hvc::Status parse(int argc, char** argv, Options& o) {
   hvc::ArgCursor args(argc, argv);
   while (!args.done()) {
     const std::string flag(args.flag());
-    if (flag == "--help" || flag == "-h") {
-      o.help = true;
-      return hvc::ok_status();
-    }
     HVC_ASSIGN_OR_RETURN(const std::string_view v, args.value());
     if (flag == "--scene") {
       o.scene = v;
@@ -151,14 +147,7 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   hvc::log::init("warn");
   Options o;
-  const hvc::Status s = parse(argc, argv, o);
-  if (s.ok() && o.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!s.ok()) {
-    std::fprintf(stderr, "hvcast-sonify: %s\n%s", s.message().c_str(), kUsage);
-    return 2;
-  }
-  return run(o);
+  return hvc::tool_main(
+      "hvcast-sonify", kUsage, argc, argv, [&] { return parse(argc, argv, o); },
+      [&] { return run(o); });
 }

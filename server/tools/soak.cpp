@@ -21,10 +21,15 @@
 
 #include "core/util/cli_args.h"
 #include "core/util/log.h"
+#include "core/util/tool_main.h"
 #include "server/server.h"
 #include "server/tools/stream_client.h"
 
 namespace {
+
+constexpr const char* kUsage =
+    "usage: hvcast-soak [--backend B] [--seconds S] [--good N] [--churn N] [--size WxH] [--fps F]\n"
+    "                   [--window S] [--rss-growth-mb M] [--min-fps-ratio R]\n";
 
 namespace v1 = hvcast::v1;
 using hvc::streamtest::Clock;
@@ -265,14 +270,8 @@ hvc::Status parse(int argc, char** argv, Options& o) {
   return hvc::ok_status();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options o;
-  if (const hvc::Status s = parse(argc, argv, o); !s.ok()) {
-    std::fprintf(stderr, "hvcast-soak: %s\n", s.message().c_str());
-    return 2;
-  }
+// The soak itself, once the command line parsed.
+int run(const Options& o) {
   hvc::log::init("error");
   hvc::server::keep_large_buffers_mapped();
   auto backend = hvc::make_backend(o.backend);
@@ -379,4 +378,13 @@ int main(int argc, char** argv) {
               pass ? "PASS" : "FAIL");
   (*server)->shutdown(1000);
   return pass ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return hvc::tool_main(
+      "hvcast-soak", kUsage, argc, argv, [&] { return parse(argc, argv, o); },
+      [&] { return run(o); });
 }
