@@ -9,8 +9,8 @@ including the server's) fails the configuration, naming the file, the header and
 TARGETS_FILE has a line per target: name, its sources (absolute, ';'-separated), the targets it
 links directly or not (';'-separated), its source folder; tab-separated.
 
-A header belongs to the target that compiles the source of the same name (core/util/status.h to
-whatever compiles core/util/status.cpp); a header with no such source belongs to every target
+A header belongs to the target that compiles the source of the same name (a/b/store.h to
+whatever compiles a/b/store.cpp); a header with no such source belongs to every target
 with sources in its folder, and to a target with no sources (an interface library such as
 kernels/) every header under the target's folder.
 """
@@ -47,8 +47,8 @@ def main(targets_file, source_root, generated_root):
             "links": set(l for l in links.split(";") if l),
             "folder": relative(folder) or "",
         }
-    by_stem = defaultdict(set)     # "core/util/status" -> targets compiling status.cpp
-    by_folder = defaultdict(set)   # "core/util" -> targets with sources there
+    by_stem = defaultdict(set)     # "a/b/store" -> the targets compiling a/b/store.cpp
+    by_folder = defaultdict(set)   # "a/b" -> the targets with sources there
     whole_folders = {}             # interface targets: folder -> target
     for name, t in targets.items():
         rels = [relative(s) for s in t["sources"]]
