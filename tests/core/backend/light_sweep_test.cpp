@@ -26,51 +26,53 @@ float distance_to_box(Vec3f p, Vec3f dir, Vec3f ext) {
   return t;
 }
 
-TEST(LightSweep, MatchesTheExactTransmittanceOfAUniformMediumExactlyOnAxisAndCloselyOtherwise) {
+class LightSweepOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(LightSweepOnEachBackend);
+
+TEST_P(LightSweepOnEachBackend,
+       MatchesTheExactTransmittanceOfAUniformMediumExactlyOnAxisAndCloselyOtherwise) {
+  Backend* b = &backend();
   const GridDims d{24, 20, 28};
   const float h = 0.25f, sigma = 0.7f;
   const VolumeLayout l = cube_layout(d, h);
   const Vec3f ext{(d.nx - 1) * h, (d.ny - 1) * h, (d.nz - 1) * h};
   std::vector<float> extinction(d.count(), sigma);
-  for (auto& b : hvc::testing::available_backends()) {
-    for (Vec3f dir :
-         {Vec3f{0, 0, 1}, Vec3f{-1, 0, 0}, Vec3f{0.3f, -0.5f, 0.8f}, Vec3f{-0.7f, 0.7f, -0.1f}}) {
-      const Vec3f n = dir * (1.0f / length(dir));
-      std::vector<float> t;
-      ASSERT_TRUE(b->light_transmittance(l, extinction, dir, t).ok());
-      // Exact for axis-aligned light. For oblique light, bilinear reads of the previous slice smear
-      // the steep edge where light enters a side face at a grazing angle, and that error travels
-      // along the rays: bounded on average, up to 0.2 next to grazing faces (measured here).
-      double sum = 0, worst = 0;
-      for (int k = 0; k < d.nz; ++k)
-        for (int j = 0; j < d.ny; ++j)
-          for (int i = 0; i < d.nx; ++i) {
-            const Vec3f p{i * h, j * h, k * h};
-            const double want = std::exp(-sigma * distance_to_box(p, n, ext));
-            const double err = std::fabs(t[voxel_index(d, i, j, k)] - want);
-            sum += err;
-            worst = std::max(worst, err);
-          }
-      const double mean = sum / static_cast<double>(d.count());
-      const bool axis_aligned = (n.x == 0) + (n.y == 0) + (n.z == 0) == 2;
-      std::printf("[ measure  ] %s dir (%.1f %.1f %.1f): mean error %.2e, max %.2e\n",
-                  b->describe().c_str(), dir.x, dir.y, dir.z, mean, worst);
-      EXPECT_LT(axis_aligned ? worst : mean, axis_aligned ? 1e-5 : 0.03);
-    }
+  for (Vec3f dir :
+       {Vec3f{0, 0, 1}, Vec3f{-1, 0, 0}, Vec3f{0.3f, -0.5f, 0.8f}, Vec3f{-0.7f, 0.7f, -0.1f}}) {
+    const Vec3f n = dir * (1.0f / length(dir));
+    std::vector<float> t;
+    ASSERT_TRUE(b->light_transmittance(l, extinction, dir, t).ok());
+    // Exact for axis-aligned light. For oblique light, bilinear reads of the previous slice smear
+    // the steep edge where light enters a side face at a grazing angle, and that error travels
+    // along the rays: bounded on average, up to 0.2 next to grazing faces (measured here).
+    double sum = 0, worst = 0;
+    for (int k = 0; k < d.nz; ++k)
+      for (int j = 0; j < d.ny; ++j)
+        for (int i = 0; i < d.nx; ++i) {
+          const Vec3f p{i * h, j * h, k * h};
+          const double want = std::exp(-sigma * distance_to_box(p, n, ext));
+          const double err = std::fabs(t[voxel_index(d, i, j, k)] - want);
+          sum += err;
+          worst = std::max(worst, err);
+        }
+    const double mean = sum / static_cast<double>(d.count());
+    const bool axis_aligned = (n.x == 0) + (n.y == 0) + (n.z == 0) == 2;
+    std::printf("[ measure  ] %s dir (%.1f %.1f %.1f): mean error %.2e, max %.2e\n",
+                b->describe().c_str(), dir.x, dir.y, dir.z, mean, worst);
+    EXPECT_LT(axis_aligned ? worst : mean, axis_aligned ? 1e-5 : 0.03);
   }
 }
 
-TEST(LightSweep, StaysInZeroToOneUnderHugeExtinctionAndRefusesAZeroDirection) {
+TEST_P(LightSweepOnEachBackend, StaysInZeroToOneUnderHugeExtinctionAndRefusesAZeroDirection) {
+  Backend* b = &backend();
   const GridDims d{8, 8, 8};
   const VolumeLayout l = cube_layout(d, 0.5f);
   std::vector<float> extinction(d.count(), 1e30f);  // transmittance underflows to 0
-  for (auto& b : hvc::testing::available_backends()) {
-    std::vector<float> t;
-    ASSERT_TRUE(b->light_transmittance(l, extinction, {1, 1, 1}, t).ok());
-    for (float v : t) ASSERT_TRUE(v >= 0.0f && v <= 1.0f && std::isfinite(v));
-    EXPECT_FALSE(b->light_transmittance(l, extinction, {0, 0, 0}, t).ok());
-    EXPECT_FALSE(b->light_transmittance(l, extinction, {NAN, 0, 1}, t).ok());
-  }
+  std::vector<float> t;
+  ASSERT_TRUE(b->light_transmittance(l, extinction, {1, 1, 1}, t).ok());
+  for (float v : t) ASSERT_TRUE(v >= 0.0f && v <= 1.0f && std::isfinite(v));
+  EXPECT_FALSE(b->light_transmittance(l, extinction, {0, 0, 0}, t).ok());
+  EXPECT_FALSE(b->light_transmittance(l, extinction, {NAN, 0, 1}, t).ok());
 }
 
 }  // namespace

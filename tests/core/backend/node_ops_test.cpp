@@ -17,45 +17,47 @@ VolumeLayout skewed_layout() {
                                      {0.03, 0.2, 0.0}, {0.0, 0.02, 0.2}));
 }
 
-TEST(NodeOps, VoxelisedPrimitivesAreTheAnalyticDistanceOnEveryBackend) {
+class NodeOps : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(NodeOps);
+
+TEST_P(NodeOps, VoxelisedPrimitivesAreTheAnalyticDistanceOnEveryBackend) {
+  Backend* b = &backend();
   const VolumeLayout l = skewed_layout();
   const std::vector<SdfPrimitive> prims = {{{0.1f, 0.2f, 0.0f}, {0.1f, 0.2f, 0.0f}, 0.7f},
                                            {{-1.0f, 0.0f, 0.3f}, {0.8f, 0.4f, -0.2f}, 0.25f}};
-  for (auto& b : testing::available_backends()) {
-    std::vector<float> out;
-    ASSERT_TRUE(b->voxelise_primitives(l, prims, 99.0f, out).ok());
-    ASSERT_EQ(out.size(), l.dims.count());
-    for (int k = 0; k < l.dims.nz; k += 3)
-      for (int j = 0; j < l.dims.ny; j += 2)
-        for (int i = 0; i < l.dims.nx; ++i) {
-          const Vec3f p = l.geometry.world_from_index({float(i), float(j), float(k)});
-          const float exact = std::min(sdf_sphere(p, prims[0].a, prims[0].radius),
-                                       sdf_capsule(p, prims[1].a, prims[1].b, prims[1].radius));
-          EXPECT_NEAR(out[voxel_index(l.dims, i, j, k)], exact, 1e-5f) << b->describe();
-        }
-    ASSERT_TRUE(b->voxelise_primitives(l, {}, 99.0f, out).ok());
-    for (float v : out) ASSERT_EQ(v, 99.0f) << "no primitives: the empty distance";
-  }
+  std::vector<float> out;
+  ASSERT_TRUE(b->voxelise_primitives(l, prims, 99.0f, out).ok());
+  ASSERT_EQ(out.size(), l.dims.count());
+  for (int k = 0; k < l.dims.nz; k += 3)
+    for (int j = 0; j < l.dims.ny; j += 2)
+      for (int i = 0; i < l.dims.nx; ++i) {
+        const Vec3f p = l.geometry.world_from_index({float(i), float(j), float(k)});
+        const float exact = std::min(sdf_sphere(p, prims[0].a, prims[0].radius),
+                                     sdf_capsule(p, prims[1].a, prims[1].b, prims[1].radius));
+        EXPECT_NEAR(out[voxel_index(l.dims, i, j, k)], exact, 1e-5f) << b->describe();
+      }
+  ASSERT_TRUE(b->voxelise_primitives(l, {}, 99.0f, out).ok());
+  for (float v : out) ASSERT_EQ(v, 99.0f) << "no primitives: the empty distance";
 }
 
-TEST(NodeOps, SetOperationsCombineVoxelByVoxelAndRefuseMismatchedInputs) {
+TEST_P(NodeOps, SetOperationsCombineVoxelByVoxelAndRefuseMismatchedInputs) {
+  Backend* be = &backend();
   const std::vector<float> a = {-1.0f, 0.5f, 2.0f, 0.0f}, b = {0.25f, 0.4f, -3.0f, 0.1f};
-  for (auto& be : testing::available_backends()) {
-    std::vector<float> out;
-    for (SdfCombine op : {SdfCombine::kUnion, SdfCombine::kIntersection, SdfCombine::kDifference,
-                          SdfCombine::kSmoothUnion}) {
-      ASSERT_TRUE(be->combine_sdf(op, 0.5f, a, b, out).ok());
-      for (std::size_t i = 0; i < a.size(); ++i)
-        EXPECT_FLOAT_EQ(out[i], combine_sdf(op, a[i], b[i], 0.5f)) << be->describe();
-    }
-    EXPECT_FLOAT_EQ(out[1], 0.4f - 0.25f * 0.5f * 0.8f * 0.8f);  // smooth union of 0.5 and 0.4
-    const Status s = be->combine_sdf(SdfCombine::kUnion, 0.0f, a, {1.0f}, out);
-    EXPECT_FALSE(s.ok());
-    EXPECT_NE(s.message().find("4 and 1"), std::string::npos) << s.message();
+  std::vector<float> out;
+  for (SdfCombine op : {SdfCombine::kUnion, SdfCombine::kIntersection, SdfCombine::kDifference,
+                        SdfCombine::kSmoothUnion}) {
+    ASSERT_TRUE(be->combine_sdf(op, 0.5f, a, b, out).ok());
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_FLOAT_EQ(out[i], combine_sdf(op, a[i], b[i], 0.5f)) << be->describe();
   }
+  EXPECT_FLOAT_EQ(out[1], 0.4f - 0.25f * 0.5f * 0.8f * 0.8f);  // smooth union of 0.5 and 0.4
+  const Status s = be->combine_sdf(SdfCombine::kUnion, 0.0f, a, {1.0f}, out);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("4 and 1"), std::string::npos) << s.message();
 }
 
-TEST(NodeOps, ExtinctionIsTheTransferFunctionOfTheResampledShapeOnEveryBackend) {
+TEST_P(NodeOps, ExtinctionIsTheTransferFunctionOfTheResampledShapeOnEveryBackend) {
+  Backend* b = &backend();
   const VolumeLayout shape_layout = skewed_layout();
   std::vector<float> shape(shape_layout.dims.count());
   for (std::size_t i = 0; i < shape.size(); ++i) shape[i] = -1.2f + 0.013f * float(i % 190);
@@ -64,22 +66,20 @@ TEST(NodeOps, ExtinctionIsTheTransferFunctionOfTheResampledShapeOnEveryBackend) 
   const Vec3f ratio{2.0f, 2.0f, 2.0f};
   TransferFunctionParams tf;
   std::vector<std::vector<float>> results;
-  for (auto& b : testing::available_backends()) {
-    std::vector<float> sigma;
-    ASSERT_TRUE(b->extinction_volume(shape_layout, shape, lit, ratio, tf, sigma).ok());
-    ASSERT_EQ(sigma.size(), lit.dims.count());
-    // Every other voxel of the shape: the resample hits voxel centres exactly.
-    for (int k = 0; k < lit.dims.nz; ++k)
-      for (int j = 0; j < lit.dims.ny; ++j)
-        for (int i = 0; i < lit.dims.nx; ++i) {
-          const float d = shape[voxel_index(shape_layout.dims, 2 * i, 2 * j, 2 * k)];
-          EXPECT_NEAR(sigma[voxel_index(lit.dims, i, j, k)], tf_extinction(tf, d), 1e-5f);
-        }
-    results.push_back(sigma);
-    VolumeLayout too_big = lit;
-    too_big.dims = {12, 9, 7};
-    EXPECT_FALSE(b->extinction_volume(shape_layout, shape, too_big, ratio, tf, sigma).ok());
-  }
+  std::vector<float> sigma;
+  ASSERT_TRUE(b->extinction_volume(shape_layout, shape, lit, ratio, tf, sigma).ok());
+  ASSERT_EQ(sigma.size(), lit.dims.count());
+  // Every other voxel of the shape: the resample hits voxel centres exactly.
+  for (int k = 0; k < lit.dims.nz; ++k)
+    for (int j = 0; j < lit.dims.ny; ++j)
+      for (int i = 0; i < lit.dims.nx; ++i) {
+        const float d = shape[voxel_index(shape_layout.dims, 2 * i, 2 * j, 2 * k)];
+        EXPECT_NEAR(sigma[voxel_index(lit.dims, i, j, k)], tf_extinction(tf, d), 1e-5f);
+      }
+  results.push_back(sigma);
+  VolumeLayout too_big = lit;
+  too_big.dims = {12, 9, 7};
+  EXPECT_FALSE(b->extinction_volume(shape_layout, shape, too_big, ratio, tf, sigma).ok());
   // CUDA against the CPU where a device exists (the GPU machine); the CPU part above runs always.
   if (results.size() == 2) {
     for (std::size_t i = 0; i < results[0].size(); ++i)

@@ -47,41 +47,41 @@ void expect_sane(Backend& b, const RenderFrame& f, const std::string& what) {
   }
 }
 
-TEST(HardCases, ConstantFieldsWithZeroGradientShadeWithoutNan) {
+class HardCasesOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(HardCasesOnEachBackend);
+
+TEST_P(HardCasesOnEachBackend, ConstantFieldsWithZeroGradientShadeWithoutNan) {
+  Backend* b = &backend();
   // Guards: normalising a zero gradient (0/0) in shading; a constant SDF inside the shell.
-  for (auto& b : testing::available_backends()) {
-    auto sdf = volume(17, 0.25f, [](Vec3f) { return -0.3f; });  // every voxel in the shell
-    auto esp = volume(17, 0.25f, [](Vec3f) { return 0.0f; });
-    expect_sane(*b, frame_of(sdf, esp), "constant SDF");
-    expect_near_reference(*b, frame_of(sdf, esp), "constant SDF");
-  }
+  auto sdf = volume(17, 0.25f, [](Vec3f) { return -0.3f; });  // every voxel in the shell
+  auto esp = volume(17, 0.25f, [](Vec3f) { return 0.0f; });
+  expect_sane(*b, frame_of(sdf, esp), "constant SDF");
+  expect_near_reference(*b, frame_of(sdf, esp), "constant SDF");
 }
 
-TEST(HardCases, StepDiscontinuityAndOneVoxelFeatureStayBounded) {
+TEST_P(HardCasesOnEachBackend, StepDiscontinuityAndOneVoxelFeatureStayBounded) {
+  Backend* b = &backend();
   // Guards: gradients of a jump (huge central differences), features thinner than the step.
-  for (auto& b : testing::available_backends()) {
-    auto step = volume(25, 0.25f, [](Vec3f p) { return p.x < 0.1f ? -0.5f : 2.0f; });
-    auto thin = volume(25, 0.25f, [](Vec3f p) { return std::fabs(p.y) < 0.13f ? -0.2f : 1.0f; });
-    auto esp = volume(25, 0.25f, [](Vec3f p) { return p.x; });
-    expect_sane(*b, frame_of(step, esp), "step discontinuity");
-    expect_sane(*b, frame_of(thin, esp), "one-voxel feature");
-    expect_near_reference(*b, frame_of(step, esp), "step discontinuity");
-    expect_near_reference(*b, frame_of(thin, esp), "one-voxel feature");
-  }
+  auto step = volume(25, 0.25f, [](Vec3f p) { return p.x < 0.1f ? -0.5f : 2.0f; });
+  auto thin = volume(25, 0.25f, [](Vec3f p) { return std::fabs(p.y) < 0.13f ? -0.2f : 1.0f; });
+  auto esp = volume(25, 0.25f, [](Vec3f p) { return p.x; });
+  expect_sane(*b, frame_of(step, esp), "step discontinuity");
+  expect_sane(*b, frame_of(thin, esp), "one-voxel feature");
+  expect_near_reference(*b, frame_of(step, esp), "step discontinuity");
+  expect_near_reference(*b, frame_of(thin, esp), "one-voxel feature");
 }
 
-TEST(HardCases, CoulombSingularityAndHugeDynamicRangeInTheColourField) {
+TEST_P(HardCasesOnEachBackend, CoulombSingularityAndHugeDynamicRangeInTheColourField) {
+  Backend* b = &backend();
   // Guards: the ESP at a nucleus (1/r, here 1e30 and inf at the centre) and a density spanning
   // 30 decades: colour maps must clamp, not overflow into NaN.
-  for (auto& b : testing::available_backends()) {
-    auto sdf = volume(21, 0.25f, [](Vec3f p) { return length(p) - 1.2f; });
-    auto esp = volume(21, 0.25f, [](Vec3f p) {
-      const float r = length(p);
-      return r < 1e-6f ? INFINITY : 1.0f / (r * r * r * r * r * r * 1e-25f);
-    });
-    expect_sane(*b, frame_of(sdf, esp), "singular ESP");
-    expect_near_reference(*b, frame_of(sdf, esp), "singular ESP");
-  }
+  auto sdf = volume(21, 0.25f, [](Vec3f p) { return length(p) - 1.2f; });
+  auto esp = volume(21, 0.25f, [](Vec3f p) {
+    const float r = length(p);
+    return r < 1e-6f ? INFINITY : 1.0f / (r * r * r * r * r * r * 1e-25f);
+  });
+  expect_sane(*b, frame_of(sdf, esp), "singular ESP");
+  expect_near_reference(*b, frame_of(sdf, esp), "singular ESP");
 }
 
 TEST(HardCases, EspOfTheBuiltInPathIsFiniteAtAndNextToEveryNucleus) {
@@ -114,47 +114,44 @@ TEST(HardCases, InterpolationAtAndBeyondGridBordersIsNanFree) {
   }
 }
 
-TEST(HardCases, SurfaceOnTheBorderAndNonOrthogonalGridsRenderSanely) {
+TEST_P(HardCasesOnEachBackend, SurfaceOnTheBorderAndNonOrthogonalGridsRenderSanely) {
+  Backend* b = &backend();
   // Guards: an isosurface touching the grid's faces (the ray enters inside the shell) and a
   // sheared grid, where world and index directions differ.
-  for (auto& b : testing::available_backends()) {
-    auto border = volume(19, 0.25f, [](Vec3f p) { return 2.0f - length(p); });  // inside out
-    auto sheared =
-        volume(19, 0.25f, [](Vec3f p) { return length(p) - 1.5f; }, {0.3f, -0.2f, 0.25f});
-    auto esp = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; });
-    auto esp_sheared = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; }, {0.3f, -0.2f, 0.25f});
-    expect_sane(*b, frame_of(border, esp), "surface on the border");
-    expect_sane(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
-    expect_near_reference(*b, frame_of(border, esp), "surface on the border");
-    expect_near_reference(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
-  }
+  auto border = volume(19, 0.25f, [](Vec3f p) { return 2.0f - length(p); });  // inside out
+  auto sheared = volume(19, 0.25f, [](Vec3f p) { return length(p) - 1.5f; }, {0.3f, -0.2f, 0.25f});
+  auto esp = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; });
+  auto esp_sheared = volume(19, 0.25f, [](Vec3f p) { return 0.02f * p.y; }, {0.3f, -0.2f, 0.25f});
+  expect_sane(*b, frame_of(border, esp), "surface on the border");
+  expect_sane(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
+  expect_near_reference(*b, frame_of(border, esp), "surface on the border");
+  expect_near_reference(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
 }
 
-TEST(HardCases, SdfBetweenTimeFramesStaysOneLipschitz) {
+TEST_P(HardCasesOnEachBackend, SdfBetweenTimeFramesStaysOneLipschitz) {
+  Backend* b = &backend();
   // Guards: sphere tracing on an SDF interpolated in time: the evaluator transforms the
   // interpolated density (not blended distances), so every step stays safe.
-  for (auto& b : testing::available_backends()) {
-    SceneEvaluator ev(builtin_scene(), *b);
-    EvalRequest r;
-    r.time = 0.55;  // between frames 5 and 6
-    auto out = ev.evaluate(r);
-    ASSERT_TRUE(out.ok());
-    const NodeVolume& sdf = *out->volume(builtin_scene()->geometry);
-    const GridDims d = sdf.layout.dims;
-    const float h = sdf.layout.geometry.axes.m[0][0];
-    double worst = 0;
-    for (int k = 0; k < d.nz; ++k)
-      for (int j = 0; j < d.ny; ++j)
-        for (int i = 0; i + 1 < d.nx; ++i) {
-          const double g = std::fabs(sdf.values()[voxel_index(d, i + 1, j, k)] -
-                                     sdf.values()[voxel_index(d, i, j, k)]) /
-                           h;
-          worst = std::max(worst, g);
-        }
-    // Exactly 1 for an exact EDT; the sub-voxel seeds' bounded error (0.43 voxel) allows a
-    // little more between two neighbours.
-    EXPECT_LE(worst, 1.45) << b->describe();
-  }
+  SceneEvaluator ev(builtin_scene(), *b);
+  EvalRequest r;
+  r.time = 0.55;  // between frames 5 and 6
+  auto out = ev.evaluate(r);
+  ASSERT_TRUE(out.ok());
+  const NodeVolume& sdf = *out->volume(builtin_scene()->geometry);
+  const GridDims d = sdf.layout.dims;
+  const float h = sdf.layout.geometry.axes.m[0][0];
+  double worst = 0;
+  for (int k = 0; k < d.nz; ++k)
+    for (int j = 0; j < d.ny; ++j)
+      for (int i = 0; i + 1 < d.nx; ++i) {
+        const double g = std::fabs(sdf.values()[voxel_index(d, i + 1, j, k)] -
+                                   sdf.values()[voxel_index(d, i, j, k)]) /
+                         h;
+        worst = std::max(worst, g);
+      }
+  // Exactly 1 for an exact EDT; the sub-voxel seeds' bounded error (0.43 voxel) allows a
+  // little more between two neighbours.
+  EXPECT_LE(worst, 1.45) << b->describe();
 }
 
 TEST(HardCases, ANucleusExactlyOnAGridPointSamplesItsOwnValue) {

@@ -37,44 +37,45 @@ double mean(const std::vector<float>& v) {
   return v.empty() ? 0.0 : s / double(v.size());
 }
 
-TEST(Optics, SingleScatteringDiffersMeasurablyFromEmissionAbsorption) {
-  for (auto& b : testing::available_backends()) {
-    for (bool shading : {false, true}) {
-      hvcast::v1::Effects ea = builtin_scene()->spec.effects(), ss = ea;
-      ea.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
-      ss.set_optical_model(hvcast::v1::Effects::SINGLE_SCATTERING);
-      ea.set_shading(shading);
-      ss.set_shading(shading);
-      const auto d = compare_float(render_scene(*b, builtin_scene(), ea),
-                                   render_scene(*b, builtin_scene(), ss), 4.0 / 255.0);
-      // Shadowed shell behind the light's first layer, and the in-scattered light in front.
-      EXPECT_GT(d.rmse, 0.01) << b->describe() << (shading ? " shaded" : " unshaded");
-      EXPECT_GT(d.share_over, 0.05) << b->describe();
-    }
+class OpticsOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(OpticsOnEachBackend);
+
+TEST_P(OpticsOnEachBackend, SingleScatteringDiffersMeasurablyFromEmissionAbsorption) {
+  Backend* b = &backend();
+  for (bool shading : {false, true}) {
+    hvcast::v1::Effects ea = builtin_scene()->spec.effects(), ss = ea;
+    ea.set_optical_model(hvcast::v1::Effects::EMISSION_ABSORPTION);
+    ss.set_optical_model(hvcast::v1::Effects::SINGLE_SCATTERING);
+    ea.set_shading(shading);
+    ss.set_shading(shading);
+    const auto d = compare_float(render_scene(*b, builtin_scene(), ea),
+                                 render_scene(*b, builtin_scene(), ss), 4.0 / 255.0);
+    // Shadowed shell behind the light's first layer, and the in-scattered light in front.
+    EXPECT_GT(d.rmse, 0.01) << b->describe() << (shading ? " shaded" : " unshaded");
+    EXPECT_GT(d.share_over, 0.05) << b->describe();
   }
 }
 
-TEST(Optics, ForwardScatteringBrightensAShellLitFromBehind) {
+TEST_P(OpticsOnEachBackend, ForwardScatteringBrightensAShellLitFromBehind) {
+  Backend* b = &backend();
   // The light travels toward the eye (from -z to +z): a forward-scattering medium (g > 0) sends
   // more of it to the eye than an isotropic one, a back-scattering one (g < 0) less.
-  for (auto& b : testing::available_backends()) {
-    auto sdf = volume(25, 0.2f, [](Vec3f p) { return length(p) - 1.6f; });
-    auto esp = volume(25, 0.2f, [](Vec3f) { return 0.0f; });
-    double brightness[3];
-    const float g[3] = {-0.6f, 0.0f, 0.6f};
-    for (int i = 0; i < 3; ++i) {
-      RenderFrame f = frame_of(sdf, esp);
-      f.params.effects = {
-          .single_scattering = true, .shading = false, .highlight = false, .overlay = false};
-      f.params.to_light = {0, 0, -1};
-      f.params.scattering.phase_g = g[i];
-      RenderOutput out;
-      ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, out).ok());
-      brightness[i] = mean(out.rgb);
-    }
-    EXPECT_LT(brightness[0], brightness[1]) << b->describe();
-    EXPECT_LT(brightness[1], brightness[2]) << b->describe();
+  auto sdf = volume(25, 0.2f, [](Vec3f p) { return length(p) - 1.6f; });
+  auto esp = volume(25, 0.2f, [](Vec3f) { return 0.0f; });
+  double brightness[3];
+  const float g[3] = {-0.6f, 0.0f, 0.6f};
+  for (int i = 0; i < 3; ++i) {
+    RenderFrame f = frame_of(sdf, esp);
+    f.params.effects = {
+        .single_scattering = true, .shading = false, .highlight = false, .overlay = false};
+    f.params.to_light = {0, 0, -1};
+    f.params.scattering.phase_g = g[i];
+    RenderOutput out;
+    ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, out).ok());
+    brightness[i] = mean(out.rgb);
   }
+  EXPECT_LT(brightness[0], brightness[1]) << b->describe();
+  EXPECT_LT(brightness[1], brightness[2]) << b->describe();
 }
 
 TEST(Optics, TheLooksParametersReachTheImage) {
@@ -137,27 +138,29 @@ Composite composite_at_centre(Backend& b, const std::shared_ptr<NodeVolume>& she
   return {dark, (centre_pixel(shell, white) - dark) / alone};
 }
 
-TEST(DepthOrder, BallsAndSticksInFrontOfInsideAndBehindTheShellCompositeInOrder) {
-  for (auto& b : testing::available_backends()) {
-    // A shell 0.6 bohr thick under a sphere of radius 1.5: hollow within 0.9 bohr.
-    auto shell = volume(41, 0.15f, [](Vec3f p) { return length(p) - 1.5f; });
-    const Composite front = composite_at_centre(*b, shell, {0.2f, 0.3f, 2.3f});
-    const Composite inside = composite_at_centre(*b, shell, {0.2f, 0.3f, 0.0f});
-    const Composite behind = composite_at_centre(*b, shell, {0.2f, 0.3f, -2.3f});
-    const std::string on = b->describe();
-    // In front: nothing of the shell over it, all of it seen.
-    EXPECT_NEAR(front.in_front, 0.0f, 1e-4f) << on;
-    EXPECT_NEAR(front.transmittance, 1.0f, 1e-3f) << on;
-    // Inside: the near half of the shell over it.
-    EXPECT_GT(inside.in_front, 0.02f) << on;
-    EXPECT_GT(inside.transmittance, 0.05f) << on;
-    EXPECT_LT(inside.transmittance, 0.95f) << on;
-    // Behind: both halves, each as thick along the axis: T behind = T inside squared.
-    EXPECT_GT(behind.in_front, inside.in_front) << on;
-    EXPECT_NEAR(behind.transmittance, inside.transmittance * inside.transmittance,
-                0.1f * inside.transmittance)
-        << on;
-  }
+class DepthOrder : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(DepthOrder);
+
+TEST_P(DepthOrder, BallsAndSticksInFrontOfInsideAndBehindTheShellCompositeInOrder) {
+  Backend* b = &backend();
+  // A shell 0.6 bohr thick under a sphere of radius 1.5: hollow within 0.9 bohr.
+  auto shell = volume(41, 0.15f, [](Vec3f p) { return length(p) - 1.5f; });
+  const Composite front = composite_at_centre(*b, shell, {0.2f, 0.3f, 2.3f});
+  const Composite inside = composite_at_centre(*b, shell, {0.2f, 0.3f, 0.0f});
+  const Composite behind = composite_at_centre(*b, shell, {0.2f, 0.3f, -2.3f});
+  const std::string on = b->describe();
+  // In front: nothing of the shell over it, all of it seen.
+  EXPECT_NEAR(front.in_front, 0.0f, 1e-4f) << on;
+  EXPECT_NEAR(front.transmittance, 1.0f, 1e-3f) << on;
+  // Inside: the near half of the shell over it.
+  EXPECT_GT(inside.in_front, 0.02f) << on;
+  EXPECT_GT(inside.transmittance, 0.05f) << on;
+  EXPECT_LT(inside.transmittance, 0.95f) << on;
+  // Behind: both halves, each as thick along the axis: T behind = T inside squared.
+  EXPECT_GT(behind.in_front, inside.in_front) << on;
+  EXPECT_NEAR(behind.transmittance, inside.transmittance * inside.transmittance,
+              0.1f * inside.transmittance)
+      << on;
 }
 
 // Energy of the image's rings: the mean squared difference between neighbouring pixels along
@@ -177,21 +180,23 @@ double row_autocorrelation(const std::vector<float>& rgb, int w, int h, int lag)
   return s / n;
 }
 
-TEST(Jitter, TheSameFrameGivesTheSameImageAndOtherFramesAnotherPattern) {
-  for (auto& b : testing::available_backends()) {
-    auto sdf = volume(25, 0.2f, [](Vec3f p) { return length(p) - 1.6f; });
-    auto esp = volume(25, 0.2f, [](Vec3f p) { return p.x * 0.05f; });
-    RenderFrame f = frame_of(sdf, esp, 48, 36);
-    f.params.march.step = 0.15f;  // coarse: rings without the jitter
-    f.params.march.jitter = true;
-    RenderOutput a, again, other;
-    ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, a).ok());
-    ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, again).ok());
-    f.params.march.jitter_frame = 1;
-    ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, other).ok());
-    EXPECT_EQ(a.rgb, again.rgb) << b->describe();
-    EXPECT_NE(a.rgb, other.rgb) << b->describe();
-  }
+class JitterOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(JitterOnEachBackend);
+
+TEST_P(JitterOnEachBackend, TheSameFrameGivesTheSameImageAndOtherFramesAnotherPattern) {
+  Backend* b = &backend();
+  auto sdf = volume(25, 0.2f, [](Vec3f p) { return length(p) - 1.6f; });
+  auto esp = volume(25, 0.2f, [](Vec3f p) { return p.x * 0.05f; });
+  RenderFrame f = frame_of(sdf, esp, 48, 36);
+  f.params.march.step = 0.15f;  // coarse: rings without the jitter
+  f.params.march.jitter = true;
+  RenderOutput a, again, other;
+  ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, a).ok());
+  ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, again).ok());
+  f.params.march.jitter_frame = 1;
+  ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, other).ok());
+  EXPECT_EQ(a.rgb, again.rgb) << b->describe();
+  EXPECT_NE(a.rgb, other.rgb) << b->describe();
 }
 
 TEST(Jitter, ItsNoiseStaysWithinAStepsErrorOfTheFineMarch) {
