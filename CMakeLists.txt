@@ -33,6 +33,8 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Protobuf REQUIRED)
+# Boost.Beast (headers only): the browser gateway's HTTP and WebSocket, the server's /metrics.
+find_package(Boost 1.74 REQUIRED)
 pkg_check_modules(GRPCPP REQUIRED IMPORTED_TARGET grpc++)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(OPUS REQUIRED IMPORTED_TARGET opus)

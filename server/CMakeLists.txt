@@ -7,11 +7,14 @@ add_library(hvcast_server STATIC
   service.cpp
   interact_stream.cpp
   reflection_v1.cpp
+  metrics_text.cpp
+  metrics_endpoint.cpp
   server.cpp
 )
 add_library(hvcast::server ALIAS hvcast_server)
 target_include_directories(hvcast_server PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(hvcast_server PUBLIC hvcast::core hvcast::proto grpc++_reflection)
+target_link_libraries(hvcast_server PUBLIC hvcast::core hvcast::proto grpc++_reflection
+  PRIVATE Boost::headers)
 hvcast_warnings(hvcast_server)
 
 add_executable(hvcast-server main.cpp)

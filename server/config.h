@@ -17,6 +17,7 @@ inline constexpr double kDefaultMaxFrameSamplesCuda = 1e12;
 
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
+  std::string metrics_listen;  // HOST:PORT for Prometheus' /metrics (HTTP); empty: none
   BackendKind backend = BackendKind::kAuto;
   std::string scenes_dir;  // empty: built-in scenes only; scene files load from here alone
   int max_side = 3840;     // pixels per image side

@@ -102,6 +102,7 @@ void FramePipeline::render_loop(WorkPriority lane) {
     e.image.render_ms -= e.image.pixels.jpeg_ms;
     ++metrics_.frames_rendered;
     metrics_.render_us_total += static_cast<std::uint64_t>(e.image.render_ms * 1000.0);
+    metrics_.render_ms.observe(e.image.render_ms);
     std::lock_guard<std::mutex> lock(mutex_);
     encode_queue_[static_cast<int>(lane)].push_back(std::move(e));
     encode_wake_.notify_one();
@@ -163,6 +164,7 @@ void FramePipeline::encode_loop() {
       continue;
     }
     metrics_.encode_us_total += static_cast<std::uint64_t>(frame->encode_ms * 1000.0);
+    metrics_.encode_ms.observe(frame->encode_ms);
     frame->width = px.width;
     frame->height = px.height;
     frame->scene_time = e.job.request.time;

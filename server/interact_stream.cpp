@@ -62,18 +62,18 @@ class InteractReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, g
     hvcast::v1::ClientUpdate update;
     const std::size_t bytes = read_buffer_.Length();
     if (!parse(update)) {
-      ++service_.metrics().requests_refused;
+      service_.metrics().refuse(grpc::StatusCode::INVALID_ARGUMENT);
       end(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                        "malformed message: " + std::to_string(bytes) +
                            " bytes that are not a hvcast.v1.ClientUpdate"));
       return;
     }
     if (!limit_.allow()) {
-      ++service_.metrics().requests_refused;
+      service_.metrics().refuse(kRefusedByRateLimit);
       ++rate_dropped_;
       report_rate_limit();
     } else if (const Status s = handle(update); !s.ok()) {
-      ++service_.metrics().requests_refused;
+      service_.metrics().refuse(to_grpc(s).error_code());
       if (!session()) {  // a refused attach: nothing to go on with
         end(to_grpc(s));
         return;

@@ -13,7 +13,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: hvcast-server [--listen ADDR] [--backend cpu|cuda|auto] [--scenes DIR]\n"
+    "usage: hvcast-server [--listen ADDR] [--metrics-listen ADDR] [--backend cpu|cuda|auto]\n"
+    "                     [--scenes DIR]\n"
     "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
     "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
     "                     [--render-workers N] [--batch-workers N] [--max-frame-gsamples G]\n"
@@ -25,6 +26,7 @@ constexpr const char* kUsage =
     "  With a token, every call needs 'authorization: Bearer TOKEN' metadata; the token is the\n"
     "  first line of --api-token-file, else $HVCAST_API_TOKEN, else --api-token (which ps shows).\n"
     "  --tls-cert/--tls-key serve TLS; --tls-client-ca also requires client certificates.\n"
+    "  --metrics-listen HOST:PORT serves Prometheus' /metrics there (plain HTTP: keep it inside).\n"
     "  --max-frame-gsamples: frames whose cost bound is higher are refused (0: the backend's).\n"
     "  SIGINT/SIGTERM end every stream with UNAVAILABLE and stop.\n";
 
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
       HVC_ASSIGN_OR_RETURN(const std::string_view v, args.value());
       if (flag == "--listen") {
         config.listen = v;
+      } else if (flag == "--metrics-listen") {
+        config.metrics_listen = v;
       } else if (flag == "--backend") {
         HVC_ASSIGN_OR_RETURN(config.backend, hvc::parse_backend_kind(v));
       } else if (flag == "--scenes") {

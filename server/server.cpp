@@ -80,6 +80,14 @@ StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig
   if (auto* health = r->server_->GetHealthCheckService(); health != nullptr) {
     health->SetServingStatus(hvcast::v1::HvcastService::service_full_name(), true);
   }
+  if (!config.metrics_listen.empty()) {
+    HvcastServiceImpl* service = r->service_.get();
+    HVC_ASSIGN_OR_RETURN(r->metrics_, MetricsEndpoint::start(config.metrics_listen, [service] {
+                           return service->prometheus_metrics();
+                         }));
+    log::get("server")->info("metrics on http://{}/metrics (port {})", config.metrics_listen,
+                             r->metrics_->port());
+  }
   log::get("server")->info("listening on {} (port {}){}", config.listen, r->port_,
                            config.tls_cert_file.empty()        ? ", plain text"
                            : config.tls_client_ca_file.empty() ? ", TLS"

@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "server/metrics_endpoint.h"
 #include "server/reflection_v1.h"
 #include "server/service.h"
 
@@ -24,6 +25,8 @@ class RunningServer {
                                                         Backend& backend);
   ~RunningServer();
   int port() const { return port_; }
+  // Where /metrics is served (ServerConfig::metrics_listen), or 0 where it is not.
+  int metrics_port() const { return metrics_ ? metrics_->port() : 0; }
   HvcastServiceImpl& service() { return *service_; }
   // Ends streams with UNAVAILABLE, then stops the gRPC server (waiting up to `grace_ms`).
   void shutdown(int grace_ms = 2000);
@@ -33,6 +36,7 @@ class RunningServer {
   std::unique_ptr<HvcastServiceImpl> service_;
   std::unique_ptr<ReflectionV1> reflection_v1_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<MetricsEndpoint> metrics_;
   int port_ = 0;
   bool stopped_ = false;
 };

@@ -1,5 +1,7 @@
 #include "server/service.h"
 
+#include "server/metrics_text.h"
+
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
@@ -109,6 +111,7 @@ grpc::Status HvcastServiceImpl::authorize(grpc::CallbackServerContext* ctx) cons
   const auto it = md.find("authorization");
   if (it == md.end() ||
       std::string(it->second.data(), it->second.size()) != "Bearer " + config_.api_token) {
+    metrics_.refuse(grpc::StatusCode::UNAUTHENTICATED);
     return grpc_error(grpc::StatusCode::UNAUTHENTICATED,
                       "this server needs 'authorization: Bearer TOKEN' metadata");
   }
@@ -266,14 +269,14 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
   auto served = scenes_.find(request->scene());
   if (!served.ok()) {
-    ++metrics_.requests_refused;
+    metrics_.refuse(to_grpc(served.status()).error_code());
     return finish(ctx, to_grpc(served.status().with_context("scene")));
   }
   ImageSettings image;
   auto req =
       render_request_from_proto(*request, *(*served)->scene, config_, backend_.kind(), image);
   if (!req.ok()) {
-    ++metrics_.requests_refused;
+    metrics_.refuse(to_grpc(req.status()).error_code());
     return finish(ctx, to_grpc(req.status()));
   }
   auto* reactor = ctx->DefaultReactor();
@@ -306,6 +309,19 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::CreateSession(
   if (!tokens.ok()) return finish(ctx, to_grpc(tokens.status()));
   *response = *tokens;
   return finish(ctx, grpc::Status::OK);
+}
+
+std::string HvcastServiceImpl::prometheus_metrics() const {
+  MetricsGauges g;
+  g.sessions = sessions_->session_count();
+  g.shared_sessions = sessions_->shared_count();
+  g.backend = backend_.describe();
+  g.jpeg_encoder = pipeline_->jpeg_encoder(backend_);
+  if (auto memory = backend_.device_memory(); memory.ok()) {
+    g.gpu_memory_used_bytes = memory->used_bytes;
+    g.gpu_memory_total_bytes = memory->total_bytes;
+  }
+  return prometheus_text(metrics_, g);
 }
 
 grpc::ServerUnaryReactor* HvcastServiceImpl::GetStats(grpc::CallbackServerContext* ctx,
@@ -465,7 +481,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
 grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* HvcastServiceImpl::RenderSequence(
     grpc::CallbackServerContext* ctx, const hvcast::v1::SequenceRequest* request) {
   auto refuse = [&](const grpc::Status& s) {
-    ++metrics_.requests_refused;
+    metrics_.refuse(s.error_code());
     class Refused final : public grpc::ServerWriteReactor<hvcast::v1::SequenceItem> {
      public:
       explicit Refused(const grpc::Status& s) { Finish(s); }

@@ -70,12 +70,14 @@ class HvcastServiceImpl final : public ServiceBase {
   SessionManager& sessions() { return *sessions_; }
   FramePipeline& pipeline() { return *pipeline_; }
   grpc::Status authorize(grpc::CallbackServerContext* ctx) const;
+  // The counters and gauges in Prometheus' text format (server/metrics_text.h).
+  std::string prometheus_metrics() const;
   bool shutting_down() const { return shutting_down_.load(); }
 
  private:
   ServerConfig config_;
   Backend& backend_;
-  Metrics metrics_;
+  mutable Metrics metrics_;  // counted from const paths too (a refused token)
   BufferPool pool_;
   SceneRegistry scenes_;
   std::unique_ptr<FramePipeline> pipeline_;

@@ -72,11 +72,12 @@ add_executable(hvcast_server_tests
   server/hardening_test.cpp
   server/tls_test.cpp
   server/stream_outbox_test.cpp
+  server/metrics_test.cpp
   fuzz/replay_test.cpp
   client/client_cli_test.cpp
 )
 add_dependencies(hvcast_server_tests hvcast-client hvcast-soak)
-target_link_libraries(hvcast_server_tests PRIVATE hvcast::server hvcast::oggopus hvcast_fuzz_bodies
+target_link_libraries(hvcast_server_tests PRIVATE hvcast::server Boost::headers hvcast::oggopus hvcast_fuzz_bodies
   GTest::gtest_main)
 target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_server_tests PRIVATE
@@ -130,3 +131,8 @@ set_tests_properties(PythonClient.Pytest PROPERTIES
 # The include rule's checker (scripts/check-includes.py, run at configure time) on a small tree.
 add_test(NAME IncludeRule.CheckerFailsOnAHeaderOfATargetNotLinked
   COMMAND "${HVCAST_CHECK_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_includes_test.py")
+
+# Debian's Prometheus scrapes the server's /metrics (skips, saying why, without prometheus).
+add_test(NAME Metrics.PrometheusScrapesTheServer
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/server/prometheus_scrape_test.sh" "${PROJECT_BINARY_DIR}")
+set_tests_properties(Metrics.PrometheusScrapesTheServer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)

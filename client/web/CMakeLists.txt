@@ -1,6 +1,5 @@
 # hvcast-web: the browser client's gateway (Boost.Beast for HTTP and WebSocket, the generated
 # gRPC API toward the server) and the page it serves, built into the binary.
-find_package(Boost 1.74 REQUIRED)
 
 set(page_dir "${CMAKE_CURRENT_SOURCE_DIR}/page")
 file(GLOB_RECURSE page_files RELATIVE "${page_dir}" CONFIGURE_DEPENDS

@@ -86,6 +86,14 @@ class Backend {
   // CPU (or where it is already resident here).
   virtual StatusOr<VolumePtr> make_resident(const VolumePtr& volume) { return volume; }
 
+  // The device's memory, where the backend has a device (an error saying why not, otherwise).
+  struct DeviceMemory {
+    std::uint64_t used_bytes = 0, total_bytes = 0;
+  };
+  virtual StatusOr<DeviceMemory> device_memory() const {
+    return unavailable("the " + std::string(backend_kind_name(kind())) + " backend has no device");
+  }
+
   // Device time of the kernels of the last node operation, ms (transfers excluded; waits for
   // that operation); negative where the backend does not measure it (CPU).
   virtual double last_kernel_ms() const { return -1.0; }

@@ -605,6 +605,12 @@ class CudaBackend final : public Backend {
     return s;
   }
 
+  StatusOr<DeviceMemory> device_memory() const override {
+    std::size_t free = 0, total = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaMemGetInfo(&free, &total));
+    return DeviceMemory{total - free, total};
+  }
+
   double last_kernel_ms() const override {
     NodeLock lock(node_->mutex);
     float ms = 0;
