@@ -309,6 +309,8 @@ int run_stream(Client& c, const Args& a, const v1::Attach& attach, bool drive, b
   if (!dir.empty()) std::filesystem::create_directories(dir);
   grpc::ClientContext ctx;
   c.prepare(ctx);
+  // Behind a proxy, the session's id routes the stream to the replica that holds it.
+  if (!attach.session_id().empty()) ctx.AddMetadata("hvcast-session", attach.session_id());
   auto stream = c.stub().Interact(&ctx);
   std::atomic<std::uint64_t> seq{0};
   v1::ClientUpdate first;

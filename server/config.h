@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "core/backend/backend.h"
 
@@ -15,9 +16,21 @@ namespace hvc::server {
 inline constexpr double kDefaultMaxFrameSamplesCpu = 8e9;
 inline constexpr double kDefaultMaxFrameSamplesCuda = 1e12;
 
+// A replica name: 1-32 of a-z, 0-9 and '-' (it begins session ids and names a proxy upstream).
+inline Status check_replica_id(std::string_view name) {
+  bool ok = !name.empty() && name.size() <= 32;
+  for (char c : name) ok = ok && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-');
+  if (ok) return ok_status();
+  return invalid_argument("--replica-id must be 1-32 of a-z, 0-9 and '-', not " +
+                          quote_input(name));
+}
+
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   std::string metrics_listen;  // HOST:PORT for Prometheus' /metrics (HTTP); empty: none
+  // This replica's name behind a proxy (1-32 of a-z, 0-9, '-'): shared session ids start with
+  // "NAME.", and clients send the id as `hvcast-session` metadata, which the proxy routes by.
+  std::string replica_id;
   BackendKind backend = BackendKind::kAuto;
   std::string scenes_dir;  // empty: built-in scenes only; scene files load from here alone
   int max_side = 3840;     // pixels per image side

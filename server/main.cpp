@@ -14,7 +14,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: hvcast-server [--listen ADDR] [--metrics-listen ADDR] [--backend cpu|cuda|auto]\n"
-    "                     [--scenes DIR]\n"
+    "                     [--scenes DIR] [--replica-id NAME]\n"
     "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
     "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
     "                     [--render-workers N] [--batch-workers N] [--max-frame-gsamples G]\n"
@@ -27,6 +27,7 @@ constexpr const char* kUsage =
     "  first line of --api-token-file, else $HVCAST_API_TOKEN, else --api-token (which ps shows).\n"
     "  --tls-cert/--tls-key serve TLS; --tls-client-ca also requires client certificates.\n"
     "  --metrics-listen HOST:PORT serves Prometheus' /metrics there (plain HTTP: keep it inside).\n"
+    "  --replica-id NAME: this server behind a proxy; shared sessions are routed to it by name.\n"
     "  --max-frame-gsamples: frames whose cost bound is higher are refused (0: the backend's).\n"
     "  SIGINT/SIGTERM end every stream with UNAVAILABLE and stop.\n";
 
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
         config.listen = v;
       } else if (flag == "--metrics-listen") {
         config.metrics_listen = v;
+      } else if (flag == "--replica-id") {
+        HVC_RETURN_IF_ERROR(hvc::server::check_replica_id(v));
+        config.replica_id = v;
       } else if (flag == "--backend") {
         HVC_ASSIGN_OR_RETURN(config.backend, hvc::parse_backend_kind(v));
       } else if (flag == "--scenes") {

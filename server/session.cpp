@@ -336,8 +336,12 @@ StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
   Shared entry;
   entry.creator = creator;
   entry.created = Session::Clock::now();
-  entry.session = std::make_shared<Session>(random_token(), true, std::move(scene), std::move(view),
-                                            pipeline_, metrics_, config_);
+  // Behind a proxy the id starts with this replica's name, which routes every call of the
+  // session here (deploy/nginx/README.md).
+  const std::string id =
+      config_.replica_id.empty() ? random_token() : config_.replica_id + "." + random_token();
+  entry.session = std::make_shared<Session>(id, true, std::move(scene), std::move(view), pipeline_,
+                                            metrics_, config_);
   entry.session->set_wake([this] { post_wake(); });
   entry.presenter_token = random_token();
   entry.viewer_token = random_token();

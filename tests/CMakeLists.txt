@@ -73,6 +73,7 @@ add_executable(hvcast_server_tests
   server/tls_test.cpp
   server/stream_outbox_test.cpp
   server/metrics_test.cpp
+  server/replica_test.cpp
   fuzz/replay_test.cpp
   client/client_cli_test.cpp
 )
@@ -136,3 +137,11 @@ add_test(NAME IncludeRule.CheckerFailsOnAHeaderOfATargetNotLinked
 add_test(NAME Metrics.PrometheusScrapesTheServer
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/server/prometheus_scrape_test.sh" "${PROJECT_BINARY_DIR}")
 set_tests_properties(Metrics.PrometheusScrapesTheServer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+
+# Replicas behind Debian's nginx (deploy/nginx/): spread, classroom affinity, a replica's death.
+add_test(NAME Deploy.ReplicasBehindNginx
+  COMMAND sh -c "\"$1\" -c '${python_check}' 2>/dev/null || { echo \"SKIP: needs python3-grpcio, python3-protobuf and python3-pytest for $1\"; exit 77; }; exec \"$1\" -m pytest -q -p no:cacheprovider \"$2\""
+    sh "${HVCAST_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
+set_tests_properties(Deploy.ReplicasBehindNginx PROPERTIES
+  ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
+  SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)

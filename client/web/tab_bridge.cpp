@@ -24,8 +24,11 @@ constexpr std::size_t kMaxWaitingUpdates = 64;  // a page flooding a slow server
 // the tab may still write; it is released once, when the server ends the stream or the tab goes.
 class TabBridge::Call : public grpc::ClientBidiReactor<v1::ClientUpdate, v1::ServerEvent> {
  public:
-  explicit Call(std::shared_ptr<TabBridge> tab) : tab_(std::move(tab)) {
+  // `session_id`: the shared session the tab attaches to, sent as metadata so that a proxy in
+  // front of several servers routes the stream to the one holding it.
+  Call(std::shared_ptr<TabBridge> tab, const std::string& session_id) : tab_(std::move(tab)) {
     tab_->gateway_->channel.prepare(ctx_);
+    if (!session_id.empty()) ctx_.AddMetadata("hvcast-session", session_id);
     tab_->gateway_->stub->async()->Interact(&ctx_, this);
     StartRead(&event_);
     AddHold();
@@ -72,6 +75,7 @@ class TabBridge::Call : public grpc::ClientBidiReactor<v1::ClientUpdate, v1::Ser
     {
       std::lock_guard lock(tab_->call_mutex_);
       tab_->call_ = nullptr;
+      tab_->call_ended_ = true;
     }
     asio::post(tab_->ws_.get_executor(),
                [tab = tab_, code = int(s.error_code()), message = s.error_message()] {
@@ -151,11 +155,7 @@ void TabBridge::on_accept(beast::error_code ec) {
     return;
   }
   spdlog::info("tab {}: opened", peer_);
-  {
-    std::lock_guard lock(call_mutex_);
-    call_ = new Call(shared_from_this());
-  }
-  read_next();
+  read_next();  // the stream opens with the tab's first update (its attach)
 }
 
 void TabBridge::read_next() {
@@ -193,6 +193,10 @@ void TabBridge::forward_update(const std::string& json) {
   bool accepted = true;
   {
     std::lock_guard lock(call_mutex_);
+    if (call_ == nullptr && !call_ended_) {
+      const std::string session = update->has_attach() ? update->attach().session_id() : "";
+      call_ = new Call(shared_from_this(), session);
+    }
     if (call_ != nullptr) accepted = call_->write(std::move(*update));
   }
   if (accepted) {

@@ -54,7 +54,8 @@ class TabBridge : public std::enable_shared_from_this<TabBridge> {
   bool counted_ = false;  // in stats.tabs_open
 
   std::mutex call_mutex_;
-  Call* call_ = nullptr;  // null before the handshake and after the stream's OnDone
+  Call* call_ = nullptr;     // null before the tab's first update and after the stream's OnDone
+  bool call_ended_ = false;  // the stream ran and ended: later updates go nowhere
 };
 
 }  // namespace hvc::web

@@ -359,8 +359,10 @@ class Client:
         finally:
             call.cancel()
 
-    def _open_interact(self, requests: Iterator[pb.ClientUpdate]) -> Any:
-        return self._stub.Interact(requests, metadata=self._metadata)
+    def _open_interact(self, requests: Iterator[pb.ClientUpdate], session_id: str = "") -> Any:
+        # Behind a proxy, a shared session's id routes the stream to the replica that holds it.
+        metadata = self._metadata + ((("hvcast-session", session_id),) if session_id else ())
+        return self._stub.Interact(requests, metadata=metadata)
 
     def _sequence_request(
         self, scene, frames, time_from, time_to, size, camera, orbit_deg, quality, effects, jpeg_quality

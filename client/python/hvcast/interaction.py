@@ -66,7 +66,7 @@ class Interaction:
         """Attaches and waits for the server's first word: a notice (attached) or the end of
         the stream (refused: raised)."""
         self._send(attach=self._attach)
-        self._call = self._client._open_interact(self._requests())
+        self._call = self._client._open_interact(self._requests(), self._attach.session_id)
         self._reader = threading.Thread(target=self._read, name="hvcast-interact", daemon=True)
         self._reader.start()
         deadline = clock.monotonic() + timeout
