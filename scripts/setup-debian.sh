@@ -17,7 +17,7 @@ packages=(
   openssl python3
   python3-grpcio python3-protobuf python3-pytest python3-pip python3-venv python3-setuptools
   python3-numpy python3-pil python3-tqdm python3-nbformat
-  prometheus nginx
+  prometheus nginx buildah podman runc catatonit python3-yaml
 )
 for extra in "$@"; do
   case "$extra" in

@@ -1,8 +1,11 @@
 // hvcast-server: serves HyperVolume scenes as JPEG frames and Opus audio over gRPC.
+#include <cctype>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/util/api_token.h"
 #include "core/util/cli_args.h"
@@ -28,6 +31,7 @@ constexpr const char* kUsage =
     "  --tls-cert/--tls-key serve TLS; --tls-client-ca also requires client certificates.\n"
     "  --metrics-listen HOST:PORT serves Prometheus' /metrics there (plain HTTP: keep it inside).\n"
     "  --replica-id NAME: this server behind a proxy; shared sessions are routed to it by name.\n"
+    "  Each flag may come from the environment instead: HVCAST_LISTEN, HVCAST_TLS_CERT, ...\n"
     "  --max-frame-gsamples: frames whose cost bound is higher are refused (0: the backend's).\n"
     "  SIGINT/SIGTERM end every stream with UNAVAILABLE and stop.\n";
 
@@ -36,10 +40,35 @@ void on_signal(int) { g_stop = 1; }
 
 }  // namespace
 
+// Every flag may also come from the environment, as a container is configured: HVCAST_LISTEN for
+// --listen, HVCAST_TLS_CERT for --tls-cert, and so on (the token from $HVCAST_API_TOKEN or
+// HVCAST_API_TOKEN_FILE, a mounted secret). Flags on the command line come after, and win.
+static std::vector<std::string> environment_flags() {
+  static const char* const kFlags[] = {
+      "listen",          "metrics-listen", "backend",        "scenes",        "replica-id",
+      "max-side",        "max-pixels",     "max-sessions",   "max-viewers",   "max-message-mb",
+      "max-update-rate", "encode-threads", "render-workers", "batch-workers", "max-frame-gsamples",
+      "api-token-file",  "tls-cert",       "tls-key",        "tls-client-ca", "log-level"};
+  std::vector<std::string> out;
+  for (const char* flag : kFlags) {
+    std::string name = "HVCAST_";
+    for (const char* c = flag; *c != 0; ++c) name += *c == '-' ? '_' : char(std::toupper(*c));
+    if (const char* value = std::getenv(name.c_str()); value != nullptr && *value != 0) {
+      out.push_back(std::string("--") + flag);
+      out.push_back(value);
+    }
+  }
+  return out;
+}
+
 int main(int argc, char** argv) {
   hvc::server::ServerConfig config;
   std::string level = "info", token_flag, token_file;
-  hvc::ArgCursor args(argc, argv);
+  std::vector<std::string> from_environment = environment_flags();
+  std::vector<char*> merged{argv[0]};
+  for (auto& a : from_environment) merged.push_back(a.data());
+  for (int i = 1; i < argc; ++i) merged.push_back(argv[i]);
+  hvc::ArgCursor args(static_cast<int>(merged.size()), merged.data());
   auto parse = [&]() -> hvc::Status {
     while (!args.done()) {
       const std::string flag(args.flag());

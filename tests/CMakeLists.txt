@@ -138,10 +138,12 @@ add_test(NAME Metrics.PrometheusScrapesTheServer
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/server/prometheus_scrape_test.sh" "${PROJECT_BINARY_DIR}")
 set_tests_properties(Metrics.PrometheusScrapesTheServer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 
-# Replicas behind Debian's nginx (deploy/nginx/): spread, classroom affinity, a replica's death.
-add_test(NAME Deploy.ReplicasBehindNginx
-  COMMAND sh -c "\"$1\" -c '${python_check}' 2>/dev/null || { echo \"SKIP: needs python3-grpcio, python3-protobuf and python3-pytest for $1\"; exit 77; }; exec \"$1\" -m pytest -q -p no:cacheprovider \"$2\""
+# deploy/: the container image in podman, replicas behind nginx (spread, classroom affinity, a
+# replica's death), the Kubernetes manifests checked and played (tests/deploy/; parts skip, saying
+# why, without nginx, buildah or podman).
+add_test(NAME Deploy.ImageReplicasAndKubernetes
+  COMMAND sh -c "\"$1\" -c '${python_check}' 2>/dev/null || { echo \"SKIP: needs python3-grpcio, python3-protobuf and python3-pytest for $1\"; exit 77; }; exec \"$1\" -m pytest -q -s -p no:cacheprovider \"$2\""
     sh "${HVCAST_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
-set_tests_properties(Deploy.ReplicasBehindNginx PROPERTIES
+set_tests_properties(Deploy.ImageReplicasAndKubernetes PROPERTIES
   ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
   SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)

@@ -9,28 +9,19 @@ import os
 import re
 import shutil
 import signal
-import socket
 import subprocess
-import sys
 import time
 import urllib.request
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-BIN = Path(os.environ.get("HVCAST_BIN_DIR", ROOT / "build"))
-sys.path.insert(0, str(BIN / "python"))
+from conftest import BIN, ROOT, free_port
+
 import hvcast  # noqa: E402
 
 NGINX = shutil.which("nginx") or "/usr/sbin/nginx"
 pytestmark = pytest.mark.skipif(not os.path.exists(NGINX), reason="no nginx (Debian: apt-get install nginx)")
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def wait_for(predicate, seconds=30.0, what="condition"):
