@@ -40,6 +40,18 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def wait_until_answering(client, seconds: float = 60.0, why=lambda: "no answer") -> None:
+    """Returns once the server behind `client` lists its scenes; fails after `seconds` with why()."""
+    deadline = time.monotonic() + seconds
+    while True:
+        try:
+            client.scenes()
+            return
+        except hvcast.HvcastError:
+            assert time.monotonic() < deadline, why()
+            time.sleep(0.2)
+
+
 def health(address: str) -> bytes:
     """grpc.health.v1.Health/Check for the whole server (an empty request), raw bytes back."""
     with grpc.insecure_channel(address) as channel:

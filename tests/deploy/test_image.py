@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from conftest import PODMAN, RUN_FLAGS, free_port, health, needs_containers, run
+from conftest import PODMAN, RUN_FLAGS, free_port, health, needs_containers, run, wait_until_answering
 
 import hvcast  # noqa: E402
 
@@ -28,14 +28,7 @@ def test_the_image_serves_frames_and_audio_to_a_client_with_the_mounted_token(im
         "-v", f"{secret}:/run/secrets/token:ro", image)
     try:
         client = hvcast.Client(f"127.0.0.1:{port}", token="container-token", timeout=10)
-        deadline = time.monotonic() + 60
-        while True:
-            try:
-                client.scenes()
-                break
-            except hvcast.HvcastError:
-                assert time.monotonic() < deadline, run(*PODMAN, "logs", name).stdout
-                time.sleep(0.2)
+        wait_until_answering(client, why=lambda: run(*PODMAN, "logs", name).stdout)
         print(f"\n[ measure  ] start-up to the first answer: {time.monotonic() - start:.2f} s")
         assert health(f"127.0.0.1:{port}") == b"\x08\x01", "SERVING"
         frame = client.frame("hcn-hnc", time=0.5, size=(64, 48), quality="draft")

@@ -6,11 +6,10 @@ from __future__ import annotations
 
 import os
 import subprocess
-import time
 
 import pytest
 
-from conftest import PODMAN, ROOT, free_port, health, needs_containers, run
+from conftest import PODMAN, ROOT, free_port, health, needs_containers, run, wait_until_answering
 
 import hvcast  # noqa: E402
 
@@ -116,14 +115,7 @@ def test_podman_kube_play_runs_the_servers_pod_on_the_cpu_backend(image, tmp_pat
     run(*PODMAN, "kube", "play", str(manifest), env=env)
     try:
         client = hvcast.Client(f"127.0.0.1:{port}", token=token, timeout=10)
-        deadline = time.monotonic() + 60
-        while True:
-            try:
-                client.scenes()
-                break
-            except hvcast.HvcastError:
-                assert time.monotonic() < deadline, "the played pod never answered"
-                time.sleep(0.2)
+        wait_until_answering(client, why=lambda: "the played pod never answered")
         assert health(f"127.0.0.1:{port}") == b"\x08\x01"
         assert client.frame("hcn-hnc", size=(32, 24), quality="draft").jpeg[:2] == b"\xff\xd8"
         client.close()
