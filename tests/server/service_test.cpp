@@ -129,30 +129,31 @@ v1::ServerStats stats(v1::HvcastService::Stub& stub) {
   return s;
 }
 
-TEST(Service, FramesAreEncodedByTheBackendsOwnEncoderWhereItHasOneAndStatsSayWhich) {
-  for (auto& backend : testing::available_backends()) {
-    const std::string described = backend->describe();
-    const bool own = !backend->jpeg_encoder().empty();
-    TestServer server({}, std::move(backend));
-    auto stub = server.stub();
-    v1::FrameRequest req;
-    req.set_scene("hcn-hnc");
-    req.set_time(0.4);
-    *req.mutable_camera() = framing();
-    *req.mutable_image() = small_image(160, 120, v1::FINAL);
-    grpc::ClientContext ctx;
-    set_deadline(ctx, 30);
-    v1::Frame f;
-    const grpc::Status s = stub->RenderFrame(&ctx, req, &f);
-    ASSERT_TRUE(s.ok()) << described << ": " << s.error_message();
-    auto img = decode_jpeg(reinterpret_cast<const std::uint8_t*>(f.jpeg().data()), f.jpeg().size());
-    ASSERT_TRUE(img.ok()) << described;
-    EXPECT_EQ(img->width, 160);
-    EXPECT_GT(testing::molecule_share(*img), 0.1) << described;
-    EXPECT_GT(f.timings().encode_ms(), 0.0) << described;
-    EXPECT_EQ(stats(*stub).jpeg_encoder(), own ? "nvjpeg (GPU)" : "libjpeg-turbo (CPU)")
-        << described;
-  }
+class ServiceOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(ServiceOnEachBackend);
+
+TEST_P(ServiceOnEachBackend, FramesAreEncodedByTheBackendsOwnEncoderWhereItHasOneAndStatsSayWhich) {
+  std::unique_ptr<Backend> backend = take_backend();
+  const std::string described = backend->describe();
+  const bool own = !backend->jpeg_encoder().empty();
+  TestServer server({}, std::move(backend));
+  auto stub = server.stub();
+  v1::FrameRequest req;
+  req.set_scene("hcn-hnc");
+  req.set_time(0.4);
+  *req.mutable_camera() = framing();
+  *req.mutable_image() = small_image(160, 120, v1::FINAL);
+  grpc::ClientContext ctx;
+  set_deadline(ctx, 30);
+  v1::Frame f;
+  const grpc::Status s = stub->RenderFrame(&ctx, req, &f);
+  ASSERT_TRUE(s.ok()) << described << ": " << s.error_message();
+  auto img = decode_jpeg(reinterpret_cast<const std::uint8_t*>(f.jpeg().data()), f.jpeg().size());
+  ASSERT_TRUE(img.ok()) << described;
+  EXPECT_EQ(img->width, 160);
+  EXPECT_GT(testing::molecule_share(*img), 0.1) << described;
+  EXPECT_GT(f.timings().encode_ms(), 0.0) << described;
+  EXPECT_EQ(stats(*stub).jpeg_encoder(), own ? "nvjpeg (GPU)" : "libjpeg-turbo (CPU)") << described;
 }
 
 TEST(Service, SequenceReturnsFramesInOrderWithAudioThatDecodes) {

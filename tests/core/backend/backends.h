@@ -89,6 +89,8 @@ class OnEveryRenderPath : public ::testing::TestWithParam<std::string> {
     backend_ = std::move(b).value();
   }
   Backend& backend() { return *backend_; }
+  // The backend itself, for a test that hands it on (a server owning its backend).
+  std::unique_ptr<Backend> take_backend() { return std::move(backend_); }
 
  private:
   std::unique_ptr<Backend> backend_;

@@ -85,22 +85,25 @@ class DistanceTransform : public ::testing::Test {
   std::vector<std::unique_ptr<Backend>> backends_;
 };
 
-TEST_F(DistanceTransform, MatchesASphereWithinAFewHundredthsOfAVoxelOnANonCubicAnisotropicGrid) {
+class DistanceTransformOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(DistanceTransformOnEachBackend);
+
+TEST_P(DistanceTransformOnEachBackend,
+       MatchesASphereWithinAFewHundredthsOfAVoxelOnANonCubicAnisotropicGrid) {
+  Backend* b = &backend();
   const VolumeLayout l =
       layout({48, 40, 36}, {-4.8f, -4.0f, -4.5f}, {0.2f, 0, 0}, {0, 0.22f, 0}, {0, 0, 0.25f});
   const Vec3f c{0.13f, -0.21f, 0.07f};
   auto exact = [&](Vec3f p) { return sdf_sphere(p, c, 2.3f); };
   const auto field = density_from_sdf(l, exact, 1e-3f);
-  for (auto& b : backends_) {
-    std::vector<float> sdf;
-    ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
-    const ErrorStats e = measure(l, sdf, exact);
-    std::printf("[ measure  ] %s sphere: near mean %.4f max %.4f voxel, far mean %.4f max %.4f\n",
-                b->describe().c_str(), e.near_mean, e.near_max, e.far_mean, e.far_max);
-    EXPECT_LT(e.near_mean, 0.05) << b->describe();
-    EXPECT_LT(e.near_max, 0.45);
-    EXPECT_LT(e.far_max, 0.5);
-  }
+  std::vector<float> sdf;
+  ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
+  const ErrorStats e = measure(l, sdf, exact);
+  std::printf("[ measure  ] %s sphere: near mean %.4f max %.4f voxel, far mean %.4f max %.4f\n",
+              b->describe().c_str(), e.near_mean, e.near_max, e.far_mean, e.far_max);
+  EXPECT_LT(e.near_mean, 0.05) << b->describe();
+  EXPECT_LT(e.near_max, 0.45);
+  EXPECT_LT(e.far_max, 0.5);
 }
 
 TEST_F(DistanceTransform, SubVoxelSeedsBeatTheBinaryMask) {
@@ -118,7 +121,8 @@ TEST_F(DistanceTransform, SubVoxelSeedsBeatTheBinaryMask) {
   EXPECT_LT(es.near_mean * 4, eb.near_mean);
 }
 
-TEST_F(DistanceTransform, MatchesATorusInsideAndOut) {
+TEST_P(DistanceTransformOnEachBackend, MatchesATorusInsideAndOut) {
+  Backend* b = &backend();
   const VolumeLayout l =
       layout({50, 50, 30}, {-5, -5, -3}, {0.2f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.2f});
   auto exact = [](Vec3f p) {
@@ -126,18 +130,17 @@ TEST_F(DistanceTransform, MatchesATorusInsideAndOut) {
     return std::sqrt(q * q + p.z * p.z) - 1.0f;
   };
   const auto field = density_from_sdf(l, exact, 1e-3f);
-  for (auto& b : backends_) {
-    std::vector<float> sdf;
-    ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
-    const ErrorStats e = measure(l, sdf, exact);
-    std::printf("[ measure  ] %s torus: near mean %.4f max %.4f voxel, far mean %.4f max %.4f\n",
-                b->describe().c_str(), e.near_mean, e.near_max, e.far_mean, e.far_max);
-    EXPECT_LT(e.near_mean, 0.05);
-    EXPECT_LT(e.far_max, 0.5);
-  }
+  std::vector<float> sdf;
+  ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
+  const ErrorStats e = measure(l, sdf, exact);
+  std::printf("[ measure  ] %s torus: near mean %.4f max %.4f voxel, far mean %.4f max %.4f\n",
+              b->describe().c_str(), e.near_mean, e.near_max, e.far_mean, e.far_max);
+  EXPECT_LT(e.near_mean, 0.05);
+  EXPECT_LT(e.far_max, 0.5);
 }
 
-TEST_F(DistanceTransform, MatchesAUnionOfSpheresOutside) {
+TEST_P(DistanceTransformOnEachBackend, MatchesAUnionOfSpheresOutside) {
+  Backend* b = &backend();
   const VolumeLayout l =
       layout({44, 36, 36}, {-4.4f, -3.6f, -3.6f}, {0.2f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.2f});
   auto exact = [](Vec3f p) {
@@ -145,31 +148,27 @@ TEST_F(DistanceTransform, MatchesAUnionOfSpheresOutside) {
                      sdf_sphere(p, Vec3f{1.2f, 0.1f, 0}, 1.2f));
   };
   const auto field = density_from_sdf(l, exact, 1e-3f);
-  for (auto& b : backends_) {
-    std::vector<float> sdf;
-    ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
-    const ErrorStats e =
-        measure(l, sdf, exact, /*outside_only=*/true);  // min is exact outside only
-    std::printf("[ measure  ] %s union: near mean %.4f max %.4f voxel\n", b->describe().c_str(),
-                e.near_mean, e.near_max);
-    EXPECT_LT(e.near_mean, 0.06);
-  }
+  std::vector<float> sdf;
+  ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
+  const ErrorStats e = measure(l, sdf, exact, /*outside_only=*/true);  // min is exact outside only
+  std::printf("[ measure  ] %s union: near mean %.4f max %.4f voxel\n", b->describe().c_str(),
+              e.near_mean, e.near_max);
+  EXPECT_LT(e.near_mean, 0.06);
 }
 
-TEST_F(DistanceTransform, StaysCloseOnANonOrthogonalGrid) {
+TEST_P(DistanceTransformOnEachBackend, StaysCloseOnANonOrthogonalGrid) {
+  Backend* b = &backend();
   const VolumeLayout l =
       layout({40, 40, 40}, {-5, -4.5f, -4}, {0.2f, 0, 0}, {0.06f, 0.2f, 0}, {0.03f, 0.04f, 0.2f});
   auto exact = [](Vec3f p) { return sdf_sphere(p, Vec3f{0.3f, 0.2f, 0.1f}, 2.0f); };
   const auto field = density_from_sdf(l, exact, 1e-3f);
-  for (auto& b : backends_) {
-    std::vector<float> sdf;
-    ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
-    const ErrorStats e = measure(l, sdf, exact);
-    std::printf("[ measure  ] %s skewed sphere: near mean %.4f max %.4f voxel, far max %.4f\n",
-                b->describe().c_str(), e.near_mean, e.near_max, e.far_max);
-    EXPECT_LT(e.near_mean, 0.1);
-    EXPECT_LT(e.far_max, 1.0);
-  }
+  std::vector<float> sdf;
+  ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
+  const ErrorStats e = measure(l, sdf, exact);
+  std::printf("[ measure  ] %s skewed sphere: near mean %.4f max %.4f voxel, far max %.4f\n",
+              b->describe().c_str(), e.near_mean, e.near_max, e.far_max);
+  EXPECT_LT(e.near_mean, 0.1);
+  EXPECT_LT(e.far_max, 1.0);
 }
 
 TEST_F(DistanceTransform, IsOneLipschitzBetweenNeighbouringVoxels) {
@@ -219,46 +218,44 @@ TEST(SdfOperations, StayOneLipschitzOnRandomPairs) {
   EXPECT_NEAR(sdf_smooth_union(0.0f, 0.0f, 0.8f), -0.2f, 1e-6f);
 }
 
-TEST_F(DistanceTransform, HandlesEmptyAndFullIsovaluesWithoutNan) {
+TEST_P(DistanceTransformOnEachBackend, HandlesEmptyAndFullIsovaluesWithoutNan) {
+  Backend* b = &backend();
   const VolumeLayout l = layout({10, 12, 14}, {0, 0, 0}, {0.3f, 0, 0}, {0, 0.3f, 0}, {0, 0, 0.3f});
   auto exact = [](Vec3f p) { return sdf_sphere(p, Vec3f{1.5f, 1.8f, 2.1f}, 1.0f); };
   const auto field = density_from_sdf(l, exact, 1e-3f);
-  for (auto& b : backends_) {
-    std::vector<float> empty, full;
-    ASSERT_TRUE(b->signed_distance(l, field, settings(1e6f), empty).ok());   // no voxel reaches it
-    ASSERT_TRUE(b->signed_distance(l, field, settings(1e-30f), full).ok());  // every voxel is above
-    const float diag = grid_diagonal(l);
-    for (float v : empty) ASSERT_EQ(v, diag);
-    for (float v : full) ASSERT_EQ(v, -diag);
-  }
+  std::vector<float> empty, full;
+  ASSERT_TRUE(b->signed_distance(l, field, settings(1e6f), empty).ok());   // no voxel reaches it
+  ASSERT_TRUE(b->signed_distance(l, field, settings(1e-30f), full).ok());  // every voxel is above
+  const float diag = grid_diagonal(l);
+  for (float v : empty) ASSERT_EQ(v, diag);
+  for (float v : full) ASSERT_EQ(v, -diag);
 }
 
-TEST_F(DistanceTransform, HandlesConstantFieldsThinFeaturesAndSurfacesOnTheBorder) {
+TEST_P(DistanceTransformOnEachBackend, HandlesConstantFieldsThinFeaturesAndSurfacesOnTheBorder) {
+  Backend* b = &backend();
   const VolumeLayout l =
       layout({16, 16, 16}, {0, 0, 0}, {0.25f, 0, 0}, {0, 0.25f, 0}, {0, 0, 0.25f});
-  for (auto& b : backends_) {
-    std::vector<float> constant(l.dims.count(), 0.5f), sdf;
-    ASSERT_TRUE(b->signed_distance(l, constant, settings(0.5f), sdf)
-                    .ok());  // exactly the isovalue: outside
-    for (float v : sdf) ASSERT_TRUE(std::isfinite(v));
+  std::vector<float> constant(l.dims.count(), 0.5f), sdf;
+  ASSERT_TRUE(
+      b->signed_distance(l, constant, settings(0.5f), sdf).ok());  // exactly the isovalue: outside
+  for (float v : sdf) ASSERT_TRUE(std::isfinite(v));
 
-    std::vector<float> spike(l.dims.count(), 1e-6f);
-    spike[voxel_index(l.dims, 7, 8, 9)] = 1.0f;  // a one-voxel feature
-    ASSERT_TRUE(b->signed_distance(l, spike, settings(1e-3f), sdf).ok());
-    EXPECT_LE(sdf[voxel_index(l.dims, 7, 8, 9)], 0.0f);  // inside, or on the surface
-    // Two voxels away; the interpolated surface lies 1.5 voxels away (0.375 bohr). A spike is
-    // the worst case of the Newton seed (no gradient at its top): within half a voxel.
-    EXPECT_NEAR(sdf[voxel_index(l.dims, 7, 8, 11)], 0.375f, 0.13f);
-    for (float v : sdf) ASSERT_TRUE(std::isfinite(v));
+  std::vector<float> spike(l.dims.count(), 1e-6f);
+  spike[voxel_index(l.dims, 7, 8, 9)] = 1.0f;  // a one-voxel feature
+  ASSERT_TRUE(b->signed_distance(l, spike, settings(1e-3f), sdf).ok());
+  EXPECT_LE(sdf[voxel_index(l.dims, 7, 8, 9)], 0.0f);  // inside, or on the surface
+  // Two voxels away; the interpolated surface lies 1.5 voxels away (0.375 bohr). A spike is
+  // the worst case of the Newton seed (no gradient at its top): within half a voxel.
+  EXPECT_NEAR(sdf[voxel_index(l.dims, 7, 8, 11)], 0.375f, 0.13f);
+  for (float v : sdf) ASSERT_TRUE(std::isfinite(v));
 
-    // A sphere cut by the grid's border, and a huge dynamic range (1e-12 .. 1e4).
-    auto exact = [](Vec3f p) { return sdf_sphere(p, Vec3f{0.0f, 2.0f, 2.0f}, 1.5f); };
-    const auto border = density_from_sdf(l, exact, 1e-3f, 8.0f);
-    ASSERT_TRUE(b->signed_distance(l, border, settings(1e-3f), sdf).ok());
-    const ErrorStats e = measure(l, sdf, exact, /*outside_only=*/true);
-    EXPECT_LT(e.near_mean, 0.1);
-    for (float v : sdf) ASSERT_TRUE(std::isfinite(v));
-  }
+  // A sphere cut by the grid's border, and a huge dynamic range (1e-12 .. 1e4).
+  auto exact = [](Vec3f p) { return sdf_sphere(p, Vec3f{0.0f, 2.0f, 2.0f}, 1.5f); };
+  const auto border = density_from_sdf(l, exact, 1e-3f, 8.0f);
+  ASSERT_TRUE(b->signed_distance(l, border, settings(1e-3f), sdf).ok());
+  const ErrorStats e = measure(l, sdf, exact, /*outside_only=*/true);
+  EXPECT_LT(e.near_mean, 0.1);
+  for (float v : sdf) ASSERT_TRUE(std::isfinite(v));
 }
 
 TEST_F(DistanceTransform, CudaMatchesTheCpuReferenceOnTheBuiltInDensity) {

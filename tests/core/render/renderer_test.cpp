@@ -51,7 +51,11 @@ std::string golden_path(const GoldenCase& g) {
   return test_data(std::string("golden/") + g.name + ".png");
 }
 
-TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
+class RendererOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_RENDER_PATH(RendererOnEachBackend);
+
+TEST_P(RendererOnEachBackend, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
+  Backend* backend = &this->backend();
   if (std::getenv("HVCAST_UPDATE_GOLDEN") != nullptr) {
     auto cpu = make_cpu_backend();
     SceneRenderer reference(builtin_scene(), *cpu);
@@ -66,32 +70,30 @@ TEST(Renderer, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) {
               .ok());
     }
   }
-  for (auto& backend : testing::render_paths()) {
-    SceneRenderer renderer(builtin_scene(), *backend);
-    for (const GoldenCase& g : kGolden) {
-      auto golden = read_png_file(golden_path(g));
-      ASSERT_TRUE(golden.ok()) << golden.status().to_string();
-      // Stated tolerances per preset: no channel off by more than 8/255 on all but `share` of
-      // the pixels, and an RMSE bound (the interactive preset marches 0.75 voxel steps with
-      // trilinear-derivative normals; final 0.25 voxel with precomputed central differences).
-      const struct {
-        QualityPreset preset;
-        double share, rmse;
-      } tolerances[] = {{QualityPreset::kInteractive, 0.03, 0.015},
-                        {QualityPreset::kFinal, 0.01, 0.008}};
-      for (const auto& tol : tolerances) {
-        RenderRequest r = golden_request(g);
-        r.quality = tol.preset;
-        auto img = renderer.render(r);
-        ASSERT_TRUE(img.ok()) << img.status().to_string();
-        ASSERT_EQ(img->pixels.width, golden->width);
-        const auto d = compare_float(testing::to_float(img->pixels.rgb8),
-                                     testing::to_float(golden->pixels), 8.0 / 255.0);
-        EXPECT_LT(d.share_over, tol.share) << g.name << " " << quality_name(tol.preset) << " on "
-                                           << backend->describe() << ": max " << d.max;
-        EXPECT_LT(d.rmse, tol.rmse)
-            << g.name << " " << quality_name(tol.preset) << " on " << backend->describe();
-      }
+  SceneRenderer renderer(builtin_scene(), *backend);
+  for (const GoldenCase& g : kGolden) {
+    auto golden = read_png_file(golden_path(g));
+    ASSERT_TRUE(golden.ok()) << golden.status().to_string();
+    // Stated tolerances per preset: no channel off by more than 8/255 on all but `share` of
+    // the pixels, and an RMSE bound (the interactive preset marches 0.75 voxel steps with
+    // trilinear-derivative normals; final 0.25 voxel with precomputed central differences).
+    const struct {
+      QualityPreset preset;
+      double share, rmse;
+    } tolerances[] = {{QualityPreset::kInteractive, 0.03, 0.015},
+                      {QualityPreset::kFinal, 0.01, 0.008}};
+    for (const auto& tol : tolerances) {
+      RenderRequest r = golden_request(g);
+      r.quality = tol.preset;
+      auto img = renderer.render(r);
+      ASSERT_TRUE(img.ok()) << img.status().to_string();
+      ASSERT_EQ(img->pixels.width, golden->width);
+      const auto d = compare_float(testing::to_float(img->pixels.rgb8),
+                                   testing::to_float(golden->pixels), 8.0 / 255.0);
+      EXPECT_LT(d.share_over, tol.share) << g.name << " " << quality_name(tol.preset) << " on "
+                                         << backend->describe() << ": max " << d.max;
+      EXPECT_LT(d.rmse, tol.rmse) << g.name << " " << quality_name(tol.preset) << " on "
+                                  << backend->describe();
     }
   }
 }
