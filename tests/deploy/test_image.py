@@ -46,3 +46,30 @@ def test_the_image_serves_frames_and_audio_to_a_client_with_the_mounted_token(im
         client.close()
     finally:
         subprocess.run([*PODMAN, "rm", "-f", name], capture_output=True)
+
+
+def test_the_image_serves_tls_from_mounted_certificate_files(image, tmp_path):
+    key = "-newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes"
+    (tmp_path / "server.ext").write_text("subjectAltName=DNS:localhost,IP:127.0.0.1\n")
+    script = (
+        f"openssl req -x509 {key} -keyout ca.key -out ca.pem -days 2 -subj /CN=hvcast-test-ca && "
+        f"openssl req {key} -keyout server.key -out server.csr -subj /CN=localhost && "
+        "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
+        "-out server.pem -days 2 -extfile server.ext && chmod 644 server.key"
+    )
+    if subprocess.run(script, shell=True, cwd=tmp_path, capture_output=True).returncode != 0:
+        pytest.skip("openssl could not make test certificates")
+    tmp_path.chmod(0o755)  # the server runs as uid 10001 inside
+    port = free_port()
+    name = f"hvcast-tls-{port}"
+    run(*PODMAN, "run", "-d", "--rm", "--name", name, "--network", "host", *RUN_FLAGS,
+        "-e", f"HVCAST_LISTEN=127.0.0.1:{port}", "-e", "HVCAST_TLS_CERT=/run/secrets/tls/server.pem",
+        "-e", "HVCAST_TLS_KEY=/run/secrets/tls/server.key", "-v", f"{tmp_path}:/run/secrets/tls:ro", image)
+    try:
+        with hvcast.Client(f"127.0.0.1:{port}", tls=tmp_path / "ca.pem", timeout=10) as client:
+            wait_until_answering(client, why=lambda: run(*PODMAN, "logs", name).stderr)
+            assert client.frame("hcn-hnc", size=(16, 16), quality="draft").jpeg[:2] == b"\xff\xd8"
+        with hvcast.Client(f"127.0.0.1:{port}", timeout=3) as plain, pytest.raises(hvcast.Unavailable):
+            plain.scenes()
+    finally:
+        subprocess.run([*PODMAN, "rm", "-f", name], capture_output=True)
