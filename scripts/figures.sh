@@ -5,9 +5,12 @@
 #       built-in scene at the transition state without and with single scattering
 #   highlight-banded.png, highlight-printed.png   the isosurface highlight, both formulas
 #       (data/scenes/figures/highlight-*.json)
-#   jitter-off.png, jitter-on.png   a coarse step's rings, and the jitter that breaks them up
-#   default-look.png, esp-surface.png   the built-in scene's own look beside an opaque ESP-mapped
-#       isosurface as VMD or ChimeraX draw one (data/scenes/figures/esp-surface.json)
+#   rings-plain.png, rings-jittered.png, rings-preintegrated.png   the interactive preset's
+#       1-voxel step: a fixed start's rings, the jitter's noise, the pre-integrated march
+#   default-look.png, esp-surface.png, peer-esp-isosurface.png   the transition state in the
+#       built-in scene's own look, hvcast drawing an opaque ESP-mapped isosurface
+#       (data/scenes/figures/esp-surface.json), and VTK drawing one as VMD or ChimeraX do
+#       (scripts/peer-figure.py: needs python3-vtk9 and xvfb)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 render="./build/core/tools/hvcast-render --backend ${HVCAST_BACKEND:-cpu} --time 0.6 --size 480x360"
@@ -19,8 +22,16 @@ for f in banded printed; do
   $render --quality final --orbit 90,10 --scene "data/scenes/figures/highlight-$f.json" \
     --out "$out/highlight-$f.png"
 done
-$render --quality draft --jitter off --out "$out/jitter-off.png"
-$render --quality draft --jitter on --out "$out/jitter-on.png"
-$render --quality final --out "$out/default-look.png"
-$render --quality final --scene data/scenes/figures/esp-surface.json --out "$out/esp-surface.png"
+$render --quality interactive --preintegrate off --jitter off --out "$out/rings-plain.png"
+$render --quality interactive --preintegrate off --jitter on --out "$out/rings-jittered.png"
+$render --quality interactive --out "$out/rings-preintegrated.png"
+# The transition state itself (frame06-ts), the frame the peer figure reads.
+ts="--time 0.602349"
+$render $ts --quality final --out "$out/default-look.png"
+$render $ts --quality final --scene data/scenes/figures/esp-surface.json --out "$out/esp-surface.png"
+if ! /usr/bin/python3 -c 'import vtk' 2>/dev/null || ! command -v xvfb-run >/dev/null; then
+  echo "figures.sh: the peer figure needs VTK and xvfb: apt-get install python3-vtk9 xvfb" >&2
+  exit 1
+fi
+xvfb-run -a /usr/bin/python3 scripts/peer-figure.py --out "$out/peer-esp-isosurface.png"
 echo "figures in $out/"

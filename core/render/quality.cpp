@@ -31,17 +31,22 @@ QualitySettings quality_settings(QualityPreset preset) {
   QualitySettings q;
   switch (preset) {
     // Chosen from the accuracy/time front of hvcast-bench accuracy (docs/accuracy.md).
+    // Draft and interactive pre-integrate the transfer function (docs/accuracy.md, "Rings"):
+    // interactive at 0.75 voxel leaves 0.47x the error of the jittered point-sampled march at
+    // the same step for 9 % more time; draft at 2 voxels a third of the error of the old
+    // 1-voxel draft in less time, jittered too, which at that step lowers the rings' energy.
     case QualityPreset::kDraft:
-      q.step_voxels = 1.0f;
+      q.step_voxels = 2.0f;
       q.termination = 0.05f;
       q.gradient = GradientMethod::kTrilinearAnalytic;
+      q.preintegrate = true;
       q.jitter = true;
       break;
     case QualityPreset::kInteractive:
       q.step_voxels = 0.75f;
       q.termination = 0.05f;
       q.gradient = GradientMethod::kTrilinearAnalytic;
-      q.jitter = true;
+      q.preintegrate = true;
       break;
     case QualityPreset::kFinal:
       q.step_voxels = 0.25f;

@@ -22,6 +22,9 @@ struct QualitySettings {
   bool opacity_correction = true;
   // Each ray starts a per-pixel fraction of a step late: no rings over the shell at coarse steps.
   bool jitter = false;
+  // Each segment between samples takes the transfer function's exact integral over the SDF
+  // values it crosses (MarchParams::preintegrate): the rings' energy goes rather than spreads.
+  bool preintegrate = false;
 };
 
 const char* quality_name(QualityPreset preset);

@@ -94,6 +94,7 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
   p.gradient = q.gradient;
   p.march.opacity_correction = q.opacity_correction;
   p.march.jitter = q.jitter;
+  p.march.preintegrate = q.preintegrate;
   bound_active_boxes(frame);
   p.shading.depth_scale = grid_diagonal(layout);
   const Vec3f light = request.light_direction ? *request.light_direction : scene.light_direction();

@@ -1,8 +1,8 @@
 // hvcast-bench accuracy: what accuracy costs in time. Each knob that trades one for the other is
-// moved alone from the interactive preset (0.75-voxel step, trilinear-derivative normals,
-// termination 0.05, 0.01-voxel overlay epsilon), then the presets themselves; every image is
-// compared with a reference the tool renders first (the CPU backend at the reference preset: step
-// 1/16 voxel, no skipping, central-difference normals, near-zero termination). Audio knobs are
+// moved alone from the interactive preset (0.75-voxel step pre-integrated, trilinear-derivative
+// normals, termination 0.05, 0.01-voxel overlay epsilon), then the presets themselves; every image
+// is compared with a reference the tool renders first (the CPU backend at the reference preset:
+// step 1/16 voxel, no skipping, central-difference normals, near-zero termination). Audio knobs are
 // measured against the exact pitch. Writes DIR/accuracy.md (a table), DIR/accuracy.csv (a row per
 // setting, the knob first) and DIR/accuracy.svg (error against time, the Pareto front marked).
 //   hvcast-bench accuracy [--backend cpu|cuda|auto] [--quick] [--size WxH] [--repeat R] --out DIR
@@ -545,17 +545,37 @@ int bench_accuracy(int argc, char** argv) {
     q.step_voxels = 2;
   });
   knob(c, "empty-space skipping", "off", [](QualitySettings& q) { q.skip_empty = false; });
-  // The preset jitters each ray's start; these rows show the rings without it (the banding
-  // column), at the preset's step and at coarser ones.
+  // The rings a fixed step draws (the banding column) and the two cures, each against the plain
+  // march at the same step: each ray's start jittered, and the transfer function pre-integrated
+  // over each segment (the draft and interactive presets' choice), with and without the jitter.
   for (float s : {0.75f, 1.0f, 2.0f}) {
-    char buf[48];
+    char buf[64];
     std::snprintf(buf, sizeof buf, "off (fixed start), step %g voxel", s);
     knob(c, "ray jitter", buf, [s](QualitySettings& q) {
       q.jitter = false;
+      q.preintegrate = false;
       q.step_voxels = s;
     });
     std::snprintf(buf, sizeof buf, "interleaved gradient, step %g voxel", s);
-    knob(c, "ray jitter", buf, [s](QualitySettings& q) { q.step_voxels = s; });
+    knob(c, "ray jitter", buf, [s](QualitySettings& q) {
+      q.jitter = true;
+      q.preintegrate = false;
+      q.step_voxels = s;
+    });
+    // The other cure for the rings, against the same plain march: the transfer function
+    // pre-integrated over each segment, with a fixed start and with the jitter on top.
+    std::snprintf(buf, sizeof buf, "pre-integrated, fixed start, step %g voxel", s);
+    knob(c, "TF pre-integration", buf, [s](QualitySettings& q) {
+      q.jitter = false;
+      q.preintegrate = true;
+      q.step_voxels = s;
+    });
+    std::snprintf(buf, sizeof buf, "pre-integrated and jittered, step %g voxel", s);
+    knob(c, "TF pre-integration", buf, [s](QualitySettings& q) {
+      q.jitter = true;
+      q.preintegrate = true;
+      q.step_voxels = s;
+    });
   }
   for (float m : {0.0f, 0.25f, 1.0f}) {
     char buf[32];

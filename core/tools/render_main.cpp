@@ -23,7 +23,8 @@ constexpr const char* kUsage =
     "                     [--eye X,Y,Z] [--target X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
     "                     [--orbit AZIMUTH,ELEVATION] [--ortho HEIGHT_BOHR]\n"
     "                     [--optical ea|ss] [--shading on|off] [--highlight on|off]\n"
-    "                     [--overlay on|off] [--jitter on|off] [--jpeg-quality Q]\n"
+    "                     [--overlay on|off] [--jitter on|off] [--preintegrate on|off]\n"
+    "                     [--jpeg-quality Q]\n"
     "                     --out FILE.png|FILE.jpg\n"
     "  Renders one image of the scene (default: the built-in hcn-hnc) at scene time T in [0, 1].\n"
     "  Without --eye the camera frames the scene's grid; --orbit turns it about the target.\n"
@@ -40,7 +41,7 @@ struct Options {
   bool orbit_given = false;
   bool ortho = false;
   double ortho_height = 0.0;
-  std::string optical, shading, highlight, overlay, jitter;
+  std::string optical, shading, highlight, overlay, jitter, preintegrate;
   int jpeg_quality = 92;
 };
 
@@ -105,6 +106,9 @@ hvc::Status parse(int argc, char** argv, Options& o) {
     } else if (flag == "--jitter") {
       HVC_RETURN_IF_ERROR(parse_switch(flag, v).status());
       o.jitter = v;
+    } else if (flag == "--preintegrate") {
+      HVC_RETURN_IF_ERROR(parse_switch(flag, v).status());
+      o.preintegrate = v;
     } else if (flag == "--overlay") {
       HVC_RETURN_IF_ERROR(parse_switch(flag, v).status());
       o.overlay = v;
@@ -153,9 +157,10 @@ int run(const Options& o) {
   if (!o.highlight.empty()) fx.set_isosurface_highlight(o.highlight == "on");
   if (!o.overlay.empty()) fx.set_balls_and_sticks(o.overlay == "on");
   req.effects = fx;
-  if (!o.jitter.empty()) {  // the preset's knobs, with the jitter as asked
+  if (!o.jitter.empty() || !o.preintegrate.empty()) {  // the preset's knobs, with these as asked
     hvc::QualitySettings q = hvc::quality_settings(req.quality);
-    q.jitter = o.jitter == "on";
+    if (!o.jitter.empty()) q.jitter = o.jitter == "on";
+    if (!o.preintegrate.empty()) q.preintegrate = o.preintegrate == "on";
     req.settings = q;
   }
 

@@ -34,6 +34,22 @@ HVC_HD inline F step_opacity_linear(F extinction, F step) {
   return select(x > 0.0f, lane_min(x, F(1.0f)), F(0.0f));
 }
 
+// Where in a segment of optical depth tau its light comes from, as a fraction of its length
+// from the front: the centroid of the attenuated weight exp(-tau x) over x in [0, 1],
+// g = 1 / tau - 1 / (e^tau - 1). 1/2 for a thin segment; toward the front (1 / tau) for a thick
+// one, whose back the front hides. Pre-integration interpolates a segment's colour between its
+// ends' at g. Below tau = 0.05 the series 1/2 - tau / 12 (error below tau^3 / 720).
+template <typename F>
+HVC_HD inline F segment_light_centroid(F tau) {
+  const auto thin = tau < 0.05f;
+  F g = 0.5f - tau * (1.0f / 12.0f);
+  if (any(!thin)) {
+    const F safe = select(thin, F(1.0f), tau);
+    g = select(thin, g, 1.0f / safe - 1.0f / (lane_exp(safe) - 1.0f));
+  }
+  return g;
+}
+
 // Accumulates in double: with steps of 1e-4 voxel a ray composites a million samples, and a
 // float transmittance multiplied by (1 - 2e-6) that often drifts by 3 % (each factor rounds by
 // up to 3e-8). Four FP64 operations a sample cost nothing next to the trilinear fetches.

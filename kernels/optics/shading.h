@@ -75,12 +75,19 @@ HVC_HD inline SurfaceCoefficientsT<F> phong_at(const ShadingParams& s, F near) {
 // Shading weights from the SDF value: full surface shading at the isosurface, fading into the
 // shell (the interior glows with ambient light only); a highlight band above its threshold is
 // shaded as a surface with k_d = k_s = o_h.
+// The surface weight w itself: 1 at the isosurface, falling linearly to 0 a shell thickness away
+// on either side (0 for NaN).
 template <typename F>
-HVC_HD inline SurfaceCoefficientsT<F> surface_coefficients(const ShadingParams& s, F sdf,
-                                                           float shell_thickness, F highlight,
+HVC_HD inline F surface_weight(F sdf, float shell_thickness) {
+  const F w = 1.0f - lane_abs(sdf) / shell_thickness;
+  return select(w > 0.0f, w, F(0.0f));
+}
+
+// The coefficients from a surface weight w in [0, 1] (surface_weight of the sample's SDF, or its
+// mean over a pre-integrated segment).
+template <typename F>
+HVC_HD inline SurfaceCoefficientsT<F> surface_coefficients(const ShadingParams& s, F w, F highlight,
                                                            float highlight_threshold, F near) {
-  F w = 1.0f - lane_abs(sdf) / shell_thickness;
-  w = select(w > 0.0f, w, F(0.0f));
   SurfaceCoefficientsT<F> c = phong_at(s, near);
   c.diffuse = c.diffuse * w;
   c.specular = c.specular * w;
@@ -89,6 +96,13 @@ HVC_HD inline SurfaceCoefficientsT<F> surface_coefficients(const ShadingParams& 
   c.diffuse = select(band, lane_max(c.diffuse, highlight), c.diffuse);
   c.specular = select(band, lane_max(c.specular, highlight), c.specular);
   return c;
+}
+template <typename F>
+HVC_HD inline SurfaceCoefficientsT<F> surface_coefficients(const ShadingParams& s, F sdf,
+                                                           float shell_thickness, F highlight,
+                                                           float highlight_threshold, F near) {
+  return surface_coefficients(s, surface_weight(sdf, shell_thickness), highlight,
+                              highlight_threshold, near);
 }
 
 // depth: the perpendicular distance from the picture plane, bohr.

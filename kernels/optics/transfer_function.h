@@ -47,6 +47,78 @@ HVC_HD inline F tf_extinction(const TransferFunctionParams& tf, F sdf) {
   return select(w > 0.0f, e, F(0.0f));
 }
 
+// Pre-integration (Engel et al. 2001, in closed form): between two march samples the SDF is
+// taken as linear in t, so a segment's optical depth is its length times the mean extinction
+// over the d it crosses, (S(d_back) - S(d_front)) / (d_back - d_front), with S the transfer
+// function's antiderivative. A thin peak such as the quarter-bohr outside ramp is then counted
+// whole wherever the samples fall, where a point sample sees it only at some depths and draws
+// rings along the shell.
+//   S(d) = 0                               d <= -T
+//        = E T / 3 (1 + d / T)^3           -T < d <= 0   (the squared inside falloff)
+//        = E T / 3 + E R / 2 (1 - w^2)     0 < d, w = max(1 - d / R, 0)   (the linear ramp)
+template <typename F>
+HVC_HD inline F tf_ramp_integral(const TransferFunctionParams& tf, F sdf) {  // d >= 0 part
+  const F w = lane_max(1.0f - lane_max(sdf, F(0.0f)) / tf.outside_ramp, F(0.0f));
+  return (0.5f * tf.surface_extinction * tf.outside_ramp) * (1.0f - w * w);
+}
+template <typename F>
+HVC_HD inline F tf_extinction_integral(const TransferFunctionParams& tf, F sdf) {
+  const F w = lane_max(1.0f + lane_min(sdf, F(0.0f)) / tf.shell_thickness, F(0.0f));
+  return (tf.surface_extinction * tf.shell_thickness * (1.0f / 3.0f)) * (w * w * w) +
+         tf_ramp_integral(tf, sdf);
+}
+
+// Below this difference of d across a segment the difference quotient would cancel in float;
+// there the extinction at the segment's middle is the mean to second order.
+HVC_HD inline float tf_flat_segment(const TransferFunctionParams& tf) {
+  return 1e-3f * (tf.outside_ramp < tf.shell_thickness ? tf.outside_ramp : tf.shell_thickness);
+}
+
+// The mean extinction over a segment whose SDF runs linearly from d_front to d_back. NaN at
+// either end: no matter, as a point sample would give.
+template <typename F>
+HVC_HD inline F tf_segment_extinction(const TransferFunctionParams& tf, F d_front, F d_back) {
+  const F delta = d_back - d_front;
+  const auto flat = lane_abs(delta) < tf_flat_segment(tf);
+  const F quotient = (tf_extinction_integral(tf, d_back) - tf_extinction_integral(tf, d_front)) /
+                     select(flat, F(1.0f), delta);
+  const F mean = select(flat, tf_extinction(tf, 0.5f * (d_front + d_back)), quotient);
+  return select(mean > 0.0f, mean, F(0.0f));  // false for NaN
+}
+
+// The mean surface weight of a pre-integrated segment (shading.h's w = max(1 - |d| / T, 0), which
+// scales the diffuse and specular terms), weighted by the extinction as the light it reflects
+// is: the integral of sigma w over the integral of sigma. Both peak at the isosurface, so a
+// segment that crosses it between two samples shades as the surface it holds, not as the
+// fainter shell at its ends. W, the antiderivative of sigma w (m = min(R, T)):
+//   W(d) = E T / 4 (1 + d_i / T)^4 + E (d_o - d_o^2 (1 / R + 1 / T) / 2 + d_o^3 / (3 R T)),
+// with d_i = clamp(d, -T, 0) and d_o = clamp(d, 0, m).
+template <typename F>
+HVC_HD inline F tf_weighted_integral(const TransferFunctionParams& tf, F sdf) {
+  const float T = tf.shell_thickness, R = tf.outside_ramp;
+  const float m = R < T ? R : T;
+  const F wi = lane_max(1.0f + lane_min(sdf, F(0.0f)) / T, F(0.0f));
+  const F o = lane_min(lane_max(sdf, F(0.0f)), F(m));
+  const F inside = (0.25f * tf.surface_extinction * T) * (wi * wi) * (wi * wi);
+  const F outside = tf.surface_extinction * (o - o * o * (0.5f * (1.0f / R + 1.0f / T)) +
+                                             o * o * o * (1.0f / (3.0f * R * T)));
+  return inside + outside;
+}
+template <typename F>
+HVC_HD inline F tf_segment_surface_weight(const TransferFunctionParams& tf, F d_front, F d_back) {
+  const F matter = tf_extinction_integral(tf, d_back) - tf_extinction_integral(tf, d_front);
+  // Little matter, or a segment along a level set: the quotient of two small differences of
+  // rounded integrals would be noise; the weight at the middle is the mean there.
+  const auto faint = (lane_abs(matter) < 1e-4f * tf.surface_extinction * tf.shell_thickness) |
+                     (lane_abs(d_back - d_front) < tf_flat_segment(tf));
+  const F mean = (tf_weighted_integral(tf, d_back) - tf_weighted_integral(tf, d_front)) /
+                 select(faint, F(1.0f), matter);
+  const F mid = 0.5f * (d_front + d_back);
+  const F at_mid = lane_max(1.0f - lane_abs(mid) / tf.shell_thickness, F(0.0f));
+  const F w = select(faint, at_mid, mean);
+  return select(w > 0.0f, lane_min(w, F(1.0f)), F(0.0f));  // NaN: no surface
+}
+
 // The SDF values beyond which the transfer function is empty (extinction exactly zero): outside
 // the surface and inside it. Empty-space skipping may skip to these.
 HVC_HD inline float tf_support_outside(const TransferFunctionParams& tf) { return tf.outside_ramp; }
@@ -93,6 +165,32 @@ template <typename F>
 HVC_HD inline F highlighted_extinction(const TransferFunctionParams& tf, F sigma, F sdf,
                                        F highlight) {
   return select(sdf < 0.0f, tf.surface_extinction * highlight, sigma);
+}
+
+// The segment's mean extinction where the highlight shapes the inside: outside the surface the
+// ramp in closed form as above; inside, E o_h has no closed antiderivative in the printed form,
+// so the part of the segment under the surface is integrated in d by the midpoint rule over
+// kHighlightSubsamples points (transfer-function evaluations only, no volume samples).
+constexpr int kHighlightSubsamples = 4;
+template <typename F>
+HVC_HD inline F highlighted_segment_extinction(const TransferFunctionParams& tf,
+                                               const HighlightShape& shape, F d_front, F d_back) {
+  const F lo = lane_min(d_front, d_back), hi = lane_max(d_front, d_back);
+  const F width = hi - lo;
+  const auto flat = width < tf_flat_segment(tf);
+  const F outside = tf_ramp_integral(tf, hi) - tf_ramp_integral(tf, lo);
+  const F in_lo = lane_min(lo, F(0.0f));
+  const F part = (lane_min(hi, F(0.0f)) - in_lo) * (1.0f / kHighlightSubsamples);
+  F inside(0.0f);
+  for (int k = 0; k < kHighlightSubsamples; ++k) {
+    inside = inside + highlight_coefficient(shape, in_lo + (float(k) + 0.5f) * part);
+  }
+  inside = inside * (tf.surface_extinction * part);
+  const F mid = 0.5f * (d_front + d_back);
+  const F at_mid =
+      highlighted_extinction(tf, tf_extinction(tf, mid), mid, highlight_coefficient(shape, mid));
+  const F mean = select(flat, at_mid, (outside + inside) / select(flat, F(1.0f), width));
+  return select(mean > 0.0f, mean, F(0.0f));
 }
 
 }  // namespace hvc

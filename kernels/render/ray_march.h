@@ -11,7 +11,9 @@
 //    step. The band is widened by a margin covering the SDF's bounded overestimate.
 // 4. Early termination once transmittance falls to the stated threshold.
 // Each ray may start a per-pixel fraction of a step late (jitter), which turns the rings a fixed
-// step draws over a smooth shell ("wood grain") into fine noise of the same energy.
+// step draws over a smooth shell ("wood grain") into fine noise of the same energy; or the
+// transfer function may be pre-integrated over each segment between samples (preintegrate),
+// which removes most of the rings' energy instead of spreading it.
 #pragma once
 
 #include "kernels/hd.h"
@@ -38,6 +40,9 @@ struct MarchParams {
   bool opacity_correction = true;  // alpha = 1 - exp(-sigma dt); false: sigma dt (for comparison)
   bool jitter = false;             // start each ray ray_jitter(x, y, frame) of a step late
   int jitter_frame = 0;            // varies the pattern from frame to frame where wanted
+  // Each sample closes the segment from the previous one with its pre-integrated optical depth
+  // (tf_segment_extinction) instead of standing for the step after it at its own extinction.
+  bool preintegrate = false;
   // Where the volumes can show anything, in the geometry grid's index space: the transfer
   // function's band widened by the margin (marched only under skip_empty, since it is empty-space
   // skipping too), and where the overlay lies within trace_epsilon of its surface (traced). Rays
@@ -195,9 +200,10 @@ HVC_HD inline int volume_sample_cost(const RenderParams& rp, const Volumes& v) {
 }
 
 // Radiance leaving the volume sample toward the eye per unit opacity, at world position p with
-// SDF value d, seen along to_eye at perpendicular depth `depth`: index-space u on the geometry's
-// grid, which the colour and gradient volumes share, and its cell there with the geometry's
-// corners (read once for the value and the interpolant's gradient).
+// surface weight `surface` (shading.h's surface_weight of its SDF value, or the segment's mean
+// under pre-integration), seen along to_eye at perpendicular depth `depth`: index-space u on the
+// geometry's grid, which the colour and gradient volumes share, and its cell there with the
+// geometry's corners (read once for the value and the interpolant's gradient).
 //   emission-absorption (eq. 1): c_p, or eq. 4 where shaded;
 //   single scattering (eq. 2): c_p k_a plus the in-scattered light (1 - k_a) a p(theta) c_p L_i,
 //   with eq. 4's surface terms where shaded, which take over from the in-scattering toward the
@@ -205,16 +211,15 @@ HVC_HD inline int volume_sample_cost(const RenderParams& rp, const Volumes& v) {
 template <typename Volumes, typename F, typename Cell, typename Corners>
 HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
                                            const RayOpticsT<F>& ray, F depth, Vec3<F> p, Vec3<F> u,
-                                           const Cell& cell, const Corners& corners, F d,
+                                           const Cell& cell, const Corners& corners, F surface,
                                            F highlight) {
   const Vec3<F> base =
       diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
   const bool scattering = rp.effects.single_scattering;
   if (!rp.effects.shading && !scattering) return base;
   const Vec3<F> light = light_in_cell(rp, v, p, cell);
-  const SurfaceCoefficientsT<F> k =
-      surface_coefficients(rp.shading, d, rp.tf.shell_thickness, highlight,
-                           rp.tf.highlight_threshold, near_atom_weight(rp, v, p));
+  const SurfaceCoefficientsT<F> k = surface_coefficients(
+      rp.shading, surface, highlight, rp.tf.highlight_threshold, near_atom_weight(rp, v, p));
   const Vec3<F> in_scattered =
       scattering ? hadamard(base, light) * ((1.0f - k.ambient) * (rp.scattering.albedo * ray.phase))
                  : Vec3<F>{F(0.0f), F(0.0f), F(0.0f)};
@@ -306,6 +311,41 @@ HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const
 // Empty-space skipping jumps a lane to the band where the SDF says it is farther than a step,
 // and `jitter` of a step beyond: a skip lands on a level set of the SDF, so without it every
 // ray's samples would sit at the same depths under the surface and draw rings along the shell.
+// The colour of a volume sample at t along the ray whose SDF value d is known: its cell read
+// again (pre-integration's front end of a segment whose back end is the sample being shaded).
+template <typename Volumes, typename F>
+HVC_HD inline Vec3<F> sample_colour_at(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
+                                       const RayOpticsT<F>& optics, Vec3<F> origin,
+                                       Vec3<F> direction, Vec3<F> u_origin, Vec3<F> u_direction,
+                                       F t, F d, F surface, const HighlightShape& highlight) {
+  const Vec3<F> u = u_origin + u_direction * t;
+  const auto cell = v.geometry.cell(u);
+  const auto corners = v.geometry.corners(cell);
+  const F h = rp.effects.highlight ? highlight_coefficient(highlight, d) : F(0.0f);
+  return volume_sample_colour(rp, v, to_eye, optics, t * optics.depth_per_t, origin + direction * t,
+                              u, cell, corners, surface, h);
+}
+
+// The optical depth a marched sample adds under pre-integration: the segment of one step
+// behind it, whose SDF runs from d_prev to d, and, for the ray's last sample, the `tail` up to
+// the march's end at the sample's own extinction `sigma`.
+template <typename F>
+HVC_HD inline F preintegrated_depth(const RenderParams& rp, const HighlightShape& highlight,
+                                    F d_prev, F d, F sigma, F tail) {
+  const F mean = rp.effects.highlight ? highlighted_segment_extinction(rp.tf, highlight, d_prev, d)
+                                      : tf_segment_extinction(rp.tf, d_prev, d);
+  return mean * rp.march.step + sigma * tail;
+}
+
+// The volume integral along rays from t to t_end, in the geometry grid's index space (u =
+// u_origin + u_direction t), front to back into acc, counting each lane's samples. Written once
+// for F = float (one ray) and for a packet of rays in SIMD lanes; lanes finish independently.
+// Empty-space skipping jumps a lane to the band where the SDF says it is farther than a step,
+// and `jitter` of a step beyond: a skip lands on a level set of the SDF, so without it every
+// ray's samples would sit at the same depths under the surface and draw rings along the shell.
+// Under pre-integration a sample about to skip still closes the segment behind it (the shell's
+// outer ramp lies just inside the skip band), and the first sample after a landing or the ray's
+// entry reads the SDF one step back to open its segment.
 template <typename Volumes, typename F>
 HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
                                 Vec3<F> origin, Vec3<F> direction, Vec3<F> u_origin,
@@ -315,43 +355,86 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
   using Int = lane_int_t<F>;
   const SkipBand skip = skip_band(rp.tf, rp.march);
   const float step = rp.march.step;
+  const bool preintegrate = rp.march.preintegrate;
   const HighlightShape highlight = highlight_shape(rp.tf);
   const int shade_cost = volume_sample_cost(rp, v);
   const RayOpticsT<F> optics = ray_optics(rp, to_eye);
   Mask live = t < t_end;
+  Mask have_prev{};  // pre-integration: d_prev holds the SDF one step back
+  F d_prev(0.0f);
+  Mask have_colour{};  // and c_prev the colour there
+  Vec3<F> c_prev{F(0.0f), F(0.0f), F(0.0f)};
   while (any(live)) {
     const Vec3<F> u = u_origin + u_direction * t;
     const auto cell = v.geometry.cell(u);
     const auto corners = v.geometry.corners(cell);  // again for the gradient, where shaded
     const F d = v.geometry.sample_corners(cell, corners);
     samples = samples + select(live, Int(1), Int(0));
-    Mask marching = live;
+    Mask skipping{};
+    F clear(0.0f);
     if (rp.march.skip_empty) {
-      const F clear = select(d > skip.outside, d - skip.outside,
-                             select(-d > skip.inside, -d - skip.inside, F(0.0f)));
-      const Mask skipping = live & (clear > 0.0f);
-      t = select(skipping, t + lane_max(clear + jitter * step, F(step)), t);
-      marching = live & !skipping;
+      clear = select(d > skip.outside, d - skip.outside,
+                     select(-d > skip.inside, -d - skip.inside, F(0.0f)));
+      skipping = live & (clear > 0.0f);
     }
+    const Mask marching = preintegrate ? live & (have_prev | !skipping) : live & !skipping;
+    Mask shaded{};
     if (any(marching)) {
-      const F segment = lane_min(t_end - t, F(step));
       F sigma = tf_extinction(rp.tf, d);
       const F h = rp.effects.highlight ? highlight_coefficient(highlight, d) : F(0.0f);
       if (rp.effects.highlight) sigma = highlighted_extinction(rp.tf, sigma, d, h);
-      const F alpha = select(marching,
-                             rp.march.opacity_correction ? step_opacity(sigma, segment)
-                                                         : step_opacity_linear(sigma, segment),
-                             F(0.0f));
-      const Mask shaded = alpha > 0.0f;
+      F alpha, tau(0.0f);
+      if (preintegrate) {
+        const Mask fresh = marching & !have_prev;
+        if (any(fresh)) {
+          d_prev = select(fresh, v.geometry.sample_index(u - u_direction * F(step)), d_prev);
+          samples = samples + select(fresh, Int(1), Int(0));
+        }
+        const Mask last = (t + step > t_end) & !skipping;  // the stretch to t_end is in the band
+        const F tail = select(last, t_end - t, F(0.0f));
+        tau = preintegrated_depth(rp, highlight, d_prev, d, sigma, tail);
+        alpha = rp.march.opacity_correction ? step_opacity(tau, F(1.0f))
+                                            : step_opacity_linear(tau, F(1.0f));
+      } else {
+        const F segment = lane_min(t_end - t, F(step));
+        alpha = rp.march.opacity_correction ? step_opacity(sigma, segment)
+                                            : step_opacity_linear(sigma, segment);
+      }
+      alpha = select(marching, alpha, F(0.0f));
+      shaded = alpha > 0.0f;
       if (any(shaded)) {
         const Vec3<F> p = origin + direction * t;
-        const Vec3<F> c = volume_sample_colour(rp, v, to_eye, optics, t * optics.depth_per_t, p, u,
-                                               cell, corners, d, h);
-        acc.add(select(shaded, c, Vec3<F>{F(0.0f), F(0.0f), F(0.0f)}), alpha);
+        // The shading's surface weight: the segment's under pre-integration (without the
+        // highlight, whose bands set their own), else the sample's.
+        const F surface = preintegrate && !rp.effects.highlight
+                              ? tf_segment_surface_weight(rp.tf, d_prev, d)
+                              : surface_weight(d, rp.tf.shell_thickness);
+        Vec3<F> c = volume_sample_colour(rp, v, to_eye, optics, t * optics.depth_per_t, p, u, cell,
+                                         corners, surface, h);
         samples = samples + select(shaded, Int(shade_cost), Int(0));
+        if (preintegrate) {
+          // The segment's colour: its ends' interpolated at where its light comes from
+          // (segment_light_centroid), the front end's computed here where the sample before
+          // was not shaded.
+          const Mask opening = shaded & !have_colour;
+          if (any(opening)) {
+            c_prev = select(opening,
+                            sample_colour_at(rp, v, to_eye, optics, origin, direction, u_origin,
+                                             u_direction, t - step, d_prev, surface, highlight),
+                            c_prev);
+            samples = samples + select(opening, Int(shade_cost + 1), Int(0));
+          }
+          const Vec3<F> back = c;
+          c = c_prev + (c - c_prev) * segment_light_centroid(tau);
+          c_prev = back;
+        }
+        acc.add(select(shaded, c, Vec3<F>{F(0.0f), F(0.0f), F(0.0f)}), alpha);
       }
-      t = select(marching, t + step, t);
     }
+    have_colour = shaded & !skipping;
+    t = select(skipping, t + lane_max(clear + jitter * step, F(step)), select(live, t + step, t));
+    d_prev = d;
+    have_prev = live & !skipping;
     live = live & (t < t_end) & !acc.opaque(rp.march.termination);
   }
 }

@@ -1,6 +1,7 @@
 // The transfer function's pieces: the diverging colour map, the isosurface highlight bands,
 // safe normals and Blinn-Phong shading never produce NaN or out-of-range values; the paper's
-// eq. 4 terms, the phase of single scattering and the highlight's shaping of the opacity.
+// eq. 4 terms, the phase of single scattering and the highlight's shaping of the opacity; the
+// pre-integrated segment extinction equals the transfer function's mean over the segment.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -195,6 +196,73 @@ TEST(Highlight, TheBandsLieOverDMaxWhereItIsThinnerThanTheShell) {
   EXPECT_EQ(highlight_coefficient(tf, -0.6f), 0.0f);
   const float u = 0.25f;  // a quarter of d_max: the first band's crest
   EXPECT_NEAR(highlight_coefficient(tf, -u * 0.5f), std::pow(tf.highlight_base, u), 1e-6f);
+}
+
+// The mean of f over [a, b] by a fine midpoint rule in double: the reference for the closed
+// form and the highlight's sub-samples.
+template <typename Fn>
+double numeric_mean(Fn f, double a, double b) {
+  const int n = 20000;
+  double s = 0;
+  for (int i = 0; i < n; ++i) s += f(a + (b - a) * (i + 0.5) / n);
+  return s / n;
+}
+
+TEST(Preintegration, TheSegmentMeanIsTheTransferFunctionsIntegralOverTheSdfItCrosses) {
+  TransferFunctionParams tf;
+  const auto sigma = [&](double d) { return double(tf_extinction(tf, float(d))); };
+  // Across the surface, across the ramp's end, the shell's floor, within one piece, reversed.
+  const float ends[][2] = {{-0.3f, 0.2f}, {0.1f, 0.4f},  {-1.2f, -0.7f}, {-0.5f, -0.4f},
+                           {0.2f, -0.3f}, {-2.0f, 2.0f}, {0.5f, 0.9f}};
+  for (const auto& e : ends) {
+    const double want = numeric_mean(sigma, e[0], e[1]);
+    EXPECT_NEAR(tf_segment_extinction(tf, e[0], e[1]), want, 2e-5 + 1e-4 * want)
+        << e[0] << " .. " << e[1];
+  }
+  // Over the whole support the integral is E (T / 3 + R / 2), whatever the ends beyond it.
+  const float whole = tf.surface_extinction * (tf.shell_thickness / 3 + tf.outside_ramp / 2);
+  EXPECT_NEAR(tf_segment_extinction(tf, -3.0f, 1.0f) * 4.0f, whole, 1e-5f);
+  EXPECT_NEAR(tf_segment_extinction(tf, -1.5f, 3.0f) * 4.5f, whole, 1e-5f);
+}
+
+TEST(Preintegration, AFlatSegmentIsThePointExtinctionAndNanIsNoMatter) {
+  TransferFunctionParams tf;
+  for (float d : {-0.6f, -1e-4f, 0.0f, 1e-4f, 0.1f, 0.3f}) {
+    EXPECT_NEAR(tf_segment_extinction(tf, d, d), tf_extinction(tf, d), 1e-6f) << d;
+    EXPECT_NEAR(tf_segment_extinction(tf, d, d + 1e-6f), tf_extinction(tf, d), 1e-4f) << d;
+  }
+  EXPECT_EQ(tf_segment_extinction(tf, kNaN, 0.0f), 0.0f);
+  EXPECT_EQ(tf_segment_extinction(tf, 0.0f, kNaN), 0.0f);
+  EXPECT_EQ(tf_segment_extinction(tf, 2.0f, 3.0f), 0.0f);
+  EXPECT_EQ(tf_segment_extinction(tf, -3.0f, -2.0f), 0.0f);
+}
+
+TEST(Preintegration, TheHighlightedMeanFollowsTheBandsAndKeepsTheRampExact) {
+  TransferFunctionParams tf;
+  tf.band_count = 4;
+  const HighlightShape shape = highlight_shape(tf);
+  const auto sigma = [&](double d) {
+    const float x = float(d);
+    return double(
+        highlighted_extinction(tf, tf_extinction(tf, x), x, highlight_coefficient(shape, x)));
+  };
+  // Outside the surface the ramp's closed form, to rounding.
+  EXPECT_NEAR(highlighted_segment_extinction(tf, shape, 0.05f, 0.2f),
+              tf_segment_extinction(tf, 0.05f, 0.2f), 1e-6f);
+  // Inside, segments up to a step's length (the interactive step crosses about 0.2 bohr of d):
+  // the four midpoints put the mean within a tenth of the surface extinction of the exact one.
+  for (float a : {-0.9f, -0.7f, -0.45f, -0.2f, -0.1f}) {
+    const double want = numeric_mean(sigma, a, a + 0.2f);
+    EXPECT_NEAR(highlighted_segment_extinction(tf, shape, a, a + 0.2f), want,
+                0.1 * tf.surface_extinction)
+        << a;
+  }
+  // Short segments converge on the point value, and NaN is no matter.
+  EXPECT_NEAR(highlighted_segment_extinction(tf, shape, -0.3f, -0.3f), sigma(-0.3), 1e-5);
+  EXPECT_NEAR(highlighted_segment_extinction(tf, shape, -0.3f, -0.29f),
+              numeric_mean(sigma, -0.3, -0.29), 1e-3);
+  EXPECT_EQ(highlighted_segment_extinction(tf, shape, kNaN, -0.3f) >= 0.0f, true);
+  EXPECT_FALSE(std::isnan(highlighted_segment_extinction(tf, shape, kNaN, kNaN)));
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The optical models as rendered, on every backend this machine runs: single scattering differs
 // measurably from emission-absorption, its phase function matters where the light comes from
 // behind, the look's parameters reach the image, balls and sticks composite in depth order
-// with the shell, and the jitter turns the step's rings into noise.
+// with the shell, the jitter turns the step's rings into noise, and pre-integration takes them
+// out.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -227,6 +228,88 @@ TEST(Jitter, ItsNoiseStaysWithinAStepsErrorOfTheFineMarch) {
   const double jitter_corr = row_autocorrelation(jitter_error, 48, 36, 1) /
                              std::max(1e-12, row_autocorrelation(jitter_error, 48, 36, 0));
   EXPECT_LT(jitter_corr, plain_corr);
+}
+
+class PreintegrationOnEachBackend : public testing::OnEveryRenderPath {};
+HVC_ON_EVERY_BACKEND(PreintegrationOnEachBackend);
+
+// The built-in scene with the highlight's bands on, at the interactive preset's step, marched
+// with a fixed start, with and without pre-integration, against the reference preset: the bands'
+// sharp nested surfaces are where a point sample's phase draws rings.
+std::vector<float> render_builtin(Backend& b, const QualitySettings& q, int w, int h) {
+  SceneRenderer renderer(builtin_scene(), b);
+  RenderRequest r = framed_request(*builtin_scene(), w, h);
+  hvcast::v1::Effects fx = builtin_scene()->spec.effects();
+  fx.set_isosurface_highlight(true);
+  r.effects = fx;
+  r.settings = q;
+  auto img = renderer.render(r);
+  EXPECT_TRUE(img.ok()) << img.status().to_string();
+  return img.ok() ? img->pixels.rgb : std::vector<float>{};
+}
+
+// The error's low-frequency part: the RMS of its 3x3 box average (rings survive it).
+double smoothed_error(const std::vector<float>& a, const std::vector<float>& ref, int w, int h) {
+  double s = 0;
+  int n = 0;
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        double e = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::size_t i = (std::size_t((y + dy) * w + x + dx)) * 3 + c;
+            e += a[i] - ref[i];
+          }
+        s += (e / 9) * (e / 9);
+        ++n;
+      }
+  return std::sqrt(s / n);
+}
+
+TEST_P(PreintegrationOnEachBackend,
+       TheBandedBuiltInSceneAtACoarseStepHasUnderHalfThePlainErrorAndRings) {
+  Backend* b = &backend();
+  auto cpu = make_cpu_backend();
+  const int w = 128, h = 96;
+  const auto reference = render_builtin(*cpu, quality_settings(QualityPreset::kReference), w, h);
+  QualitySettings q = quality_settings(QualityPreset::kInteractive);
+  q.step_voxels = 1.0f;
+  q.jitter = false;
+  q.preintegrate = false;
+  const auto plain = render_builtin(*b, q, w, h);
+  q.preintegrate = true;
+  const auto integrated = render_builtin(*b, q, w, h);
+  const double plain_rmse = compare_float(plain, reference, 1.0).rmse;
+  const double integrated_rmse = compare_float(integrated, reference, 1.0).rmse;
+  EXPECT_LT(integrated_rmse, 0.5 * plain_rmse) << b->describe();
+  EXPECT_LT(smoothed_error(integrated, reference, w, h),
+            0.5 * smoothed_error(plain, reference, w, h))
+      << b->describe();
+  // Finer steps converge on the reference too.
+  q.step_voxels = 0.125f;
+  EXPECT_LT(compare_float(render_builtin(*b, q, w, h), reference, 1.0).rmse, 0.5 * integrated_rmse)
+      << b->describe();
+}
+
+TEST_P(PreintegrationOnEachBackend, AgreesWithTheCpuReferenceWithTheHighlightAndSkipping) {
+  Backend* b = &backend();
+  auto cpu = make_cpu_backend();
+  auto sdf = volume(25, 0.2f, [](Vec3f p) { return length(p) - 1.6f; });
+  auto esp = volume(25, 0.2f, [](Vec3f p) { return p.x * 0.05f; });
+  RenderFrame f = frame_of(sdf, esp, 48, 36);
+  f.params.march.step = 0.15f;
+  f.params.march.preintegrate = true;
+  f.params.march.jitter = true;
+  f.params.tf.band_count = 4;
+  for (bool highlight : {false, true}) {
+    f.params.effects.highlight = highlight;
+    RenderOutput here, reference;
+    ASSERT_TRUE(b->render(f, {.rgb8 = true, .rgb_float = true}, here).ok()) << b->describe();
+    ASSERT_TRUE(cpu->render(f, {.rgb8 = true, .rgb_float = true}, reference).ok());
+    EXPECT_LT(compare_float(here.rgb, reference.rgb, 1.0).rmse, 2e-3)
+        << b->describe() << (highlight ? " highlight" : "");
+  }
 }
 
 }  // namespace

@@ -75,8 +75,9 @@ TEST_P(RendererOnEachBackend, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) 
     auto golden = read_png_file(golden_path(g));
     ASSERT_TRUE(golden.ok()) << golden.status().to_string();
     // Stated tolerances per preset: no channel off by more than 8/255 on all but `share` of
-    // the pixels, and an RMSE bound (the interactive preset marches 0.75 voxel steps with
-    // trilinear-derivative normals; final 0.25 voxel with precomputed central differences).
+    // the pixels, and an RMSE bound (the interactive preset marches 0.75 voxel steps,
+    // pre-integrated, with trilinear-derivative normals; final 0.25 voxel with precomputed central
+    // differences).
     const struct {
       QualityPreset preset;
       double share, rmse;
