@@ -548,34 +548,25 @@ int bench_accuracy(int argc, char** argv) {
   // The rings a fixed step draws (the banding column) and the two cures, each against the plain
   // march at the same step: each ray's start jittered, and the transfer function pre-integrated
   // over each segment (the draft and interactive presets' choice), with and without the jitter.
+  struct RingCure {
+    const char* knob;
+    const char* setting;
+    bool jitter, preintegrate;
+  };
+  const RingCure cures[] = {{"ray jitter", "off (fixed start)", false, false},
+                            {"ray jitter", "interleaved gradient", true, false},
+                            {"TF pre-integration", "pre-integrated, fixed start", false, true},
+                            {"TF pre-integration", "pre-integrated and jittered", true, true}};
   for (float s : {0.75f, 1.0f, 2.0f}) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "off (fixed start), step %g voxel", s);
-    knob(c, "ray jitter", buf, [s](QualitySettings& q) {
-      q.jitter = false;
-      q.preintegrate = false;
-      q.step_voxels = s;
-    });
-    std::snprintf(buf, sizeof buf, "interleaved gradient, step %g voxel", s);
-    knob(c, "ray jitter", buf, [s](QualitySettings& q) {
-      q.jitter = true;
-      q.preintegrate = false;
-      q.step_voxels = s;
-    });
-    // The other cure for the rings, against the same plain march: the transfer function
-    // pre-integrated over each segment, with a fixed start and with the jitter on top.
-    std::snprintf(buf, sizeof buf, "pre-integrated, fixed start, step %g voxel", s);
-    knob(c, "TF pre-integration", buf, [s](QualitySettings& q) {
-      q.jitter = false;
-      q.preintegrate = true;
-      q.step_voxels = s;
-    });
-    std::snprintf(buf, sizeof buf, "pre-integrated and jittered, step %g voxel", s);
-    knob(c, "TF pre-integration", buf, [s](QualitySettings& q) {
-      q.jitter = true;
-      q.preintegrate = true;
-      q.step_voxels = s;
-    });
+    for (const RingCure& cure : cures) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s, step %g voxel", cure.setting, s);
+      knob(c, cure.knob, buf, [s, cure](QualitySettings& q) {
+        q.jitter = cure.jitter;
+        q.preintegrate = cure.preintegrate;
+        q.step_voxels = s;
+      });
+    }
   }
   for (float m : {0.0f, 0.25f, 1.0f}) {
     char buf[32];
