@@ -6,7 +6,7 @@
 #   bench.log      the card, then every benchmark (SDF, render, streaming)
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
 #   memcheck.log   compute-sanitizer memcheck over the CUDA tests (memcheck part)
-#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,memcheck,quick,bench,cpubench,stream,pool,accuracy]
+#   bash scripts/gpu-run.sh [BUNDLE_DIR] [tests,memcheck,quick,bench,cpubench,stream,pool,accuracy,devices]
 # (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
 # on the GPU host)
 set -uo pipefail
@@ -89,6 +89,22 @@ if has stream; then
       --viewers "${VIEWERS:-50,200,500}" --encode-threads 14
   fi
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
+fi
+
+if has devices; then
+  # Several GPUs (issue 23): independent 720p30 sessions on 1, 2, 4 and 8 of the host's devices
+  # (goal: linear within 10 %), then one shared 1080p60 session's viewers on all of them.
+  s="$bin/hvcast-bench-stream"
+  gpus=$(nvidia-smi -L | wc -l)
+  for k in 1 2 4 8; do
+    (( k <= gpus )) || break
+    run "$s" many --backend cuda --size 1280x720 --fps 30 --seconds "${STREAM_SECONDS:-5}" \
+      --clients "${CLIENTS_PER_GPU:-150,200,250}" --devices "$(seq -s, 0 $((k - 1)))" \
+      --encode-threads 14 --jpeg-from gpu
+  done
+  run "$s" viewers --backend cuda --size 1920x1080 --fps 60 --seconds "${STREAM_SECONDS:-5}" \
+    --viewers "${VIEWERS:-200,500,1000}" --devices all --encode-threads 14
+  grep -E '^=====|sessions sustained|viewers fed|not sustained' "$out/bench.log"
 fi
 
 if has quick; then

@@ -1,5 +1,6 @@
 # hvcast::server: the gRPC services, sessions, the frame pipeline; and hvcast-server.
 add_library(hvcast_server STATIC
+  device_pool.cpp
   scene_registry.cpp
   request_mapping.cpp
   frame_pipeline.cpp

@@ -32,6 +32,8 @@ struct ServerConfig {
   // "NAME.", and clients send the id as `hvcast-session` metadata, which the proxy routes by.
   std::string replica_id;
   BackendKind backend = BackendKind::kAuto;
+  // The CUDA devices rendered on: "all", or ordinals "0,2" (server/device_pool.h).
+  std::string devices = "all";
   std::string scenes_dir;  // empty: built-in scenes only; scene files load from here alone
   int max_side = 3840;     // pixels per image side
   long long max_pixels = 3840LL * 2160;   // pixels per image

@@ -84,14 +84,15 @@ void FramePipeline::render_loop(WorkPriority lane) {
     const bool planar = planar_jpeg_ && e.job.jpeg.subsampling == ChromaSubsampling::k420;
     // A backend with its own encoder (nvJPEG) hands back the JPEG, or the planes where it could
     // not make one; otherwise the planes (or RGB) come back for the encoder threads.
-    const bool backend_jpeg = planar && !e.job.scene->renderer->backend().jpeg_encoder().empty();
+    SceneRenderer& renderer = e.job.scene->renderer(e.job.device);
+    const bool backend_jpeg = planar && !renderer.backend().jpeg_encoder().empty();
     e.job.request.outputs.rgb8 = !planar;
     e.job.request.outputs.yuv420 = planar && !backend_jpeg;
     e.job.request.outputs.jpeg_quality = backend_jpeg ? e.job.jpeg.quality : 0;
     e.image.pixels.rgb8 = pool_.acquire();
     if (planar) e.image.pixels.yuv420 = pool_.acquire();
     if (backend_jpeg) e.image.pixels.jpeg = pool_.acquire();
-    const Status s = e.job.scene->renderer->render_into(e.job.request, e.image);
+    const Status s = renderer.render_into(e.job.request, e.image);
     if (e.job.rendered) e.job.rendered();
     if (!s.ok()) {
       release_pixels(e.image.pixels);

@@ -55,6 +55,7 @@ class FramePipeline {
 
   struct Job {
     std::shared_ptr<ServedScene> scene;
+    int device = 0;  // where it renders (its session's or request's lease)
     RenderRequest request;
     JpegOptions jpeg;
     std::uint64_t update_sequence = 0;

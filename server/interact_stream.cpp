@@ -241,9 +241,9 @@ class InteractReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, g
     }
     HVC_ASSIGN_OR_RETURN(auto served, service_.scenes().find(a.scene()));
     const Scene& scene = *served->scene;
-    HVC_ASSIGN_OR_RETURN(const SessionView view,
-                         session_view_from_proto(a, scene, service_.config(),
-                                                 served->renderer->backend().kind(), "attach."));
+    HVC_ASSIGN_OR_RETURN(
+        const SessionView view,
+        session_view_from_proto(a, scene, service_.config(), served->devices->kind(), "attach."));
     HVC_ASSIGN_OR_RETURN(auto s, service_.sessions().create_private(served, view));
     if (a.audio() || !a.probe().empty()) {
       std::string probe = a.probe();

@@ -17,7 +17,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: hvcast-server [--listen ADDR] [--metrics-listen ADDR] [--backend cpu|cuda|auto]\n"
-    "                     [--scenes DIR] [--replica-id NAME]\n"
+    "                     [--devices all|N,M,...] [--scenes DIR] [--replica-id NAME]\n"
     "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
     "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
     "                     [--render-workers N] [--batch-workers N] [--max-frame-gsamples G]\n"
@@ -26,6 +26,8 @@ constexpr const char* kUsage =
     "                     [--log-level debug|info|warn]\n"
     "  Serves the built-in scenes (and the *.json scene files of DIR) on ADDR\n"
     "  (default 127.0.0.1:50051). CUDA where a GPU exists, else the CPU backend (auto).\n"
+    "  --devices: the CUDA devices to render on (default all); each session is placed on the\n"
+    "  least loaded one.\n"
     "  With a token, every call needs 'authorization: Bearer TOKEN' metadata; the token is the\n"
     "  first line of --api-token-file, else $HVCAST_API_TOKEN, else --api-token (which ps shows).\n"
     "  --tls-cert/--tls-key serve TLS; --tls-client-ca also requires client certificates.\n"
@@ -45,10 +47,12 @@ void on_signal(int) { g_stop = 1; }
 // HVCAST_API_TOKEN_FILE, a mounted secret). Flags on the command line come after, and win.
 static std::vector<std::string> environment_flags() {
   static const char* const kFlags[] = {
-      "listen",          "metrics-listen", "backend",        "scenes",        "replica-id",
-      "max-side",        "max-pixels",     "max-sessions",   "max-viewers",   "max-message-mb",
-      "max-update-rate", "encode-threads", "render-workers", "batch-workers", "max-frame-gsamples",
-      "api-token-file",  "tls-cert",       "tls-key",        "tls-client-ca", "log-level"};
+      "listen",         "metrics-listen", "backend",        "devices",
+      "scenes",         "replica-id",     "max-side",       "max-pixels",
+      "max-sessions",   "max-viewers",    "max-message-mb", "max-update-rate",
+      "encode-threads", "render-workers", "batch-workers",  "max-frame-gsamples",
+      "api-token-file", "tls-cert",       "tls-key",        "tls-client-ca",
+      "log-level"};
   std::vector<std::string> out;
   for (const char* flag : kFlags) {
     std::string name = "HVCAST_";
@@ -82,6 +86,10 @@ int main(int argc, char** argv) {
         config.replica_id = v;
       } else if (flag == "--backend") {
         HVC_ASSIGN_OR_RETURN(config.backend, hvc::parse_backend_kind(v));
+      } else if (flag == "--devices") {
+        if (v.empty())
+          return hvc::invalid_argument("--devices: expected 'all' or ordinals like 0,2");
+        config.devices = v;
       } else if (flag == "--scenes") {
         config.scenes_dir = v;
       } else if (flag == "--max-side") {
@@ -139,10 +147,10 @@ int main(int argc, char** argv) {
   auto run = [&] {
     hvc::log::init(level);
     hvc::server::keep_large_buffers_mapped();
-    auto backend = hvc::make_backend(config.backend);
-    if (!backend.ok()) return hvc::tool_failure("hvcast-server", backend.status());
-    hvc::log::get("server")->info("rendering on {}", (*backend)->describe());
-    auto server = hvc::server::RunningServer::start(config, **backend);
+    auto devices = hvc::server::make_device_pool(config.backend, config.devices);
+    if (!devices.ok()) return hvc::tool_failure("hvcast-server", devices.status());
+    hvc::log::get("server")->info("rendering on {}", (*devices)->describe());
+    auto server = hvc::server::RunningServer::start(config, **devices);
     if (!server.ok()) return hvc::tool_failure("hvcast-server", server.status());
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

@@ -127,6 +127,19 @@ std::string prometheus_text(const Metrics& m, const MetricsGauges& g) {
     gauge(out, "hvcast_gpu_memory_total_bytes", "Device memory.",
           double(*g.gpu_memory_total_bytes));
   }
+  if (!g.devices.empty()) {
+    family(out, "hvcast_device_sessions", "gauge", "Sessions placed on each device.");
+    for (std::size_t i = 0; i < g.devices.size(); ++i) {
+      sample(out, "hvcast_device_sessions{device=\"" + std::to_string(i) + "\"}",
+             g.devices[i].sessions);
+    }
+    family(out, "hvcast_device_requests", "gauge",
+           "Unary frames and sequences rendering on each device.");
+    for (std::size_t i = 0; i < g.devices.size(); ++i) {
+      sample(out, "hvcast_device_requests{device=\"" + std::to_string(i) + "\"}",
+             g.devices[i].requests);
+    }
+  }
   return out;
 }
 

@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "server/device_pool.h"
 #include "server/metrics.h"
 
 namespace hvc::server {
@@ -14,7 +16,8 @@ namespace hvc::server {
 struct MetricsGauges {
   int sessions = 0, shared_sessions = 0;
   std::string backend, jpeg_encoder;
-  std::optional<std::uint64_t> gpu_memory_used_bytes, gpu_memory_total_bytes;
+  std::optional<std::uint64_t> gpu_memory_used_bytes, gpu_memory_total_bytes;  // all devices
+  std::vector<DeviceLoad> devices;  // sessions and requests placed on each
 };
 
 std::string prometheus_text(const Metrics& metrics, const MetricsGauges& gauges);

@@ -10,8 +10,25 @@ namespace hvc::server {
 
 namespace fs = std::filesystem;
 
-SceneRegistry::SceneRegistry(Backend& backend, const ServerConfig& config)
-    : backend_(backend), config_(config) {}
+SceneRegistry::SceneRegistry(DevicePool& devices, const ServerConfig& config)
+    : devices_(devices), config_(config) {}
+
+SceneRenderer& ServedScene::renderer(int device) {
+  std::lock_guard<std::mutex> lock(renderers_mutex_);
+  if (renderers_.size() < static_cast<std::size_t>(devices->size())) {
+    renderers_.resize(devices->size());
+  }
+  auto& r = renderers_[device];
+  if (!r) r = std::make_unique<SceneRenderer>(scene, devices->backend(device), max_resident_bytes);
+  return *r;
+}
+
+int ServedScene::devices_rendering() const {
+  std::lock_guard<std::mutex> lock(renderers_mutex_);
+  int n = 0;
+  for (const auto& r : renderers_) n += r != nullptr;
+  return n;
+}
 
 Status SceneRegistry::load_startup_scenes() {
   HVC_ASSIGN_OR_RETURN(Scene builtin, load_builtin_scene("hcn-hnc"));
@@ -156,8 +173,8 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool buil
   if (scene.name.empty()) return invalid_argument("scene has no name");
   auto served = std::make_shared<ServedScene>();
   served->scene = std::make_shared<const Scene>(std::move(scene));
-  served->renderer = std::make_unique<SceneRenderer>(served->scene, backend_,
-                                                     config_.max_resident_bytes_per_scene);
+  served->devices = &devices_;
+  served->max_resident_bytes = config_.max_resident_bytes_per_scene;
   served->builtin = builtin;
   served->owner = owner;
   served->charge_bytes = scene_charge(*served->scene, config_.max_resident_bytes_per_scene);

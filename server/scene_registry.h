@@ -13,12 +13,20 @@
 
 #include "core/render/renderer.h"
 #include "server/config.h"
+#include "server/device_pool.h"
 
 namespace hvc::server {
 
 struct ServedScene {
   std::shared_ptr<const Scene> scene;
-  std::unique_ptr<SceneRenderer> renderer;
+  // The devices it may render on, and the bound on each renderer's resident volumes.
+  DevicePool* devices = nullptr;
+  std::size_t max_resident_bytes = std::size_t(1) << 30;
+  // Its renderer on `device`, made there on first use: the scene's node volumes live on each
+  // device that renders it, for as long as the scene is served.
+  SceneRenderer& renderer(int device);
+  // How many devices hold a renderer of it (tests, stats).
+  int devices_rendering() const;
   bool builtin = false;
   // Who loaded it through LoadScene (client_host); empty for the built-in and startup scenes,
   // which are never unloaded on their own.
@@ -26,11 +34,15 @@ struct ServedScene {
   // What it may hold: its series' fields plus the evaluator's cache bound.
   std::size_t charge_bytes = 0;
   std::atomic<std::int64_t> last_used_us{0};  // steady clock, updated by find()
+
+ private:
+  mutable std::mutex renderers_mutex_;
+  std::vector<std::unique_ptr<SceneRenderer>> renderers_;  // by device
 };
 
 class SceneRegistry {
  public:
-  SceneRegistry(Backend& backend, const ServerConfig& config);
+  SceneRegistry(DevicePool& devices, const ServerConfig& config);
 
   // The built-in scenes, then every *.json of the scene folder (a bad file is logged and
   // skipped: one broken file must not keep the server from starting).
@@ -70,7 +82,7 @@ class SceneRegistry {
   bool make_room_locked(std::size_t needed, const std::string& replacing);
   std::size_t charged_locked() const;
 
-  Backend& backend_;
+  DevicePool& devices_;
   const ServerConfig& config_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<ServedScene>> scenes_;

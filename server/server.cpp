@@ -48,8 +48,21 @@ StatusOr<std::shared_ptr<grpc::ServerCredentials>> server_credentials(const Serv
 
 StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig& config,
                                                               Backend& backend) {
+  auto pool = std::make_unique<DevicePool>(backend);
+  DevicePool& devices = *pool;
+  return start_on(config, devices, std::move(pool));
+}
+
+StatusOr<std::unique_ptr<RunningServer>> RunningServer::start(const ServerConfig& config,
+                                                              DevicePool& devices) {
+  return start_on(config, devices, nullptr);
+}
+
+StatusOr<std::unique_ptr<RunningServer>> RunningServer::start_on(
+    const ServerConfig& config, DevicePool& devices, std::unique_ptr<DevicePool> owned) {
   auto r = std::unique_ptr<RunningServer>(new RunningServer());
-  r->service_ = std::make_unique<HvcastServiceImpl>(config, backend);
+  r->one_device_ = std::move(owned);
+  r->service_ = std::make_unique<HvcastServiceImpl>(config, devices);
   HVC_RETURN_IF_ERROR(r->service_->start());
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

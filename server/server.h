@@ -21,6 +21,10 @@ StatusOr<std::shared_ptr<grpc::ServerCredentials>> server_credentials(const Serv
 class RunningServer {
  public:
   // Starts listening; config.listen "HOST:0" picks a free port (see port()).
+  // On the devices of `devices` (which must outlive the server).
+  static StatusOr<std::unique_ptr<RunningServer>> start(const ServerConfig& config,
+                                                        DevicePool& devices);
+  // On one backend.
   static StatusOr<std::unique_ptr<RunningServer>> start(const ServerConfig& config,
                                                         Backend& backend);
   ~RunningServer();
@@ -33,6 +37,10 @@ class RunningServer {
   void wait();
 
  private:
+  static StatusOr<std::unique_ptr<RunningServer>> start_on(const ServerConfig& config,
+                                                           DevicePool& devices,
+                                                           std::unique_ptr<DevicePool> owned);
+  std::unique_ptr<DevicePool> one_device_;  // the one-backend form's pool
   std::unique_ptr<HvcastServiceImpl> service_;
   std::unique_ptr<ReflectionV1> reflection_v1_;
   std::unique_ptr<grpc::Server> server_;

@@ -76,22 +76,24 @@ void fill_audio(const StampedAudio& a, hvcast::v1::AudioPacket* out) {
   out->set_server_sent_us(steady_now_us());
 }
 
-HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, Backend& backend)
+HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, DevicePool& devices)
     : config_(config),
-      backend_(backend),
+      devices_(devices),
       pool_(metrics_, config.pool_buffers ? 64 : 0),
-      scenes_(backend, config_) {
+      scenes_(devices, config_) {
   const unsigned cores = std::max(2u, std::thread::hardware_concurrency());
   const int encoders = config_.encode_threads > 0 ? config_.encode_threads
                                                   : static_cast<int>(std::max(2u, cores / 2));
-  const int renderers = config_.render_workers > 0 ? config_.render_workers
-                                                   : (backend.kind() == BackendKind::kCuda ? 4 : 1);
+  // Per device by default: four on CUDA (each renders on its own stream), one on the CPU.
+  const int renderers = config_.render_workers > 0
+                            ? config_.render_workers
+                            : devices.size() * (devices.kind() == BackendKind::kCuda ? 4 : 1);
   pipeline_ = std::make_unique<FramePipeline>(renderers, config_.batch_workers, encoders, metrics_,
                                               pool_, config_.planar_jpeg);
-  sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_);
-  log::get("server")->info("frames encoded by {}", pipeline_->jpeg_encoder(backend_));
+  sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_, devices_);
+  log::get("server")->info("frames encoded by {}", pipeline_->jpeg_encoder(devices_.backend(0)));
   log::get("server")->info("backend {}; {} render worker(s), {} JPEG encoder(s)",
-                           backend.describe(), renderers, encoders);
+                           devices.describe(), renderers, encoders);
 }
 
 HvcastServiceImpl::~HvcastServiceImpl() { begin_shutdown(); }
@@ -274,7 +276,7 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
   }
   ImageSettings image;
   auto req =
-      render_request_from_proto(*request, *(*served)->scene, config_, backend_.kind(), image);
+      render_request_from_proto(*request, *(*served)->scene, config_, devices_.kind(), image);
   if (!req.ok()) {
     metrics_.refuse(to_grpc(req.status()).error_code());
     return finish(ctx, to_grpc(req.status()));
@@ -282,9 +284,11 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
   auto* reactor = ctx->DefaultReactor();
   FramePipeline::Job job;
   job.scene = *served;
+  auto lease = std::make_shared<DevicePool::Lease>(devices_.place_request());
+  job.device = lease->device();
   job.request = *req;
   job.jpeg = image.jpeg;
-  job.done = [this, reactor, response](StatusOr<std::shared_ptr<EncodedFrame>> f) {
+  job.done = [this, reactor, response, lease](StatusOr<std::shared_ptr<EncodedFrame>> f) {
     if (!f.ok()) {
       reactor->Finish(to_grpc(f.status()));
       return;
@@ -303,7 +307,7 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::CreateSession(
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
   auto served = scenes_.find(request->scene());
   if (!served.ok()) return finish(ctx, to_grpc(served.status().with_context("scene")));
-  auto view = session_view_from_proto(*request, *(*served)->scene, config_, backend_.kind());
+  auto view = session_view_from_proto(*request, *(*served)->scene, config_, devices_.kind());
   if (!view.ok()) return finish(ctx, to_grpc(view.status()));
   auto tokens = sessions_->create_shared(*served, *view, client_host(ctx->peer()));
   if (!tokens.ok()) return finish(ctx, to_grpc(tokens.status()));
@@ -315,12 +319,15 @@ std::string HvcastServiceImpl::prometheus_metrics() const {
   MetricsGauges g;
   g.sessions = sessions_->session_count();
   g.shared_sessions = sessions_->shared_count();
-  g.backend = backend_.describe();
-  g.jpeg_encoder = pipeline_->jpeg_encoder(backend_);
-  if (auto memory = backend_.device_memory(); memory.ok()) {
-    g.gpu_memory_used_bytes = memory->used_bytes;
-    g.gpu_memory_total_bytes = memory->total_bytes;
+  g.backend = devices_.describe();
+  g.jpeg_encoder = pipeline_->jpeg_encoder(devices_.backend(0));
+  for (int d = 0; d < devices_.size(); ++d) {
+    if (auto memory = devices_.backend(d).device_memory(); memory.ok()) {
+      g.gpu_memory_used_bytes = g.gpu_memory_used_bytes.value_or(0) + memory->used_bytes;
+      g.gpu_memory_total_bytes = g.gpu_memory_total_bytes.value_or(0) + memory->total_bytes;
+    }
   }
+  g.devices = devices_.loads();
   return prometheus_text(metrics_, g);
 }
 
@@ -328,8 +335,8 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::GetStats(grpc::CallbackServerContex
                                                       const hvcast::v1::StatsRequest*,
                                                       hvcast::v1::ServerStats* response) {
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
-  response->set_backend(backend_.describe());
-  response->set_jpeg_encoder(pipeline_->jpeg_encoder(backend_));
+  response->set_backend(devices_.describe());
+  response->set_jpeg_encoder(pipeline_->jpeg_encoder(devices_.backend(0)));
   response->set_frames_rendered(metrics_.frames_rendered);
   response->set_frames_sent(metrics_.frames_sent);
   response->set_frames_skipped(metrics_.frames_skipped);
@@ -358,6 +365,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
                   std::unique_ptr<AudioStream> audio, double audio_seconds, double t0, double t1)
       : service_(service),
         scene_(std::move(scene)),
+        device_(service.devices().place_request()),
         frames_(std::move(frames)),
         jpeg_(jpeg),
         audio_(std::move(audio)),
@@ -407,6 +415,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
     if (next_ >= frames_.size() || in_pipeline_ || outbox_.finished()) return;
     FramePipeline::Job job;
     job.scene = scene_;
+    job.device = device_.device();
     job.request = frames_[next_];
     job.jpeg = jpeg_;
     in_pipeline_ = true;
@@ -464,6 +473,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
 
   HvcastServiceImpl& service_;
   std::shared_ptr<ServedScene> scene_;
+  DevicePool::Lease device_;  // the device its frames render on, while it streams
   std::vector<RenderRequest> frames_;
   JpegOptions jpeg_;
   std::unique_ptr<AudioStream> audio_;
@@ -492,7 +502,7 @@ grpc::ServerWriteReactor<hvcast::v1::SequenceItem>* HvcastServiceImpl::RenderSeq
   if (auto s = authorize(ctx); !s.ok()) return refuse(s);
   auto served = scenes_.find(request->scene());
   if (!served.ok()) return refuse(to_grpc(served.status().with_context("scene")));
-  auto plan = sequence_from_proto(*request, *(*served)->scene, config_, backend_.kind());
+  auto plan = sequence_from_proto(*request, *(*served)->scene, config_, devices_.kind());
   if (!plan.ok()) return refuse(to_grpc(plan.status()));
   std::unique_ptr<AudioStream> audio;
   if (plan->audio_probe) {

@@ -30,7 +30,7 @@ using ServiceBase = api::HvcastService::WithCallbackMethod_ListScenes<
 
 class HvcastServiceImpl final : public ServiceBase {
  public:
-  HvcastServiceImpl(const ServerConfig& config, Backend& backend);
+  HvcastServiceImpl(const ServerConfig& config, DevicePool& devices);
   ~HvcastServiceImpl() override;
 
   Status start();  // loads the startup scenes
@@ -67,6 +67,7 @@ class HvcastServiceImpl final : public ServiceBase {
   const ServerConfig& config() const { return config_; }
   Metrics& metrics() { return metrics_; }
   SceneRegistry& scenes() { return scenes_; }
+  DevicePool& devices() { return devices_; }
   SessionManager& sessions() { return *sessions_; }
   FramePipeline& pipeline() { return *pipeline_; }
   grpc::Status authorize(grpc::CallbackServerContext* ctx) const;
@@ -76,7 +77,7 @@ class HvcastServiceImpl final : public ServiceBase {
 
  private:
   ServerConfig config_;
-  Backend& backend_;
+  DevicePool& devices_;
   mutable Metrics metrics_;  // counted from const paths too (a refused token)
   BufferPool pool_;
   SceneRegistry scenes_;

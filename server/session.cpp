@@ -24,10 +24,12 @@ std::string random_token() {
 }
 
 Session::Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene, SessionView view,
-                 FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config)
+                 FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config,
+                 DevicePool::Lease device)
     : id_(std::move(id)),
       shared_(shared),
       scene_(std::move(scene)),
+      device_(std::move(device)),
       pipeline_(pipeline),
       metrics_(metrics),
       config_(config),
@@ -61,9 +63,9 @@ Status Session::apply(const hvcast::v1::ClientUpdate& u) {
         view_.loop = u.play().loop();
         break;
       case hvcast::v1::ClientUpdate::kImage: {
-        HVC_ASSIGN_OR_RETURN(view_.image,
-                             session_image_from_proto(&u.image(), *scene_->scene, config_,
-                                                      scene_->renderer->backend().kind()));
+        HVC_ASSIGN_OR_RETURN(
+            view_.image,
+            session_image_from_proto(&u.image(), *scene_->scene, config_, scene_->devices->kind()));
         break;
       }
       case hvcast::v1::ClientUpdate::kEffects: {
@@ -177,6 +179,7 @@ bool Session::next_job(FramePipeline::Job& job) {
   }
   dirty_ = false;
   job.scene = scene_;
+  job.device = device_.device();
   job.request.time = view_.time;
   job.request.camera = view_.camera;
   job.request.width = image.width;
@@ -284,8 +287,8 @@ void Session::tick(Clock::time_point now) {
 }
 
 SessionManager::SessionManager(FramePipeline& pipeline, Metrics& metrics,
-                               const ServerConfig& config)
-    : pipeline_(pipeline), metrics_(metrics), config_(config) {
+                               const ServerConfig& config, DevicePool& devices)
+    : devices_(devices), pipeline_(pipeline), metrics_(metrics), config_(config) {
   scheduler_ = std::thread([this] { schedule_loop(); });
 }
 
@@ -307,7 +310,7 @@ StatusOr<std::shared_ptr<Session>> SessionManager::create_private(
   if (stopping_) return unavailable("server shutting down");
   HVC_RETURN_IF_ERROR(check_capacity());
   auto s = std::make_shared<Session>(random_token(), false, std::move(scene), std::move(view),
-                                     pipeline_, metrics_, config_);
+                                     pipeline_, metrics_, config_, devices_.place_session());
   s->set_wake([this] { post_wake(); });
   private_[s->id()] = s;
   return s;
@@ -341,7 +344,7 @@ StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
   const std::string id =
       config_.replica_id.empty() ? random_token() : config_.replica_id + "." + random_token();
   entry.session = std::make_shared<Session>(id, true, std::move(scene), std::move(view), pipeline_,
-                                            metrics_, config_);
+                                            metrics_, config_, devices_.place_session());
   entry.session->set_wake([this] { post_wake(); });
   entry.presenter_token = random_token();
   entry.viewer_token = random_token();

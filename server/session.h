@@ -31,6 +31,7 @@
 
 #include "core/audio/probe_sonifier.h"
 #include "hvcast/v1/service.pb.h"
+#include "server/device_pool.h"
 #include "server/frame_pipeline.h"
 #include "server/request_mapping.h"
 
@@ -63,7 +64,8 @@ class Session : public std::enable_shared_from_this<Session> {
   using Clock = std::chrono::steady_clock;
 
   Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene, SessionView view,
-          FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config);
+          FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config,
+          DevicePool::Lease device = {});
 
   const std::string& id() const { return id_; }
   bool shared() const { return shared_; }
@@ -101,6 +103,8 @@ class Session : public std::enable_shared_from_this<Session> {
   const std::string id_;
   const bool shared_;
   std::shared_ptr<ServedScene> scene_;
+  DevicePool::Lease device_;  // where its frames render, for its whole life
+
   FramePipeline& pipeline_;
   Metrics& metrics_;
   const ServerConfig& config_;
@@ -140,7 +144,8 @@ std::string client_host(const std::string& peer);
 
 class SessionManager {
  public:
-  SessionManager(FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config);
+  SessionManager(FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config,
+                 DevicePool& devices);
   ~SessionManager();
 
   StatusOr<std::shared_ptr<Session>> create_private(std::shared_ptr<ServedScene> scene,
@@ -177,6 +182,7 @@ class SessionManager {
   void post_wake();  // a session posted an event
   Status check_capacity() const;
 
+  DevicePool& devices_;
   FramePipeline& pipeline_;
   Metrics& metrics_;
   const ServerConfig& config_;

@@ -74,6 +74,7 @@ add_executable(hvcast_server_tests
   server/stream_outbox_test.cpp
   server/metrics_test.cpp
   server/replica_test.cpp
+  server/device_pool_test.cpp
   fuzz/replay_test.cpp
   client/client_cli_test.cpp
 )

@@ -194,6 +194,9 @@ struct BackendOptions {
   // for AVX2 even where AVX-512 exists, and kOff for one ray at a time: both only to measure
   // and test the paths.
   CpuPackets cpu_packets = CpuPackets::kBest;
+  // The CUDA device this backend renders on (an ordinal, 0 first); a server with several GPUs
+  // makes one backend per device (server/device_pool.h).
+  int cuda_device = 0;
 };
 
 // kCpu: always. kCuda: an error when CUDA was not built or no device exists (never a silent

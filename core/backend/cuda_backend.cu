@@ -25,6 +25,7 @@ namespace {
 // enqueues (and the light sweep's graph capture) from interleaving with another's, and the
 // events that time the last operation. Node volumes made on it hold it, so it outlives them.
 struct NodeStream {
+  int device = 0;  // the CUDA device ordinal the backend owns
   cudaStream_t stream = nullptr;
   cudaEvent_t begin = nullptr, end = nullptr;
   bool timed = false;  // begin and end were recorded around an operation
@@ -45,7 +46,15 @@ struct NodeStream {
     return ok_status();
   }
 };
-using NodeLock = std::lock_guard<std::recursive_mutex>;
+// Holds the node stream and makes its device current on the calling thread: the device is
+// per thread in CUDA, and a server with several GPUs calls each backend from any worker.
+class NodeLock {
+ public:
+  explicit NodeLock(NodeStream& node) : lock_(node.mutex) { cudaSetDevice(node.device); }
+
+ private:
+  std::lock_guard<std::recursive_mutex> lock_;
+};
 
 // Device memory of one operation, allocated and freed in the stream's order (the memory pool
 // reuses it; nothing waits): freed once the work queued before the free is done.
@@ -83,12 +92,12 @@ class CudaVolume final : public VolumeStorage {
  public:
   CudaVolume(std::shared_ptr<NodeStream> node, float* data) : node_(std::move(node)), data_(data) {}
   ~CudaVolume() override {
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     if (ready_) cudaEventDestroy(ready_);
     cudaFreeAsync(data_, node_->stream);
   }
   Status download(float* host, std::size_t count) const override {
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     // To pageable memory: returns once the copy (and the stream's work before it) is done.
     HVC_CUDA_RETURN_IF_ERROR(
         cudaMemcpyAsync(host, data_, count * sizeof(float), cudaMemcpyDeviceToHost, node_->stream));
@@ -364,13 +373,14 @@ class CudaBackend final : public Backend {
         node_(std::move(node)),
         volumes_(options.cuda_textures, node_.get()) {}
   ~CudaBackend() override {
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     for (auto& [key, f] : frames_) cudaFreeAsync(f.data, node_->stream);
   }
   BackendKind kind() const override { return BackendKind::kCuda; }
   std::string describe() const override {
-    return std::string("cuda (") + prop_.name + ", sm_" + std::to_string(prop_.major) +
-           std::to_string(prop_.minor) +
+    return std::string("cuda (") +
+           (node_->device > 0 ? "device " + std::to_string(node_->device) + ", " : "") +
+           prop_.name + ", sm_" + std::to_string(prop_.major) + std::to_string(prop_.minor) +
            (options_.cuda_textures ? ", hardware-filtered textures" : "") +
            (nvjpeg_ ? ", JPEG by nvJPEG" : "") + ")";
   }
@@ -381,7 +391,7 @@ class CudaBackend final : public Backend {
     if (volume.size() != dims.count()) return invalid_argument("volume size does not match dims");
     out.resize(points.size());
     if (points.empty()) return ok_status();
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<float> d_volume(st), d_out(st);
     StreamBuffer<Vec3f> d_points(st);
@@ -405,7 +415,7 @@ class CudaBackend final : public Backend {
     const VolumeLayout& layout = input.layout;
     const GridDims d = layout.dims;
     const std::size_t n = d.count();
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<float> uploaded(st), d2a(st), d2b(st), z_scratch(st);
     StreamBuffer<int> fa(st), fb(st), v_scratch(st);
@@ -464,7 +474,7 @@ class CudaBackend final : public Backend {
     int na = 0, nb = 0;
     HVC_RETURN_IF_ERROR(plan_light_transmittance(input, light_direction, sweep, na, nb));
     const GridDims d = input.layout.dims;
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<float> uploaded(st);
     HVC_ASSIGN_OR_RETURN(const float* sigma, device_input(input, uploaded));
@@ -498,7 +508,7 @@ class CudaBackend final : public Backend {
     if (!(layout.dims == blend.dims)) return invalid_argument("warp: layout and blend differ");
     const GridDims d = blend.dims;
     const std::size_t atoms = static_cast<std::size_t>(std::max(0, blend.atom_count));
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<double> lo_copy(st), hi_copy(st);
     StreamBuffer<Vec3d> d_interpolated(st), d_lo_atoms(st), d_hi_atoms(st);
@@ -528,7 +538,7 @@ class CudaBackend final : public Backend {
                                       const std::vector<SdfPrimitive>& primitives,
                                       float empty) override {
     const GridDims d = layout.dims;
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<SdfPrimitive> d_prims(st);
     HVC_RETURN_IF_ERROR(d_prims.upload(primitives.data(), primitives.size()));
@@ -544,7 +554,7 @@ class CudaBackend final : public Backend {
                                        const NodeVolume& b) override {
     HVC_RETURN_IF_ERROR(check_combine_sdf(a, b));
     const long long n = static_cast<long long>(a.size());
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<float> a_copy(st), b_copy(st);
     HVC_ASSIGN_OR_RETURN(const float* d_a, device_input(a, a_copy));
@@ -561,7 +571,7 @@ class CudaBackend final : public Backend {
   StatusOr<VolumePtr> make_extinction(const NodeVolume& shape, const VolumeLayout& lit, Vec3f ratio,
                                       const TransferFunctionParams& tf) override {
     HVC_RETURN_IF_ERROR(check_extinction_volume(shape, lit, ratio));
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
     StreamBuffer<float> shape_copy(st);
     HVC_ASSIGN_OR_RETURN(const float* d_shape, device_input(shape, shape_copy));
@@ -578,7 +588,7 @@ class CudaBackend final : public Backend {
     if (resident_on(*volume, node_.get()) != nullptr) return volume;
     HVC_RETURN_IF_ERROR(check_volume(*volume, "resident copy"));
     const std::vector<float>& values = volume->values();
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(values.size()));
     HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(out->data(), values.data(),
                                              values.size() * sizeof(float), cudaMemcpyHostToDevice,
@@ -590,6 +600,7 @@ class CudaBackend final : public Backend {
                 RenderOutput& out) override {
     HVC_RETURN_IF_ERROR(check_output_formats(formats));
     HVC_RETURN_IF_ERROR(check_render_frame(frame));
+    HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(node_->device));
     std::map<const NodeVolume*, DeviceVolume> device;
     {
       std::lock_guard<std::mutex> lock(volumes_mutex_);
@@ -607,12 +618,13 @@ class CudaBackend final : public Backend {
 
   StatusOr<DeviceMemory> device_memory() const override {
     std::size_t free = 0, total = 0;
+    HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(node_->device));
     HVC_CUDA_RETURN_IF_ERROR(cudaMemGetInfo(&free, &total));
     return DeviceMemory{total - free, total};
   }
 
   double last_kernel_ms() const override {
-    NodeLock lock(node_->mutex);
+    NodeLock lock(*node_);
     float ms = 0;
     if (!node_->timed || cudaEventSynchronize(node_->end) != cudaSuccess ||
         cudaEventElapsedTime(&ms, node_->begin, node_->end) != cudaSuccess) {
@@ -858,12 +870,18 @@ int cuda_device_count() {
 }
 
 StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& options) {
-  if (cuda_device_count() == 0) {
+  const int count = cuda_device_count();
+  if (count == 0) {
     return failed_precondition("the CUDA backend was asked for, but no CUDA device is present");
   }
+  const int device = options.cuda_device;
+  if (device < 0 || device >= count) {
+    return invalid_argument("CUDA device " + std::to_string(device) +
+                            " does not exist (this host has " + std::to_string(count) + ")");
+  }
   cudaDeviceProp prop{};
-  HVC_CUDA_RETURN_IF_ERROR(cudaGetDeviceProperties(&prop, 0));
-  HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(0));
+  HVC_CUDA_RETURN_IF_ERROR(cudaGetDeviceProperties(&prop, device));
+  HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(device));
   std::shared_ptr<NvjpegLibrary> nvjpeg;
   if (options.cuda_jpeg) {
     auto loaded = NvjpegLibrary::load();
@@ -877,10 +895,11 @@ StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& optio
   // Node operations allocate in stream order from the device's pool; keep what they free
   // (up to 4 GiB) for the next time change rather than giving it back to the driver.
   cudaMemPool_t pool = nullptr;
-  HVC_CUDA_RETURN_IF_ERROR(cudaDeviceGetDefaultMemPool(&pool, 0));
+  HVC_CUDA_RETURN_IF_ERROR(cudaDeviceGetDefaultMemPool(&pool, device));
   std::uint64_t keep = std::uint64_t(4) << 30;
   HVC_CUDA_RETURN_IF_ERROR(cudaMemPoolSetAttribute(pool, cudaMemPoolAttrReleaseThreshold, &keep));
   auto node = std::make_shared<NodeStream>();
+  node->device = device;
   HVC_RETURN_IF_ERROR(node->create());
   return std::unique_ptr<Backend>(
       std::make_unique<CudaBackend>(prop, options, std::move(nvjpeg), std::move(node)));

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   int encode_threads = 0, render_workers = 0;
   bool planar = true;
   hvc::BackendOptions backend_options;  // nvJPEG where the CUDA backend finds it
+  std::string devices = "all";          // the CUDA devices (server/device_pool.h)
   hvc::ArgCursor args(argc, argv, 2);
   while (!args.done()) {
     const std::string flag(args.flag());
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
       viewers = *v;
     } else if (flag == "--encode-threads") {
       encode_threads = std::stoi(std::string(*v));
+    } else if (flag == "--devices") {
+      devices = *v;
     } else if (flag == "--render-workers") {
       render_workers = std::stoi(std::string(*v));
     } else if (flag == "--jpeg-from") {
@@ -114,17 +117,17 @@ int main(int argc, char** argv) {
                  "usage: hvcast-bench-stream single|many|viewers|pool [--backend B] [--size WxH]\n"
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
                  "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
-                 "       [--render-workers N] [--jpeg-from gpu|yuv|rgb]\n");
+                 "       [--render-workers N] [--jpeg-from gpu|yuv|rgb] [--devices all|0,1,...]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;
   if (!pool_off) hvc::server::keep_large_buffers_mapped();
-  auto backend = hvc::make_backend(kind, backend_options);
-  if (!backend.ok()) {
-    std::fprintf(stderr, "hvcast-bench-stream: %s\n", backend.status().to_string().c_str());
+  auto pool = hvc::server::make_device_pool(kind, devices, backend_options);
+  if (!pool.ok()) {
+    std::fprintf(stderr, "hvcast-bench-stream: %s\n", pool.status().to_string().c_str());
     return 1;
   }
-  const bool gpu = (*backend)->kind() == hvc::BackendKind::kCuda;
+  const bool gpu = (*pool)->kind() == hvc::BackendKind::kCuda;
   hvc::server::ServerConfig config;
   config.listen = "127.0.0.1:0";
   config.max_sessions = 4096;
@@ -134,7 +137,7 @@ int main(int argc, char** argv) {
   config.pool_buffers = !pool_off;
   config.planar_jpeg = planar;
   config.render_workers = render_workers;
-  auto server = hvc::server::RunningServer::start(config, **backend);
+  auto server = hvc::server::RunningServer::start(config, **pool);
   if (!server.ok()) {
     std::fprintf(stderr, "hvcast-bench-stream: %s\n", server.status().to_string().c_str());
     return 1;
@@ -156,9 +159,9 @@ int main(int argc, char** argv) {
     a.mutable_image()->set_height(h);
     return a;
   };
-  const bool gpu_jpeg = planar && !(*backend)->jpeg_encoder().empty();
+  const bool gpu_jpeg = planar && !(*pool)->backend(0).jpeg_encoder().empty();
   std::printf("== streaming, built-in scene, %s, %s mode, loopback gRPC, JPEG %s\n",
-              (*backend)->describe().c_str(), mode.c_str(),
+              (*pool)->describe().c_str(), mode.c_str(),
               gpu_jpeg
                   ? "by nvJPEG on the GPU from YUV planes"
                   : (planar ? "by libjpeg-turbo from YUV planes" : "by libjpeg-turbo from RGB"));

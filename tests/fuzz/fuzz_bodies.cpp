@@ -19,6 +19,7 @@ namespace {
 struct Fixture {
   std::shared_ptr<const Scene> scene;
   std::unique_ptr<Backend> backend;
+  std::unique_ptr<server::DevicePool> devices;
   std::shared_ptr<server::ServedScene> served;
   server::ServerConfig config;
   server::Metrics metrics;
@@ -34,7 +35,8 @@ struct Fixture {
     backend = make_cpu_backend();
     served = std::make_shared<server::ServedScene>();
     served->scene = scene;
-    served->renderer = std::make_unique<SceneRenderer>(scene, *backend);
+    devices = std::make_unique<server::DevicePool>(*backend);
+    served->devices = devices.get();
     pool = std::make_unique<server::BufferPool>(metrics, 0);
     pipeline = std::make_unique<server::FramePipeline>(1, 1, 1, metrics, *pool);
     server::SessionView view;

@@ -26,13 +26,13 @@ namespace hvc::testing {
 class TestServer {
  public:
   explicit TestServer(server::ServerConfig config = {}, std::unique_ptr<Backend> backend = {}) {
-    config.listen = "127.0.0.1:0";
-    config.refine_after_ms = 80;
-    backend_ = backend ? std::move(backend) : make_cpu_backend();
-    auto s = server::RunningServer::start(config, *backend_);
-    EXPECT_TRUE(s.ok()) << s.status().to_string();
-    server_ = std::move(s).value();
-    address_ = "127.0.0.1:" + std::to_string(server_->port());
+    std::vector<std::unique_ptr<Backend>> one;
+    one.push_back(backend ? std::move(backend) : make_cpu_backend());
+    start(std::move(config), std::make_unique<server::DevicePool>(std::move(one)));
+  }
+  // On several devices (CPU backends standing in for GPUs, tests/server/device_pool_test.cpp).
+  TestServer(server::ServerConfig config, std::unique_ptr<server::DevicePool> devices) {
+    start(std::move(config), std::move(devices));
   }
   ~TestServer() {
     if (server_) server_->shutdown(1000);
@@ -55,7 +55,16 @@ class TestServer {
   }
 
  private:
-  std::unique_ptr<Backend> backend_;
+  void start(server::ServerConfig config, std::unique_ptr<server::DevicePool> devices) {
+    config.listen = "127.0.0.1:0";
+    config.refine_after_ms = 80;
+    devices_ = std::move(devices);
+    auto s = server::RunningServer::start(config, *devices_);
+    EXPECT_TRUE(s.ok()) << s.status().to_string();
+    server_ = std::move(s).value();
+    address_ = "127.0.0.1:" + std::to_string(server_->port());
+  }
+  std::unique_ptr<server::DevicePool> devices_;
   std::unique_ptr<server::RunningServer> server_;
   std::string address_;
 };
