@@ -7,7 +7,7 @@
 #       (data/scenes/figures/highlight-*.json)
 #   rings-plain.png, rings-jittered.png, rings-preintegrated.png   the interactive preset's
 #       1-voxel step: a fixed start's rings, the jitter's noise, the pre-integrated march
-#   default-look.png, esp-surface.png, peer-esp-isosurface.png   the transition state in the
+#   default-look.png, esp-surface.png, peer-esp-isosurface.png   the middle frame in the
 #       built-in scene's own look, hvcast drawing an opaque ESP-mapped isosurface
 #       (data/scenes/figures/esp-surface.json), and VTK drawing one as VMD or ChimeraX do
 #       (scripts/peer-figure.py: needs python3-vtk9 and xvfb)
@@ -25,13 +25,18 @@ done
 $render --quality interactive --preintegrate off --jitter off --out "$out/rings-plain.png"
 $render --quality interactive --preintegrate off --jitter on --out "$out/rings-jittered.png"
 $render --quality interactive --out "$out/rings-preintegrated.png"
-# The transition state itself (frame06-ts), the frame the peer figure reads.
-ts="--time 0.602349"
-$render $ts --quality final --out "$out/default-look.png"
-$render $ts --quality final --scene data/scenes/figures/esp-surface.json --out "$out/esp-surface.png"
+# The series' middle frame (frame05-scan080, beside the transition state), which the series
+# keeps in its file's orientation, so the peer figure reads that file as it is; with the camera
+# hvcast used (its world grid is the union of the aligned frames' boxes).
+at="--time 0.555556"
+$render $at --quality final --out "$out/default-look.png"
+camera=$($render $at --quality final --scene data/scenes/figures/esp-surface.json \
+  --out "$out/esp-surface.png" | sed -n 's/^  camera //p')
 if ! /usr/bin/python3 -c 'import vtk' 2>/dev/null || ! command -v xvfb-run >/dev/null; then
   echo "figures.sh: the peer figure needs VTK and xvfb: apt-get install python3-vtk9 xvfb" >&2
   exit 1
 fi
-xvfb-run -a /usr/bin/python3 scripts/peer-figure.py --out "$out/peer-esp-isosurface.png"
+# shellcheck disable=SC2086  # the camera's flags, split on purpose
+xvfb-run -a /usr/bin/python3 scripts/peer-figure.py --frame frame05-scan080 $camera \
+  --out "$out/peer-esp-isosurface.png"
 echo "figures in $out/"

@@ -1,16 +1,19 @@
 #!/usr/bin/python3
-"""The peer figure: the transition state's ESP-mapped 0.001 au isosurface drawn the way VMD and
+"""The peer figure: a frame's ESP-mapped 0.001 au isosurface drawn the way VMD and
 ChimeraX draw one, by VTK (docs/render.md sets it beside hvcast's pictures of the same frame).
 
 The surface is triangulated by flying edges (marching cubes) on the density grid, coloured by
 the ESP interpolated at its vertices on a symmetric red-white-blue scale (VMD's RWB, ChimeraX's
 default for ESP), smooth-shaded under a headlight, opaque. The camera is hvcast-render's framing
 camera (framing_camera in core/render/camera.cpp, azimuth 20, elevation 25, 35 degree field of
-view), so the two programs' pictures line up pixel for pixel.
+view), or the camera hvcast-render printed (--eye, --target, --up, --fov), so the two programs'
+pictures line up. The frame should be the series' middle one (frame05-scan080, the default),
+which hvcast's series keeps in its file's orientation: it turns the others to align with it.
 
-Reads data/hcn-hnc/frame06-ts.{density,esp}.cube.gz with its own cube parser (lengths stay in
-bohr, as hvcast's do). Needs python3-vtk9 and xvfb (apt), neither part of the build or the tests:
-    xvfb-run -a /usr/bin/python3 scripts/peer-figure.py [--out PNG] [--size WxH]
+Reads data/hcn-hnc/FRAME.{density,esp}.cube.gz with its own cube parser (lengths stay in bohr,
+as hvcast's do). Needs python3-vtk9 and xvfb (apt), neither part of the build or the tests:
+    xvfb-run -a /usr/bin/python3 scripts/peer-figure.py [--out PNG] [--size WxH] [--frame NAME]
+        [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG]
 """
 import argparse
 import gzip
@@ -22,7 +25,7 @@ import vtk
 from vtk.util import numpy_support
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-FRAME = os.path.join(HERE, "..", "data", "hcn-hnc", "frame06-ts")
+DATA = os.path.join(HERE, "..", "data", "hcn-hnc")
 ISOVALUE = 0.001  # e/bohr^3, the scene's surface
 ESP_RANGE = 0.05  # hartree/e either side of zero, hvcast's legend
 BACKGROUND = (0.06, 0.06, 0.08)  # hvcast's
@@ -78,11 +81,18 @@ def main():
     parser.add_argument("--out", default=os.path.join(HERE, "..", "docs", "figures",
                                                       "peer-esp-isosurface.png"))
     parser.add_argument("--size", default="480x360")
+    parser.add_argument("--frame", default="frame05-scan080")
+    vec = lambda text: np.array([float(v) for v in text.split(",")])  # noqa: E731
+    parser.add_argument("--eye", type=vec)
+    parser.add_argument("--target", type=vec)
+    parser.add_argument("--up", type=vec, default=np.array([0.0, 1.0, 0.0]))
+    parser.add_argument("--fov", type=float, default=35.0)
     args = parser.parse_args()
     width, height = (int(v) for v in args.size.split("x"))
 
-    density, dims, spacing = read_cube(FRAME + ".density.cube.gz")
-    esp, _, _ = read_cube(FRAME + ".esp.cube.gz")
+    frame = os.path.join(DATA, args.frame)
+    density, dims, spacing = read_cube(frame + ".density.cube.gz")
+    esp, _, _ = read_cube(frame + ".esp.cube.gz")
 
     surface = vtk.vtkFlyingEdges3D()
     surface.SetInputData(density)
@@ -117,12 +127,14 @@ def main():
     renderer = vtk.vtkRenderer()
     renderer.AddActor(actor)
     renderer.SetBackground(*BACKGROUND)
-    eye, target, up = framing_camera(density, dims, spacing, 20.0, 25.0, 35.0)
+    eye, target, up = framing_camera(density, dims, spacing, 20.0, 25.0, args.fov)
+    if args.eye is not None and args.target is not None:
+        eye, target, up = args.eye, args.target, args.up
     camera = renderer.GetActiveCamera()
     camera.SetPosition(*eye)
     camera.SetFocalPoint(*target)
     camera.SetViewUp(*up)
-    camera.SetViewAngle(35.0)  # vertical, as hvcast's
+    camera.SetViewAngle(args.fov)  # vertical, as hvcast's
     renderer.ResetCameraClippingRange()
     window = vtk.vtkRenderWindow()
     window.SetOffScreenRendering(1)

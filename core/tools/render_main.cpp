@@ -185,6 +185,12 @@ int run(const Options& o) {
   std::printf("  evaluate %.2f ms, render %.2f ms", image->evaluate_ms, image->render_ms);
   if (image->kernel_ms >= 0) std::printf(" (kernel %.3f ms)", image->kernel_ms);
   std::printf(", %.1f samples per pixel\n", double(image->pixels.samples) / pixels);
+  // The camera in the scene's world frame (bohr), for another program to see the same view.
+  const hvc::CameraSpec& c = req.camera;
+  std::printf(
+      "  camera --eye %.6f,%.6f,%.6f --target %.6f,%.6f,%.6f --up %.6f,%.6f,%.6f --fov %g\n",
+      c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+      c.fov_deg);
   return 0;
 }
 
