@@ -5,6 +5,7 @@ without a GPU says so and renders on the CPU. Prints the image's size and start-
 
 from __future__ import annotations
 
+import pathlib
 import subprocess
 import time
 
@@ -13,6 +14,8 @@ import pytest
 from conftest import PODMAN, RUN_FLAGS, free_port, health, needs_containers, run, wait_until_answering
 
 import hvcast  # noqa: E402
+
+CERTIFICATES = pathlib.Path(__file__).resolve().parents[1] / "make_test_certificates.sh"
 
 pytestmark = needs_containers
 
@@ -49,15 +52,7 @@ def test_the_image_serves_frames_and_audio_to_a_client_with_the_mounted_token(im
 
 
 def test_the_image_serves_tls_from_mounted_certificate_files(image, tmp_path):
-    key = "-newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes"
-    (tmp_path / "server.ext").write_text("subjectAltName=DNS:localhost,IP:127.0.0.1\n")
-    script = (
-        f"openssl req -x509 {key} -keyout ca.key -out ca.pem -days 2 -subj /CN=hvcast-test-ca && "
-        f"openssl req {key} -keyout server.key -out server.csr -subj /CN=localhost && "
-        "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
-        "-out server.pem -days 2 -extfile server.ext && chmod 644 server.key"
-    )
-    if subprocess.run(script, shell=True, cwd=tmp_path, capture_output=True).returncode != 0:
+    if subprocess.run(["bash", str(CERTIFICATES), str(tmp_path)], capture_output=True).returncode:
         pytest.skip("openssl could not make test certificates")
     tmp_path.chmod(0o755)  # the server runs as uid 10001 inside
     port = free_port()

@@ -165,12 +165,7 @@ TEST(MultiDeviceServer, ASharedSessionRendersOnOneDeviceForAllItsViewers) {
   *create.mutable_image() = testing::small_image();
   v1::SessionTokens tokens;
   ASSERT_TRUE(stub->CreateSession(&ctx, create, &tokens).ok());
-  auto join = [&](const std::string& token) {
-    v1::ClientUpdate u;
-    u.mutable_attach()->set_session_id(tokens.session_id());
-    u.mutable_attach()->set_token(token);
-    return u;
-  };
+  auto join = [&](const std::string& token) { return testing::join_shared(tokens, token); };
   testing::StreamReader presenter, a, b;
   presenter.open(*stub, join(tokens.presenter_token()));
   a.open(*stub, join(tokens.viewer_token()));

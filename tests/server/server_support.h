@@ -166,6 +166,15 @@ struct StreamReader {
   }
 };
 
+// An attach to a shared session with one of its tokens.
+inline hvcast::v1::ClientUpdate join_shared(const hvcast::v1::SessionTokens& tokens,
+                                            const std::string& token) {
+  hvcast::v1::ClientUpdate u;
+  u.mutable_attach()->set_session_id(tokens.session_id());
+  u.mutable_attach()->set_token(token);
+  return u;
+}
+
 inline hvcast::v1::ClientUpdate camera_update(std::uint64_t seq, double azimuth) {
   hvcast::v1::ClientUpdate u;
   u.set_client_sequence(seq);

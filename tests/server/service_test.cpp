@@ -23,6 +23,7 @@ namespace {
 
 using testing::camera_update;
 using testing::framing;
+using testing::join_shared;
 using testing::set_deadline;
 using testing::small_image;
 using testing::StreamReader;
@@ -231,12 +232,7 @@ TEST(Service, SharedSessionDeliversTheSameFramesToSeveralViewersAndOnlyThePresen
   *create.mutable_image() = small_image();
   v1::SessionTokens tokens;
   ASSERT_TRUE(stub->CreateSession(&ctx, create, &tokens).ok());
-  auto join = [&](const std::string& token) {
-    v1::ClientUpdate u;
-    u.mutable_attach()->set_session_id(tokens.session_id());
-    u.mutable_attach()->set_token(token);
-    return u;
-  };
+  auto join = [&](const std::string& token) { return join_shared(tokens, token); };
   StreamReader presenter, a, b;
   presenter.open(*stub, join(tokens.presenter_token()));
   a.open(*stub, join(tokens.viewer_token()));
@@ -271,12 +267,7 @@ TEST(Service, AStalledViewerDoesNotSlowAnotherAndHasItsFramesSkipped) {
   create.mutable_image()->set_chroma(v1::CHROMA_444);
   v1::SessionTokens tokens;
   ASSERT_TRUE(stub->CreateSession(&ctx, create, &tokens).ok());
-  auto join = [&](const std::string& token) {
-    v1::ClientUpdate u;
-    u.mutable_attach()->set_session_id(tokens.session_id());
-    u.mutable_attach()->set_token(token);
-    return u;
-  };
+  auto join = [&](const std::string& token) { return join_shared(tokens, token); };
   // The stalled viewer's channel has a small flow-control window, so the server's writes to it
   // block as soon as it stops reading, as on a slow network.
   grpc::ChannelArguments small_window;

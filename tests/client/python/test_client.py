@@ -3,6 +3,7 @@ connection can fail."""
 
 from __future__ import annotations
 
+import pathlib
 import struct
 import subprocess
 import threading
@@ -12,6 +13,8 @@ import pytest
 
 import hvcast
 from hvcast.ogg_opus import ogg_crc
+
+CERTIFICATES = pathlib.Path(__file__).resolve().parents[2] / "make_test_certificates.sh"
 
 JPEG_START = b"\xff\xd8\xff"
 
@@ -225,15 +228,7 @@ def test_an_api_token_is_required_and_accepted(fresh_server, monkeypatch):
 
 
 def test_tls_with_the_servers_ca_connects_and_plain_text_does_not(fresh_server, tmp_path):
-    key = "-newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes"
-    (tmp_path / "server.ext").write_text("subjectAltName=DNS:localhost,IP:127.0.0.1\n")
-    script = (
-        f"openssl req -x509 {key} -keyout ca.key -out ca.pem -days 2 -subj /CN=hvcast-test-ca && "
-        f"openssl req {key} -keyout server.key -out server.csr -subj /CN=localhost && "
-        "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
-        "-out server.pem -days 2 -extfile server.ext"
-    )
-    if subprocess.run(script, shell=True, cwd=tmp_path, capture_output=True).returncode != 0:
+    if subprocess.run(["bash", str(CERTIFICATES), str(tmp_path)], capture_output=True).returncode:
         pytest.skip("openssl could not make test certificates")
     server = fresh_server("--tls-cert", str(tmp_path / "server.pem"), "--tls-key", str(tmp_path / "server.key"))
     with hvcast.Client(server.address, tls=tmp_path / "ca.pem") as c:
