@@ -5,6 +5,7 @@ sessions and frames go to the other. The browser gateway works through the proxy
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -167,6 +168,18 @@ def test_the_browser_gateway_works_through_the_proxy(cluster, tmp_path):
         wait_for(lambda: "hcn-hnc" in scenes(), 30, "the gateway through nginx")
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/scenes/hcn-hnc", timeout=10) as r:
             assert re.search(r'"legend"', r.read().decode())
+        # A classroom's tabs: the session made through the gateway on one replica, and each
+        # tab's stream routed by the proxy to that replica (the gateway sends hvcast-session).
+        tabs = ROOT / "tests" / "deploy" / "classroom_tabs.mjs"
+        ws = ROOT / "tests" / "client" / "web" / "browser" / "node_modules" / "ws"
+        if shutil.which("node") is None or not ws.is_dir():
+            pytest.skip("node or the browser tests' npm packages (npm ci) are missing")
+        run = subprocess.run(["node", str(tabs), f"http://127.0.0.1:{port}", "3"],
+                             capture_output=True, text=True, timeout=60)
+        assert run.returncode == 0, run.stdout + run.stderr
+        seen = json.loads(run.stdout.strip().splitlines()[-1])
+        assert seen["presenter"] > 0 and min(seen["viewers"]) > 0, seen
+        print(f"classroom through the proxy: {seen}")
     finally:
         gateway.terminate()
         gateway.wait(10)
