@@ -44,7 +44,9 @@ DevicePool::Lease DevicePool::place(bool session) {
   for (int i = 1; i < size(); ++i) {
     if (weight(slots_[i].load) < weight(slots_[best].load)) best = i;
   }
-  (session ? slots_[best].load.sessions : slots_[best].load.requests) += 1;
+  DeviceLoad& load = slots_[best].load;
+  (session ? load.sessions : load.requests) += 1;
+  (session ? load.sessions_placed : load.requests_placed) += 1;
   return Lease(this, best, session);
 }
 

@@ -6,6 +6,7 @@
 // the lower ordinal. With one device nothing changes.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -18,7 +19,8 @@ namespace hvc::server {
 
 struct DeviceLoad {
   int sessions = 0;
-  int requests = 0;  // unary frames and sequences in flight
+  int requests = 0;                                        // unary frames and sequences in flight
+  std::uint64_t sessions_placed = 0, requests_placed = 0;  // since the server started
 };
 
 class DevicePool {

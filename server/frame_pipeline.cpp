@@ -84,7 +84,7 @@ void FramePipeline::render_loop(WorkPriority lane) {
     const bool planar = planar_jpeg_ && e.job.jpeg.subsampling == ChromaSubsampling::k420;
     // A backend with its own encoder (nvJPEG) hands back the JPEG, or the planes where it could
     // not make one; otherwise the planes (or RGB) come back for the encoder threads.
-    SceneRenderer& renderer = e.job.scene->renderer(e.job.device);
+    SceneRenderer& renderer = *e.job.renderer;
     const bool backend_jpeg = planar && !renderer.backend().jpeg_encoder().empty();
     e.job.request.outputs.rgb8 = !planar;
     e.job.request.outputs.yuv420 = planar && !backend_jpeg;

@@ -54,8 +54,8 @@ class FramePipeline {
   ~FramePipeline();
 
   struct Job {
-    std::shared_ptr<ServedScene> scene;
-    int device = 0;  // where it renders (its session's or request's lease)
+    // The scene's renderer on the device its session or request was placed on.
+    std::shared_ptr<SceneRenderer> renderer;
     RenderRequest request;
     JpegOptions jpeg;
     std::uint64_t update_sequence = 0;

@@ -13,14 +13,24 @@ namespace fs = std::filesystem;
 SceneRegistry::SceneRegistry(DevicePool& devices, const ServerConfig& config)
     : devices_(devices), config_(config) {}
 
-SceneRenderer& ServedScene::renderer(int device) {
+std::shared_ptr<SceneRenderer> ServedScene::claim(int device) {
   std::lock_guard<std::mutex> lock(renderers_mutex_);
   if (renderers_.size() < static_cast<std::size_t>(devices->size())) {
     renderers_.resize(devices->size());
+    claims_.resize(devices->size(), 0);
   }
+  ++claims_[device];
   auto& r = renderers_[device];
-  if (!r) r = std::make_unique<SceneRenderer>(scene, devices->backend(device), max_resident_bytes);
-  return *r;
+  if (!r) r = std::make_shared<SceneRenderer>(scene, devices->backend(device), max_resident_bytes);
+  return r;
+}
+
+void ServedScene::unclaim(int device) {
+  std::lock_guard<std::mutex> lock(renderers_mutex_);
+  if (--claims_[device] > 0) return;
+  int copies = 0;
+  for (const auto& r : renderers_) copies += r != nullptr;
+  if (copies > 1) renderers_[device].reset();  // frames still rendering keep theirs until done
 }
 
 int ServedScene::devices_rendering() const {

@@ -22,9 +22,12 @@ struct ServedScene {
   // The devices it may render on, and the bound on each renderer's resident volumes.
   DevicePool* devices = nullptr;
   std::size_t max_resident_bytes = std::size_t(1) << 30;
-  // Its renderer on `device`, made there on first use: the scene's node volumes live on each
-  // device that renders it, for as long as the scene is served.
-  SceneRenderer& renderer(int device);
+  // Its renderer on `device` for a session or a request placed there (SceneClaim holds it): made
+  // on first claim, so the scene's node volumes live on each device that renders it. With
+  // several devices, a device's copy goes when its last claim ends, unless it is the scene's only
+  // one (which stays warm for the next session, as the one device's always does).
+  std::shared_ptr<SceneRenderer> claim(int device);
+  void unclaim(int device);
   // How many devices hold a renderer of it (tests, stats).
   int devices_rendering() const;
   bool builtin = false;
@@ -37,7 +40,38 @@ struct ServedScene {
 
  private:
   mutable std::mutex renderers_mutex_;
-  std::vector<std::unique_ptr<SceneRenderer>> renderers_;  // by device
+  std::vector<std::shared_ptr<SceneRenderer>> renderers_;  // by device; jobs in flight share them
+  std::vector<int> claims_;                                // by device
+};
+
+// A session's or a request's claim on its scene's renderer on one device (moved, not copied).
+class SceneClaim {
+ public:
+  SceneClaim() = default;
+  SceneClaim(std::shared_ptr<ServedScene> scene, int device)
+      : scene_(std::move(scene)), device_(device), renderer_(scene_->claim(device)) {}
+  SceneClaim(SceneClaim&& other) noexcept = default;
+  SceneClaim& operator=(SceneClaim&& other) noexcept {
+    if (this != &other) {
+      release();
+      scene_ = std::move(other.scene_);
+      device_ = other.device_;
+      renderer_ = std::move(other.renderer_);
+    }
+    return *this;
+  }
+  ~SceneClaim() { release(); }
+  const std::shared_ptr<SceneRenderer>& renderer() const { return renderer_; }
+
+ private:
+  void release() {
+    renderer_.reset();
+    if (scene_) scene_->unclaim(device_);
+    scene_.reset();
+  }
+  std::shared_ptr<ServedScene> scene_;
+  int device_ = 0;
+  std::shared_ptr<SceneRenderer> renderer_;
 };
 
 class SceneRegistry {

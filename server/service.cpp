@@ -283,9 +283,15 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
   }
   auto* reactor = ctx->DefaultReactor();
   FramePipeline::Job job;
-  job.scene = *served;
-  auto lease = std::make_shared<DevicePool::Lease>(devices_.place_request());
-  job.device = lease->device();
+  // The device and the scene's renderer there, held until the frame is sent.
+  struct Placement {
+    DevicePool::Lease lease;
+    SceneClaim claim;
+  };
+  auto lease = std::make_shared<Placement>();
+  lease->lease = devices_.place_request();
+  lease->claim = SceneClaim(*served, lease->lease.device());
+  job.renderer = lease->claim.renderer();
   job.request = *req;
   job.jpeg = image.jpeg;
   job.done = [this, reactor, response, lease](StatusOr<std::shared_ptr<EncodedFrame>> f) {
@@ -366,6 +372,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
       : service_(service),
         scene_(std::move(scene)),
         device_(service.devices().place_request()),
+        claim_(scene_, device_.device()),
         frames_(std::move(frames)),
         jpeg_(jpeg),
         audio_(std::move(audio)),
@@ -414,8 +421,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
   void submit_locked() {
     if (next_ >= frames_.size() || in_pipeline_ || outbox_.finished()) return;
     FramePipeline::Job job;
-    job.scene = scene_;
-    job.device = device_.device();
+    job.renderer = claim_.renderer();
     job.request = frames_[next_];
     job.jpeg = jpeg_;
     in_pipeline_ = true;
@@ -474,6 +480,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
   HvcastServiceImpl& service_;
   std::shared_ptr<ServedScene> scene_;
   DevicePool::Lease device_;  // the device its frames render on, while it streams
+  SceneClaim claim_;          // the scene's renderer there
   std::vector<RenderRequest> frames_;
   JpegOptions jpeg_;
   std::unique_ptr<AudioStream> audio_;

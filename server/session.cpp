@@ -30,6 +30,7 @@ Session::Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene
       shared_(shared),
       scene_(std::move(scene)),
       device_(std::move(device)),
+      claim_(scene_, device_.device()),
       pipeline_(pipeline),
       metrics_(metrics),
       config_(config),
@@ -178,8 +179,7 @@ bool Session::next_job(FramePipeline::Job& job) {
     return false;
   }
   dirty_ = false;
-  job.scene = scene_;
-  job.device = device_.device();
+  job.renderer = claim_.renderer();
   job.request.time = view_.time;
   job.request.camera = view_.camera;
   job.request.width = image.width;

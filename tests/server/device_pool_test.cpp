@@ -155,6 +155,29 @@ TEST(MultiDeviceServer, PrivateSessionsRenderOnTwoDevicesAndGiveTheSameFrames) {
   })) << "ended sessions leave their devices";
 }
 
+TEST(MultiDeviceServer, ADevicesCopyOfASceneGoesWithItsLastSessionThereButTheLastCopyStays) {
+  testing::TestServer server({}, stand_ins(2));
+  auto stub = server.stub();
+  testing::StreamReader a, b;
+  a.open(*stub, testing::attach_private());
+  b.open(*stub, testing::attach_private());
+  ASSERT_TRUE(a.wait_for([&] { return a.frames > 0 && b.frames > 0; }));
+  EXPECT_EQ(builtin_of(server)->devices_rendering(), 2);
+  a.close();
+  EXPECT_TRUE(a.wait_for([&] { return builtin_of(server)->devices_rendering() == 1; }))
+      << "a's device freed its copy of the scene's volumes";
+  b.close();
+  EXPECT_TRUE(b.wait_for([&] {
+    return sessions_of(server.server().service().devices()) == std::vector<int>{0, 0};
+  }));
+  EXPECT_EQ(builtin_of(server)->devices_rendering(), 1) << "one copy stays warm";
+  // The next session renders at once on whichever device it lands.
+  testing::StreamReader c;
+  c.open(*stub, testing::attach_private());
+  EXPECT_TRUE(c.wait_for([&] { return c.frames > 0; }));
+  c.close();
+}
+
 TEST(MultiDeviceServer, ASharedSessionRendersOnOneDeviceForAllItsViewers) {
   testing::TestServer server({}, stand_ins(2));
   auto stub = server.stub();
@@ -201,7 +224,10 @@ TEST(MultiDeviceServer, AUnaryFrameGoesToTheIdleDeviceAndEqualsOneDevicesFrame) 
   ASSERT_TRUE(streaming.wait_for([&] { return streaming.frames > 0; }));
   EXPECT_EQ(builtin_of(two)->devices_rendering(), 1);
   const std::string on_two = render_frame(two);
-  EXPECT_EQ(builtin_of(two)->devices_rendering(), 2) << "the frame rendered on device 1";
+  EXPECT_EQ(two.server().service().devices().loads()[1].requests_placed, 1u)
+      << "the frame rendered on the idle device";
+  // Its copy of the scene went with it: device 0 still holds one.
+  EXPECT_TRUE(streaming.wait_for([&] { return builtin_of(two)->devices_rendering() == 1; }));
   streaming.close();
   const std::string metrics = two.server().service().prometheus_metrics();
   EXPECT_NE(metrics.find("hvcast_device_sessions{device=\"1\"}"), std::string::npos);
