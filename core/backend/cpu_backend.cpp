@@ -157,31 +157,21 @@ class CpuBackend final : public Backend {
   StatusOr<VolumePtr> make_primitives(const VolumeLayout& layout,
                                       const std::vector<SdfPrimitive>& primitives,
                                       float empty) override {
-    return volume_of(layout, [&](int i, int j, int k) {
-      return primitives_voxel(layout.geometry, primitives.data(),
-                              static_cast<int>(primitives.size()), empty, i, j, k);
-    });
+    return volume_of(layout, PrimitivesVoxel{layout.geometry, primitives.data(),
+                                             static_cast<int>(primitives.size()), empty});
   }
 
   StatusOr<VolumePtr> make_combination(SdfCombine op, float smoothness, const NodeVolume& va,
                                        const NodeVolume& vb) override {
     HVC_RETURN_IF_ERROR(check_combine_sdf(va, vb));
-    const std::vector<float>& a = va.values();
-    const std::vector<float>& b = vb.values();
-    std::vector<float> out(a.size());
-    pool_.parallel_for(static_cast<long long>(a.size()), [&](long long lo, long long hi) {
-      for (long long i = lo; i < hi; ++i) out[i] = hvc::combine_sdf(op, a[i], b[i], smoothness);
-    });
-    return VolumePtr(std::make_shared<NodeVolume>(va.layout, std::move(out)));
+    return volume_of(va.layout, CombineVoxel{op, smoothness, va.values().data(), vb.values().data(),
+                                             va.layout.dims});
   }
 
   StatusOr<VolumePtr> make_extinction(const NodeVolume& shape, const VolumeLayout& lit, Vec3f ratio,
                                       const TransferFunctionParams& tf) override {
     HVC_RETURN_IF_ERROR(check_extinction_volume(shape, lit, ratio));
-    const std::vector<float>& values = shape.values();
-    return volume_of(lit, [&](int i, int j, int k) {
-      return extinction_voxel(values.data(), shape.layout.dims, ratio, tf, i, j, k);
-    });
+    return volume_of(lit, ExtinctionVoxel{shape.values().data(), shape.layout.dims, ratio, tf});
   }
 
   Status render(const RenderFrame& frame, const OutputFormats& formats,

@@ -13,10 +13,11 @@
 #include "kernels/cuda/distance_transform.cuh"
 #include "kernels/cuda/light_sweep.cuh"
 #include "kernels/cuda/motion_warp.cuh"
-#include "kernels/cuda/node_ops.cuh"
 #include "kernels/cuda/render.cuh"
 #include "kernels/cuda/sample_points.cuh"
+#include "kernels/cuda/voxel_thread.cuh"
 #include "kernels/cuda/yuv420.cuh"
+#include "kernels/sdf/node_ops.h"
 
 namespace hvc {
 namespace {
@@ -363,6 +364,17 @@ dim3 voxel_blocks(GridDims d, dim3 block) {
               (d.nz + block.z - 1) / block.z);
 }
 
+// Runs a node's voxel body over the grid on `stream`, a thread per voxel, into out (the CPU
+// backend's for_each_voxel does the same on its threads).
+template <typename Body>
+Status for_each_voxel(cudaStream_t stream, GridDims d, const Body& body, float* out) {
+  if (d.count() == 0) return ok_status();
+  const dim3 block(8, 8, 4);
+  cuda::for_each_voxel_kernel<<<voxel_blocks(d, block), block, 0, stream>>>(d, body, out);
+  HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+  return ok_status();
+}
+
 class CudaBackend final : public Backend {
  public:
   CudaBackend(cudaDeviceProp prop, BackendOptions options, std::shared_ptr<NvjpegLibrary> nvjpeg,
@@ -543,10 +555,10 @@ class CudaBackend final : public Backend {
     StreamBuffer<SdfPrimitive> d_prims(st);
     HVC_RETURN_IF_ERROR(d_prims.upload(primitives.data(), primitives.size()));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
-    const dim3 block(8, 8, 4);
-    cuda::primitives_kernel<<<voxel_blocks(d, block), block, 0, st>>>(
-        layout.geometry, d, d_prims.ptr, static_cast<int>(primitives.size()), empty, out->data());
-    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(for_each_voxel(
+        st, d,
+        PrimitivesVoxel{layout.geometry, d_prims.ptr, static_cast<int>(primitives.size()), empty},
+        out->data()));
     return finish(layout, std::move(out));
   }
 
@@ -560,11 +572,8 @@ class CudaBackend final : public Backend {
     HVC_ASSIGN_OR_RETURN(const float* d_a, device_input(a, a_copy));
     HVC_ASSIGN_OR_RETURN(const float* d_b, device_input(b, b_copy));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(a.size()));
-    if (n > 0) {
-      cuda::combine_kernel<<<static_cast<unsigned>((n + 255) / 256), 256, 0, st>>>(
-          op, smoothness, d_a, d_b, out->data(), n);
-      HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-    }
+    HVC_RETURN_IF_ERROR(for_each_voxel(
+        st, a.layout.dims, CombineVoxel{op, smoothness, d_a, d_b, a.layout.dims}, out->data()));
     return finish(a.layout, std::move(out));
   }
 
@@ -576,10 +585,8 @@ class CudaBackend final : public Backend {
     StreamBuffer<float> shape_copy(st);
     HVC_ASSIGN_OR_RETURN(const float* d_shape, device_input(shape, shape_copy));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(lit.dims.count()));
-    const dim3 block(8, 8, 4);
-    cuda::extinction_kernel<<<voxel_blocks(lit.dims, block), block, 0, st>>>(
-        d_shape, shape.layout.dims, lit.dims, ratio, tf, out->data());
-    HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+    HVC_RETURN_IF_ERROR(for_each_voxel(
+        st, lit.dims, ExtinctionVoxel{d_shape, shape.layout.dims, ratio, tf}, out->data()));
     return finish(lit, std::move(out));
   }
 

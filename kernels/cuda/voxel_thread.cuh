@@ -12,4 +12,12 @@ __device__ inline bool voxel_of_thread(GridDims d, int& i, int& j, int& k) {
   return voxel_in_bounds(d, i, j, k);
 }
 
+// One thread per voxel of d, each storing body(i, j, k): the CUDA side of a backend's
+// for_each_voxel over a node's body (kernels/sdf/node_ops.h).
+template <typename Body>
+__global__ void for_each_voxel_kernel(GridDims d, Body body, float* out) {
+  int i, j, k;
+  if (voxel_of_thread(d, i, j, k)) out[voxel_index(d, i, j, k)] = body(i, j, k);
+}
+
 }  // namespace hvc::cuda

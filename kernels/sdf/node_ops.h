@@ -1,6 +1,10 @@
 // Per-voxel work of the scene tree's geometric nodes, written once for the CPU and CUDA
 // backends: voxelising the balls-and-sticks primitives, combining two SDF volumes, and the
-// transfer function's extinction resampled onto the lighting volume's grid.
+// transfer function's extinction resampled onto the lighting volume's grid. Each node's body
+// (the *Voxel structs at the end) gives voxel (i, j, k)'s value on the host or the device; a
+// backend runs it over the grid with its for_each_voxel (the CPU's thread pool, one CUDA thread
+// per voxel: kernels/cuda/voxel_thread.cuh), so a new voxel-wise node is a body here and one
+// call in each backend.
 #pragma once
 
 #include "kernels/field/grid_geometry.h"
@@ -57,5 +61,38 @@ HVC_HD inline float extinction_voxel(const float* shape, GridDims shape_dims, Ve
   if (tf.band_count <= 0.0f) return sigma;
   return highlighted_extinction(tf, sigma, d, highlight_coefficient(tf, d));
 }
+
+// The bodies, holding what they read (host or device pointers, as the backend has them).
+struct PrimitivesVoxel {
+  GridGeometryT<float> geometry;
+  const SdfPrimitive* primitives;
+  int count;
+  float empty;
+  HVC_HD float operator()(int i, int j, int k) const {
+    return primitives_voxel(geometry, primitives, count, empty, i, j, k);
+  }
+};
+
+struct CombineVoxel {
+  SdfCombine op;
+  float smoothness;
+  const float* a;
+  const float* b;
+  GridDims dims;  // both volumes'
+  HVC_HD float operator()(int i, int j, int k) const {
+    const std::size_t n = voxel_index(dims, i, j, k);
+    return combine_sdf(op, a[n], b[n], smoothness);
+  }
+};
+
+struct ExtinctionVoxel {
+  const float* shape;
+  GridDims shape_dims;
+  Vec3f ratio;
+  TransferFunctionParams tf;
+  HVC_HD float operator()(int i, int j, int k) const {
+    return extinction_voxel(shape, shape_dims, ratio, tf, i, j, k);
+  }
+};
 
 }  // namespace hvc
