@@ -74,6 +74,17 @@ class SceneClaim {
   std::shared_ptr<SceneRenderer> renderer_;
 };
 
+// Where a session's or a request's frames render, for as long as it lives: its lease on a device
+// and its claim on the scene's renderer there.
+struct RenderPlacement {
+  RenderPlacement() = default;
+  RenderPlacement(std::shared_ptr<ServedScene> scene, DevicePool::Lease on)
+      : lease(std::move(on)), claim(std::move(scene), lease.device()) {}
+  const std::shared_ptr<SceneRenderer>& renderer() const { return claim.renderer(); }
+  DevicePool::Lease lease;
+  SceneClaim claim;
+};
+
 class SceneRegistry {
  public:
   SceneRegistry(DevicePool& devices, const ServerConfig& config);

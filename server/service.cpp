@@ -284,17 +284,11 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::RenderFrame(grpc::CallbackServerCon
   auto* reactor = ctx->DefaultReactor();
   FramePipeline::Job job;
   // The device and the scene's renderer there, held until the frame is sent.
-  struct Placement {
-    DevicePool::Lease lease;
-    SceneClaim claim;
-  };
-  auto lease = std::make_shared<Placement>();
-  lease->lease = devices_.place_request();
-  lease->claim = SceneClaim(*served, lease->lease.device());
-  job.renderer = lease->claim.renderer();
+  auto placement = std::make_shared<RenderPlacement>(*served, devices_.place_request());
+  job.renderer = placement->renderer();
   job.request = *req;
   job.jpeg = image.jpeg;
-  job.done = [this, reactor, response, lease](StatusOr<std::shared_ptr<EncodedFrame>> f) {
+  job.done = [this, reactor, response, placement](StatusOr<std::shared_ptr<EncodedFrame>> f) {
     if (!f.ok()) {
       reactor->Finish(to_grpc(f.status()));
       return;
@@ -371,8 +365,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
                   std::unique_ptr<AudioStream> audio, double audio_seconds, double t0, double t1)
       : service_(service),
         scene_(std::move(scene)),
-        device_(service.devices().place_request()),
-        claim_(scene_, device_.device()),
+        placement_(scene_, service.devices().place_request()),
         frames_(std::move(frames)),
         jpeg_(jpeg),
         audio_(std::move(audio)),
@@ -421,7 +414,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
   void submit_locked() {
     if (next_ >= frames_.size() || in_pipeline_ || outbox_.finished()) return;
     FramePipeline::Job job;
-    job.renderer = claim_.renderer();
+    job.renderer = placement_.renderer();
     job.request = frames_[next_];
     job.jpeg = jpeg_;
     in_pipeline_ = true;
@@ -479,8 +472,7 @@ class SequenceReactor final : public grpc::ServerWriteReactor<hvcast::v1::Sequen
 
   HvcastServiceImpl& service_;
   std::shared_ptr<ServedScene> scene_;
-  DevicePool::Lease device_;  // the device its frames render on, while it streams
-  SceneClaim claim_;          // the scene's renderer there
+  RenderPlacement placement_;  // where its frames render, while it streams
   std::vector<RenderRequest> frames_;
   JpegOptions jpeg_;
   std::unique_ptr<AudioStream> audio_;

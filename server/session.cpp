@@ -29,8 +29,7 @@ Session::Session(std::string id, bool shared, std::shared_ptr<ServedScene> scene
     : id_(std::move(id)),
       shared_(shared),
       scene_(std::move(scene)),
-      device_(std::move(device)),
-      claim_(scene_, device_.device()),
+      placement_(scene_, std::move(device)),
       pipeline_(pipeline),
       metrics_(metrics),
       config_(config),
@@ -179,7 +178,7 @@ bool Session::next_job(FramePipeline::Job& job) {
     return false;
   }
   dirty_ = false;
-  job.renderer = claim_.renderer();
+  job.renderer = placement_.renderer();
   job.request.time = view_.time;
   job.request.camera = view_.camera;
   job.request.width = image.width;

@@ -103,8 +103,7 @@ class Session : public std::enable_shared_from_this<Session> {
   const std::string id_;
   const bool shared_;
   std::shared_ptr<ServedScene> scene_;
-  DevicePool::Lease device_;  // where its frames render, for its whole life
-  SceneClaim claim_;          // its scene's renderer there
+  RenderPlacement placement_;  // where its frames render, for its whole life
 
   FramePipeline& pipeline_;
   Metrics& metrics_;

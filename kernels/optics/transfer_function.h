@@ -13,6 +13,7 @@
 #include "kernels/hd.h"
 #include "kernels/math/lanes.h"
 #include "kernels/math/sin_pi.h"
+#include "kernels/optics/shading.h"
 
 namespace hvc {
 
@@ -86,7 +87,7 @@ HVC_HD inline F tf_segment_extinction(const TransferFunctionParams& tf, F d_fron
   return select(mean > 0.0f, mean, F(0.0f));  // false for NaN
 }
 
-// The mean surface weight of a pre-integrated segment (shading.h's w = max(1 - |d| / T, 0), which
+// The mean surface weight of a pre-integrated segment (shading.h's surface_weight, which
 // scales the diffuse and specular terms), weighted by the extinction as the light it reflects
 // is: the integral of sigma w over the integral of sigma. Both peak at the isosurface, so a
 // segment that crosses it between two samples shades as the surface it holds, not as the
@@ -113,8 +114,7 @@ HVC_HD inline F tf_segment_surface_weight(const TransferFunctionParams& tf, F d_
                      (lane_abs(d_back - d_front) < tf_flat_segment(tf));
   const F mean = (tf_weighted_integral(tf, d_back) - tf_weighted_integral(tf, d_front)) /
                  select(faint, F(1.0f), matter);
-  const F mid = 0.5f * (d_front + d_back);
-  const F at_mid = lane_max(1.0f - lane_abs(mid) / tf.shell_thickness, F(0.0f));
+  const F at_mid = surface_weight(0.5f * (d_front + d_back), tf.shell_thickness);
   const F w = select(faint, at_mid, mean);
   return select(w > 0.0f, lane_min(w, F(1.0f)), F(0.0f));  // NaN: no surface
 }

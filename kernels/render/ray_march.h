@@ -305,12 +305,6 @@ HVC_HD inline RaySetup setup_ray(const RenderParams& rp, const Volumes& v, const
   return s;
 }
 
-// The volume integral along rays from t to t_end, in the geometry grid's index space (u =
-// u_origin + u_direction t), front to back into acc, counting each lane's samples. Written once
-// for F = float (one ray) and for a packet of rays in SIMD lanes; lanes finish independently.
-// Empty-space skipping jumps a lane to the band where the SDF says it is farther than a step,
-// and `jitter` of a step beyond: a skip lands on a level set of the SDF, so without it every
-// ray's samples would sit at the same depths under the surface and draw rings along the shell.
 // The colour of a volume sample at t along the ray whose SDF value d is known: its cell read
 // again (pre-integration's front end of a segment whose back end is the sample being shaded).
 template <typename Volumes, typename F>
