@@ -188,6 +188,8 @@ struct BackendOptions {
   // The light sweep's slices per launch, by tiles that make a halo of that many voxels again
   // in shared memory (kernels/cuda/light_sweep.cuh): the device waits on a launch only every
   // that many slices instead of at every slice. 0: a launch per slice (the baseline); at most 16.
+  // A light along a grid axis takes four times as many (it needs no halo), and a launch takes
+  // fewer where a block's shared memory would not hold them (plan_sweep_launch).
   int cuda_sweep_slices_per_launch = 8;
   // 4:2:0 JPEG encoded on the GPU with nvJPEG, loaded at run time where the CUDA runtime has
   // it (core/backend/nvjpeg_library.h); off, or where it is missing, the caller encodes.

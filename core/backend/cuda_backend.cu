@@ -599,19 +599,22 @@ class CudaBackend final : public Backend {
     HVC_ASSIGN_OR_RETURN(const float* sigma, device_input(input, uploaded));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
     float* t = out->data();
-    // Tiles of kSweepTile^2 voxels, a block of as many threads each; see light_tile_kernel.
-    constexpr int kSweepTile = 16;
+    // A thread per voxel of a tile's region (its halo included) up to a block's 1024; see
+    // light_tile_kernel.
     const int per_launch = std::clamp(options_.cuda_sweep_slices_per_launch, 0, 16);
+    const SweepLaunchPlan plan = plan_sweep_launch(sweep, std::max(per_launch, 1));
+    // light_tile_kernel makes one region voxel per thread.
+    if (plan.region_cells > 1024)
+      return internal_error("light sweep: a tile's region exceeds a block");
+    const auto tile_threads = static_cast<unsigned>((plan.region_cells + 31) / 32 * 32);
     const dim3 block(kSweepTile, kSweepTile);
     const dim3 grid((na + kSweepTile - 1) / kSweepTile, (nb + kSweepTile - 1) / kSweepTile);
-    const int side = sweep_region_side(kSweepTile, per_launch);
-    const std::size_t shared = 4 * sizeof(float) * static_cast<std::size_t>(side) * side;
     auto launches = [&](cudaStream_t stream) {
       const int steps = d[sweep.axis];
       if (per_launch > 0) {
-        for (int first = 0; first < steps; first += per_launch) {
-          cuda::light_tile_kernel<<<grid, block, shared, stream>>>(sigma, t, d, sweep, first,
-                                                                   per_launch, kSweepTile, na, nb);
+        for (int first = 0; first < steps; first += plan.slices) {
+          cuda::light_tile_kernel<<<grid, tile_threads, plan.shared_bytes, stream>>>(
+              sigma, t, d, sweep, first, plan.slices, kSweepTile, na, nb);
         }
         return;
       }
@@ -622,7 +625,8 @@ class CudaBackend final : public Backend {
     if (options_.cuda_graphs) {
       // Captured outside the timed span: the kernels alone are timed, as for the slice loop.
       HVC_RETURN_IF_ERROR(sweep_graph_.capture(
-          st, SweepShape{d[sweep.axis], grid.x, grid.y, per_launch}, launches));
+          st, SweepShape{d[sweep.axis], grid.x, grid.y, per_launch > 0 ? plan.slices : 0},
+          launches));
     }
     HVC_RETURN_IF_ERROR(timer_start());
     if (options_.cuda_graphs) {

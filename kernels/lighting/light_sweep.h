@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 
 #include "kernels/field/grid_geometry.h"
 #include "kernels/field/grid_index.h"
@@ -66,33 +67,55 @@ HVC_HD inline float slice_bilinear(const SliceCell& c, const At& at) {
   return c0 + (c1 - c0) * c.wb;
 }
 
-// The transmittance at voxel (a, b) of slice `slice`, given the extinction there, where
-// prev_t(a, b) and prev_sigma(a, b) read the previous slice's (the one toward the light). Only
-// that slice is read, never the one being made, so the voxels of a slice are independent and any
-// schedule over them (a slice per launch, or tiles of several slices, SweepTile below) gives the
-// same values.
+// What voxel (a, b)'s step toward the light reads, the same in every slice after the first: the
+// step along the sweep axis lands on the previous slice, inside the grid, so only a and b decide
+// whether it leaves through a side and where in the previous slice it lands.
+struct SweepStep {
+  float inside = 1.0f;  // the fraction of the step inside the grid; < 1: the light enters there
+  SliceCell cell{};     // where it lands in the previous slice
+};
+
+HVC_HD inline SweepStep sweep_step_toward_light(GridDims d, const LightSweep& s, int a, int b) {
+  const int axes[2] = {sweep_axis_a(s), sweep_axis_b(s)};
+  const float xs[2] = {float(a), float(b)};
+  Vec3f u{};
+  SweepStep step;
+  // Where the step toward the light leaves the grid through a side, the light enters there:
+  // only the fraction of the step inside the grid attenuates it.
+  for (int n = 0; n < 2; ++n) {
+    const int axis = axes[n];
+    const float x = xs[n], hi = float(d[axis] - 1);
+    u[axis] = x + s.du[axis];
+    if (u[axis] < 0.0f) step.inside = fminf(step.inside, x / -s.du[axis]);
+    if (u[axis] > hi) step.inside = fminf(step.inside, (hi - x) / s.du[axis]);
+  }
+  step.cell = slice_cell(d, s, u);
+  return step;
+}
+
+// The transmittance at a voxel after the first slice, given its extinction and its step toward
+// the light, where prev_t(a, b) and prev_sigma(a, b) read the previous slice's (the one toward the
+// light). Only that slice is read, never the one being made, so the voxels of a slice are
+// independent and any schedule over them (a slice per launch, or tiles of several slices,
+// SweepTile below) gives the same values.
+template <typename PrevT, typename PrevSigma>
+HVC_HD inline float light_sweep_from(float sigma_here, const SweepStep& step, float step_length,
+                                     const PrevT& prev_t, const PrevSigma& prev_sigma) {
+  if (step.inside < 1.0f) return std::exp(-sigma_here * step.inside * step_length);
+  const float t_prev = slice_bilinear(step.cell, prev_t);
+  const float s_prev = slice_bilinear(step.cell, prev_sigma);
+  const float tau = 0.5f * (sigma_here + s_prev) * step_length;
+  return t_prev * std::exp(-tau);
+}
+
+// The transmittance at voxel (a, b) of slice `slice` (the first slice: 1).
 template <typename PrevT, typename PrevSigma>
 HVC_HD inline float light_sweep_value(float sigma_here, GridDims d, const LightSweep& s, int slice,
                                       int a, int b, const PrevT& prev_t,
                                       const PrevSigma& prev_sigma) {
   if (slice == s.first_slice) return 1.0f;
-  const VoxelCoord v = sweep_voxel(s, slice, a, b);
-  const Vec3f x{float(v.i), float(v.j), float(v.k)};
-  const Vec3f u = x + s.du;
-  // Where the step toward the light leaves the grid through a side, the light enters there:
-  // only the fraction of the step inside the grid attenuates it.
-  float inside = 1.0f;
-  for (int axis = 0; axis < 3; ++axis) {
-    const float hi = float(d[axis] - 1);
-    if (u[axis] < 0.0f) inside = fminf(inside, x[axis] / -s.du[axis]);
-    if (u[axis] > hi) inside = fminf(inside, (hi - x[axis]) / s.du[axis]);
-  }
-  if (inside < 1.0f) return std::exp(-sigma_here * inside * s.step_length);
-  const SliceCell c = slice_cell(d, s, u);
-  const float t_prev = slice_bilinear(c, prev_t);
-  const float s_prev = slice_bilinear(c, prev_sigma);
-  const float tau = 0.5f * (sigma_here + s_prev) * s.step_length;
-  return t_prev * std::exp(-tau);
+  return light_sweep_from(sigma_here, sweep_step_toward_light(d, s, a, b), s.step_length, prev_t,
+                          prev_sigma);
 }
 
 // A volume's voxel (a, b) of slice `slice`, x fastest.
@@ -135,9 +158,12 @@ HVC_HD inline void sweep_halo(float g, int slices, int t0, int tile, int n, int&
   above = g > 0.0f ? slices : 0;
 }
 
-// The largest region's side for tiles of `tile` and `slices` slices (slices >= 1): a halo lies
-// on one side of an axis only.
-HVC_HD inline int sweep_region_side(int tile, int slices) { return tile + slices; }
+// The most voxels a tile's region spans along an axis where the step toward the light moves by
+// g voxels: the tile and a halo of `slices` on one side where the light leans, else the one voxel
+// below at the grid's upper border (sweep_halo).
+HVC_HD inline int sweep_region_extent(float g, int tile, int slices) {
+  return tile + (g != 0.0f ? slices : 1);
+}
 
 HVC_HD inline SweepTile sweep_tile(const LightSweep& s, int a0, int b0, int tile_a, int tile_b,
                                    int slices, int na, int nb) {
@@ -164,35 +190,81 @@ HVC_HD inline std::size_t sweep_region_index(GridDims d, const LightSweep& s, co
   return sweep_index(d, s, slice, t.ra0 + c % t.rna, t.rb0 + c / t.rna);
 }
 
-// One voxel of a tile's schedule: region voxel c of slice `slice`, given its extinction, made
-// from the previous slice's transmittance and extinction over the region into the next slice's
-// buffers, and stored in the volume where it is one of the tile's own. A voxel outside the
-// region's valid part reads clamped neighbours and is wrong, but only such voxels read it, and
-// the tile's own are all valid.
-HVC_HD inline void light_sweep_tile_step(float sigma_here, float* transmittance, GridDims d,
-                                         const LightSweep& s, const SweepTile& t, int slice, int c,
-                                         const float* prev_t, const float* prev_sigma,
-                                         float* next_t, float* next_sigma) {
+// Region voxel c of a tile, the same in every slice of a launch: where it is, whether it is one
+// of the tile's own (stored in the volume) and its step toward the light. A GPU thread makes it
+// once per launch and then only sweep_tile_value per slice.
+struct SweepTileVoxel {
+  int a = 0, b = 0;
+  bool own = false;
+  SweepStep step;
+};
+
+HVC_HD inline SweepTileVoxel sweep_tile_voxel(GridDims d, const LightSweep& s, const SweepTile& t,
+                                              int c) {
+  SweepTileVoxel v;
+  v.a = t.ra0 + c % t.rna;
+  v.b = t.rb0 + c / t.rna;
+  v.own = v.a >= t.a0 && v.a < t.a0 + t.na && v.b >= t.b0 && v.b < t.b0 + t.nb;
+  v.step = sweep_step_toward_light(d, s, v.a, v.b);
+  return v;
+}
+
+// The voxel's transmittance in slice `slice`, given its extinction, from the previous slice's
+// transmittance and extinction over the region (x fastest). A voxel outside the region's valid
+// part reads clamped neighbours and is wrong, but only such voxels read it, and the tile's own
+// are all valid.
+HVC_HD inline float sweep_tile_value(const SweepTileVoxel& v, const LightSweep& s,
+                                     const SweepTile& t, int slice, float sigma_here,
+                                     const float* prev_t, const float* prev_sigma) {
+  if (slice == s.first_slice) return 1.0f;
   auto at = [&](const float* region, int pa, int pb) {
     int px = pa - t.ra0, py = pb - t.rb0;
     px = px < 0 ? 0 : (px >= t.rna ? t.rna - 1 : px);
     py = py < 0 ? 0 : (py >= t.rnb ? t.rnb - 1 : py);
     return region[px + t.rna * py];
   };
-  const int a = t.ra0 + c % t.rna, b = t.rb0 + c / t.rna;
-  const float value = light_sweep_value(
-      sigma_here, d, s, slice, a, b, [&](int pa, int pb) { return at(prev_t, pa, pb); },
+  return light_sweep_from(
+      sigma_here, v.step, s.step_length, [&](int pa, int pb) { return at(prev_t, pa, pb); },
       [&](int pa, int pb) { return at(prev_sigma, pa, pb); });
-  next_t[c] = value;
-  next_sigma[c] = sigma_here;
-  if (a >= t.a0 && a < t.a0 + t.na && b >= t.b0 && b < t.b0 + t.nb) {
-    transmittance[sweep_index(d, s, slice, a, b)] = value;
-  }
 }
 
 }  // namespace hvc
 
 namespace hvc {
+
+// The shape of a GPU launch of tiles (kernels/cuda/light_sweep.cuh): its slices, its largest
+// region (voxels) and the shared memory a block takes, which holds the transmittance of two
+// slices and the extinction of the launch's slices and of the one before, over the region.
+struct SweepLaunchPlan {
+  int slices = 1;
+  int region_cells = 0;
+  std::size_t shared_bytes = 0;
+};
+
+inline std::size_t sweep_launch_shared_bytes(int slices, int region_cells) {
+  return sizeof(float) * static_cast<std::size_t>(slices + 3) * region_cells;
+}
+
+// The GPU's tiles: kSweepTile^2 voxels of a slice, in at most the shared memory a kernel gets
+// without an opt-in.
+constexpr int kSweepTile = 16;
+constexpr std::size_t kSweepSharedLimit = 48 * 1024;
+
+// `slices` slices per launch (>= 1) for tiles of `tile` voxels, fewer where their shared memory
+// would pass `shared_limit` bytes. A light along a grid axis leans along neither slice axis, so its
+// region does not grow with the slices: a launch takes four times as many.
+inline SweepLaunchPlan plan_sweep_launch(const LightSweep& s, int slices, int tile = kSweepTile,
+                                         std::size_t shared_limit = kSweepSharedLimit) {
+  const float ga = s.du[sweep_axis_a(s)], gb = s.du[sweep_axis_b(s)];
+  if (ga == 0.0f && gb == 0.0f) slices *= 4;
+  SweepLaunchPlan p;
+  for (p.slices = slices > 1 ? slices : 1;; --p.slices) {
+    p.region_cells =
+        sweep_region_extent(ga, tile, p.slices) * sweep_region_extent(gb, tile, p.slices);
+    p.shared_bytes = sweep_launch_shared_bytes(p.slices, p.region_cells);
+    if (p.slices == 1 || p.shared_bytes <= shared_limit) return p;
+  }
+}
 
 // Plans the sweep for light travelling along `direction` (world). Returns false for a zero or
 // non-finite direction.

@@ -43,7 +43,7 @@ std::vector<float> by_slices(const Case& c) {
 
 // Tiles of `tile` voxels, `per_launch` slices at a time, as light_tile_kernel runs them (each
 // tile of a launch reads the volume only at the slice before the launch's first), through the
-// kernel's own step, light_sweep_tile_step.
+// kernel's own pieces, sweep_tile_voxel once per launch and sweep_tile_value per slice.
 std::vector<float> by_tiles(const Case& c, int tile, int per_launch) {
   std::vector<float> t(c.d.count(), NAN);
   const int na = c.d[sweep_axis_a(c.sweep)], nb = c.d[sweep_axis_b(c.sweep)];
@@ -52,11 +52,14 @@ std::vector<float> by_tiles(const Case& c, int tile, int per_launch) {
     for (int b0 = 0; b0 < nb; b0 += tile)
       for (int a0 = 0; a0 < na; a0 += tile) {
         const SweepTile r = sweep_tile(c.sweep, a0, b0, tile, tile, per_launch, na, nb);
-        EXPECT_LE(r.rna, sweep_region_side(tile, per_launch));
-        EXPECT_LE(r.rnb, sweep_region_side(tile, per_launch));
+        EXPECT_LE(r.rna, sweep_region_extent(c.sweep.du[sweep_axis_a(c.sweep)], tile, per_launch));
+        EXPECT_LE(r.rnb, sweep_region_extent(c.sweep.du[sweep_axis_b(c.sweep)], tile, per_launch));
         const std::size_t cells = static_cast<std::size_t>(r.rna) * r.rnb;
         std::vector<float> prev_t(cells, NAN), prev_sigma(cells, NAN), next_t(cells),
             next_sigma(cells);
+        std::vector<SweepTileVoxel> voxels;  // made once per launch, as a GPU thread does
+        for (std::size_t i = 0; i < cells; ++i)
+          voxels.push_back(sweep_tile_voxel(c.d, c.sweep, r, int(i)));
         if (first > 0) {
           const int slice = c.sweep.first_slice + (first - 1) * c.sweep.step;
           for (std::size_t i = 0; i < cells; ++i) {
@@ -69,9 +72,12 @@ std::vector<float> by_tiles(const Case& c, int tile, int per_launch) {
           const int slice = c.sweep.first_slice + (first + n) * c.sweep.step;
           for (std::size_t i = 0; i < cells; ++i) {
             const float sigma_here = c.sigma[sweep_region_index(c.d, c.sweep, r, slice, int(i))];
-            light_sweep_tile_step(sigma_here, t.data(), c.d, c.sweep, r, slice, int(i),
-                                  prev_t.data(), prev_sigma.data(), next_t.data(),
-                                  next_sigma.data());
+            const SweepTileVoxel& v = voxels[i];
+            const float value = sweep_tile_value(v, c.sweep, r, slice, sigma_here, prev_t.data(),
+                                                 prev_sigma.data());
+            next_t[i] = value;
+            next_sigma[i] = sigma_here;
+            if (v.own) t[sweep_index(c.d, c.sweep, slice, v.a, v.b)] = value;
           }
           std::swap(prev_t, next_t);
           std::swap(prev_sigma, next_sigma);
@@ -142,6 +148,45 @@ TEST(LightSweepTiles, AnObliqueLightsHaloLiesOnTheSideTheLightComesFrom) {
     EXPECT_EQ(t.rnb, 4 + 3);
     EXPECT_EQ(t.rb0, gb < 0 ? 5 : 8);
   }
+}
+
+TEST(LightSweepTiles, ALaunchHoldsItsLargestRegionInTheSharedMemoryItIsPlannedFor) {
+  for (GridDims d : {GridDims{23, 17, 19}, GridDims{256, 256, 256}, GridDims{5, 33, 9}}) {
+    for (Vec3f light : kLights) {
+      const Case c = make_case(d, light, 11);
+      const int na = d[sweep_axis_a(c.sweep)], nb = d[sweep_axis_b(c.sweep)];
+      const bool leans =
+          c.sweep.du[sweep_axis_a(c.sweep)] != 0.0f || c.sweep.du[sweep_axis_b(c.sweep)] != 0.0f;
+      for (int asked : {1, 5, 8, 16}) {
+        const SweepLaunchPlan p = plan_sweep_launch(c.sweep, asked);
+        SCOPED_TRACE(testing::Message() << "light " << light.x << "," << light.y << "," << light.z
+                                        << " slices asked " << asked << " planned " << p.slices);
+        EXPECT_LE(p.shared_bytes, kSweepSharedLimit);
+        EXPECT_LE(p.region_cells, 1024);  // a GPU thread per region voxel
+        EXPECT_EQ(p.shared_bytes, sweep_launch_shared_bytes(p.slices, p.region_cells));
+        EXPECT_GE(p.slices, 1);
+        // Fewer slices only where the memory runs out; a light along an axis takes more.
+        EXPECT_LE(p.slices, leans ? asked : 4 * asked);
+        if (!leans) {
+          EXPECT_GT(p.slices, asked);
+        }
+        EXPECT_FALSE(leans && asked <= 8 && p.slices != asked);
+        for (int b0 = 0; b0 < nb; b0 += kSweepTile)
+          for (int a0 = 0; a0 < na; a0 += kSweepTile) {
+            const SweepTile t =
+                sweep_tile(c.sweep, a0, b0, kSweepTile, kSweepTile, p.slices, na, nb);
+            ASSERT_LE(t.rna * t.rnb, p.region_cells) << "tile at " << a0 << "," << b0;
+          }
+      }
+    }
+  }
+  // The memory, not the slices asked, caps an oblique light's launch.
+  const Case oblique = make_case({64, 64, 64}, {0.3f, -0.5f, 0.8f}, 2);
+  const SweepLaunchPlan p = plan_sweep_launch(oblique.sweep, 16);
+  EXPECT_LT(p.slices, 16);
+  EXPECT_GT(sweep_launch_shared_bytes(p.slices + 1,
+                                      (kSweepTile + p.slices + 1) * (kSweepTile + p.slices + 1)),
+            kSweepSharedLimit);
 }
 
 TEST(LightSweepTiles, AVoxelNeverReadsTheSliceBeingMade) {
