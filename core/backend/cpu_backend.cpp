@@ -114,24 +114,36 @@ class CpuBackend final : public Backend {
       const int src = axis % 2, dst = 1 - src;
       const float spacing = length(layout.geometry.axes.col(axis));
       pool_.parallel_for(edt_line_count(axis, d), [&](long long b, long long e) {
-        std::vector<int> v(static_cast<std::size_t>(d[axis]));
-        std::vector<float> z(static_cast<std::size_t>(d[axis]) + 1);
+        const auto per_line = static_cast<std::size_t>(d[axis]);
+        std::vector<int> samples(per_line), features(per_line);
+        std::vector<float> values(per_line), starts(per_line);
+        const EnvelopeScratch scratch{samples.data(), values.data(), features.data(),
+                                      starts.data()};
         for (long long line = b; line < e; ++line) {
           const EdtLine l = edt_line(axis, d, line);
           squared_distance_line(d2[src] + l.start, feat[src] + l.start, d2[dst] + l.start,
-                                feat[dst] + l.start, l.stride, l.n, spacing, v.data(), z.data());
+                                feat[dst] + l.start, l.stride, l.n, spacing, scratch);
         }
       });
     }
     int* current = fb.data();
     int* spare = fa.data();
-    for (int pass = 0; pass < settings.correction_passes; ++pass) {
+    for (int pass = 0; pass + 1 < settings.correction_passes; ++pass) {
       for_each_voxel(d, [&](int i, int j, int k) {
         correct_feature(current, spare, seeds.data(), d, layout.geometry, i, j, k);
       });
       std::swap(current, spare);
     }
     const float empty = grid_diagonal(layout);
+    if (settings.correction_passes > 0) {  // the last pass gives the distances
+      return volume_of(layout, [&](int i, int j, int k) {
+        const std::size_t idx = voxel_index(d, i, j, k);
+        return corrected_signed_distance(
+            VolumeNeighbours{current, seeds.data(), d, i, j, k},
+            voxel_inside(field.data(), idx, settings.seeds),
+            layout.geometry.world_from_index({float(i), float(j), float(k)}), empty);
+      });
+    }
     return volume_of(layout, [&](int i, int j, int k) {
       return signed_distance_from_feature(current, seeds.data(), field.data(), settings.seeds, d,
                                           layout.geometry, empty, i, j, k);

@@ -536,8 +536,8 @@ class CudaBackend final : public Backend {
     const std::size_t n = d.count();
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> uploaded(st), d2a(st), d2b(st), z_scratch(st);
-    StreamBuffer<int> fa(st), fb(st), v_scratch(st);
+    StreamBuffer<float> uploaded(st), d2a(st), d2b(st), value_scratch(st), start_scratch(st);
+    StreamBuffer<int> fa(st), fb(st), sample_scratch(st), feature_scratch(st);
     StreamBuffer<Vec3f> seeds(st);
     HVC_ASSIGN_OR_RETURN(const float* field, device_input(input, uploaded));
     HVC_RETURN_IF_ERROR(d2a.allocate(n));
@@ -548,8 +548,13 @@ class CudaBackend final : public Backend {
     const int longest = std::max(d.nx, std::max(d.ny, d.nz));
     long long most_lines = 0;
     for (int a = 0; a < 3; ++a) most_lines = std::max(most_lines, edt_line_count(a, d));
-    HVC_RETURN_IF_ERROR(v_scratch.allocate(static_cast<std::size_t>(most_lines) * longest));
-    HVC_RETURN_IF_ERROR(z_scratch.allocate(static_cast<std::size_t>(most_lines) * (longest + 1)));
+    const auto scratch_entries = static_cast<std::size_t>(most_lines) * longest;
+    HVC_RETURN_IF_ERROR(sample_scratch.allocate(scratch_entries));
+    HVC_RETURN_IF_ERROR(value_scratch.allocate(scratch_entries));
+    HVC_RETURN_IF_ERROR(feature_scratch.allocate(scratch_entries));
+    HVC_RETURN_IF_ERROR(start_scratch.allocate(scratch_entries));
+    const EnvelopeScratch scratch{sample_scratch.ptr, value_scratch.ptr, feature_scratch.ptr,
+                                  start_scratch.ptr};
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(n));
 
     const dim3 block(8, 8, 4);
@@ -572,17 +577,26 @@ class CudaBackend final : public Backend {
         continue;
       }
       cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128, 0, st>>>(
-          axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], v_scratch.ptr, z_scratch.ptr);
+          axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], scratch);
     }
     int* current = fb.ptr;
     int* spare = fa.ptr;
-    for (int pass = 0; pass < settings.correction_passes; ++pass) {
-      cuda::correct_kernel<<<grid, block, 0, st>>>(current, spare, seeds.ptr, d, layout.geometry);
+    const dim3 correct_block(cuda::kCorrectBlockX, cuda::kCorrectBlockY, cuda::kCorrectBlockZ);
+    const dim3 correct_grid = voxel_blocks(d, correct_block);
+    for (int pass = 0; pass + 1 < settings.correction_passes; ++pass) {
+      cuda::correct_kernel<<<correct_grid, correct_block, 0, st>>>(current, spare, seeds.ptr, d,
+                                                                   layout.geometry);
       std::swap(current, spare);
     }
-    cuda::finalize_kernel<<<grid, block, 0, st>>>(current, seeds.ptr, field, settings.seeds, d,
-                                                  layout.geometry, grid_diagonal(layout),
-                                                  out->data());
+    if (settings.correction_passes > 0) {
+      cuda::correct_final_kernel<<<correct_grid, correct_block, 0, st>>>(
+          current, seeds.ptr, field, settings.seeds, d, layout.geometry, grid_diagonal(layout),
+          out->data());
+    } else {
+      cuda::finalize_kernel<<<grid, block, 0, st>>>(current, seeds.ptr, field, settings.seeds, d,
+                                                    layout.geometry, grid_diagonal(layout),
+                                                    out->data());
+    }
     HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
     HVC_RETURN_IF_ERROR(timer_stop());
     return finish(layout, std::move(out));

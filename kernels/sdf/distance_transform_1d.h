@@ -3,7 +3,7 @@
 // line, carrying the feature (the seed each distance is measured to). Three passes, one per
 // axis, give the exact squared distance from every voxel centre to the nearest seed voxel
 // centre on an orthogonal grid with any spacing. Written once for host and device: the CPU
-// backend runs it per line on threads, the CUDA backend a thread per line.
+// backend runs it per line on threads, the CUDA backend a thread per line for the y and z passes.
 #pragma once
 
 #include "kernels/field/grid_index.h"
@@ -11,42 +11,85 @@
 
 namespace hvc {
 
+// One line's lower envelope, n entries, entry e at [e * stride] of each array: a parabola's
+// sample, its value there and its feature, and where along the line it starts to be the lowest.
+// The CUDA backend interleaves the scratch of neighbouring lines (stride = line count) so that a
+// warp's threads, one line each, touch neighbouring words instead of one sector each.
+struct EnvelopeScratch {
+  int* sample = nullptr;
+  float* value = nullptr;
+  int* feature = nullptr;
+  float* start = nullptr;
+  long long stride = 1;
+};
+
 // Line of n samples at in[q * stride] (squared distances, negative = no seed yet) with features
 // feat_in[q * stride]; writes out/feat_out at the same offsets. spacing: sample distance (bohr).
-// Scratch: v (n ints), z (n + 1 floats), element q at [q * scratch_stride]: the CUDA backend
-// interleaves the scratch of neighbouring lines (stride = line count) so that a warp's threads,
-// one line each, touch neighbouring words instead of one sector each.
+// The envelope's top parabola is kept in registers and each entry carries its value and feature,
+// so the scan reads the line only in order, several samples ahead, and never waits on a load of
+// a sample it read before: on a GPU, a thread per line, those waits were the pass's time.
 HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, float* out,
                                          int* feat_out, long long stride, int n, float spacing,
-                                         int* v_scratch, float* z_scratch,
-                                         long long scratch_stride = 1) {
-  auto v = [&](int q) -> int& { return v_scratch[q * scratch_stride]; };
-  auto z = [&](int q) -> float& { return z_scratch[q * scratch_stride]; };
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    const float fq = in[q * stride];
-    if (fq < 0.0f) continue;  // no seed reaches this sample along the earlier axes
-    const float xq = static_cast<float>(q) * spacing;
-    for (;;) {
-      if (k < 0) {
-        k = 0;
-        v(0) = q;
-        z(0) = -3.0e38f;
-        z(1) = 3.0e38f;
+                                         const EnvelopeScratch& scratch) {
+  struct Parabola {
+    int sample;
+    float value;
+    int feature;
+    float start;
+  };
+  auto store = [&](int e, const Parabola& p) {
+    const long long at = e * scratch.stride;
+    scratch.sample[at] = p.sample;
+    scratch.value[at] = p.value;
+    scratch.feature[at] = p.feature;
+    scratch.start[at] = p.start;
+  };
+  auto load = [&](int e) {
+    const long long at = e * scratch.stride;
+    return Parabola{scratch.sample[at], scratch.value[at], scratch.feature[at], scratch.start[at]};
+  };
+  constexpr float kNone = -3.0e38f, kEnd = 3.0e38f;
+  int k = -1;  // entries 0..k - 1 in the scratch, entry k in `top`
+  Parabola top{};
+  // The line is read kAhead samples ahead of the scan (in registers on a GPU), so a load's
+  // latency passes under the scan of the samples before it.
+  constexpr int kAhead = 8;
+  float f_ahead[kAhead];
+  int feat_ahead[kAhead];
+  HVC_UNROLL
+  for (int c = 0; c < kAhead; ++c) {
+    f_ahead[c] = c < n ? in[c * stride] : -1.0f;
+    feat_ahead[c] = c < n ? feat_in[c * stride] : -1;
+  }
+  for (int q0 = 0; q0 < n; q0 += kAhead) {
+    HVC_UNROLL
+    for (int c = 0; c < kAhead; ++c) {
+      const int q = q0 + c;
+      const float fq = f_ahead[c];
+      const int feat_q = feat_ahead[c];
+      if (q + kAhead < n) {
+        f_ahead[c] = in[(q + kAhead) * stride];
+        feat_ahead[c] = feat_in[(q + kAhead) * stride];
+      }
+      if (q >= n || fq < 0.0f) continue;  // past the end, or no seed reaches this sample
+      const float xq = static_cast<float>(q) * spacing;
+      for (;;) {
+        if (k < 0) {
+          k = 0;
+          top = Parabola{q, fq, feat_q, kNone};
+          break;
+        }
+        const float xp = static_cast<float>(top.sample) * spacing;
+        const float s = ((fq + xq * xq) - (top.value + xp * xp)) / (2.0f * (xq - xp));
+        if (s <= top.start) {
+          if (--k >= 0) top = load(k);
+          continue;
+        }
+        store(k, top);
+        ++k;
+        top = Parabola{q, fq, feat_q, s};
         break;
       }
-      const int p = v(k);
-      const float xp = static_cast<float>(p) * spacing;
-      const float s = ((fq + xq * xq) - (in[p * stride] + xp * xp)) / (2.0f * (xq - xp));
-      if (s <= z(k)) {
-        --k;
-        continue;
-      }
-      ++k;
-      v(k) = q;
-      z(k) = s;
-      z(k + 1) = 3.0e38f;
-      break;
     }
   }
   if (k < 0) {
@@ -56,14 +99,21 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
     }
     return;
   }
+  store(k, top);
+  // The parabola lowest at each sample; the next one is loaded before it is needed.
   int j = 0;
+  Parabola here = load(0);
+  Parabola next = k > 0 ? load(1) : Parabola{0, 0.0f, -1, kEnd};
   for (int q = 0; q < n; ++q) {
     const float xq = static_cast<float>(q) * spacing;
-    while (z(j + 1) < xq) ++j;
-    const int p = v(j);
-    const float dx = xq - static_cast<float>(p) * spacing;
-    out[q * stride] = in[p * stride] + dx * dx;
-    feat_out[q * stride] = feat_in[p * stride];
+    while (next.start < xq) {
+      here = next;
+      ++j;
+      next = j < k ? load(j + 1) : Parabola{0, 0.0f, -1, kEnd};
+    }
+    const float dx = xq - static_cast<float>(here.sample) * spacing;
+    out[q * stride] = here.value + dx * dx;
+    feat_out[q * stride] = here.feature;
   }
 }
 

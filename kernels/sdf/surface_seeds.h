@@ -26,26 +26,30 @@ HVC_HD inline float level_value(const float* f, std::size_t idx, const SeedParam
   return std::log(fmaxf(v, 1e-30f)) - std::log(p.isovalue);
 }
 
+// Whether a voxel is inside (g > 0), by comparing the field with the isovalue: ln is increasing,
+// so no logarithm is taken for the test, which every voxel and its six neighbours make.
+HVC_HD inline bool voxel_inside(const float* f, std::size_t idx, const SeedParams& p) {
+  const float v = f[idx];
+  return p.log_space ? fmaxf(v, 1e-30f) > p.isovalue : v > p.isovalue;
+}
+
 // Writes d2 = 0 and feature = own index for a seed, d2 = -1 and feature = -1 otherwise, and the
 // seed point (world, bohr) for seeds. Returns whether the voxel is inside.
 HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<float>& geom,
                               const SeedParams& p, int i, int j, int k, float* d2, int* feature,
                               Vec3f* seed_point) {
   const std::size_t idx = voxel_index(d, i, j, k);
-  const float g = level_value(f, idx, p);
-  const bool inside = g > 0.0f;
-  bool seed = false;
-  float grad[3];
+  const bool inside = voxel_inside(f, idx, p);
   const int di[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  bool seed = false;
   for (int a = 0; a < 3; ++a) {
     const int ip = i + di[a][0], jp = j + di[a][1], kp = k + di[a][2];
     const int im = i - di[a][0], jm = j - di[a][1], km = k - di[a][2];
-    const bool has_p = voxel_in_bounds(d, ip, jp, kp), has_m = voxel_in_bounds(d, im, jm, km);
-    const float gp = has_p ? level_value(f, voxel_index(d, ip, jp, kp), p) : g;
-    const float gm = has_m ? level_value(f, voxel_index(d, im, jm, km), p) : g;
-    seed = seed || (has_p && ((gp > 0.0f) != inside)) || (has_m && ((gm > 0.0f) != inside));
-    const float span = static_cast<float>((has_p ? 1 : 0) + (has_m ? 1 : 0));
-    grad[a] = span > 0.0f ? (gp - gm) / span : 0.0f;
+    seed = seed ||
+           (voxel_in_bounds(d, ip, jp, kp) &&
+            voxel_inside(f, voxel_index(d, ip, jp, kp), p) != inside) ||
+           (voxel_in_bounds(d, im, jm, km) &&
+            voxel_inside(f, voxel_index(d, im, jm, km), p) != inside);
   }
   d2[idx] = seed ? 0.0f : -1.0f;
   feature[idx] = seed ? static_cast<int>(idx) : -1;
@@ -54,6 +58,18 @@ HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<fl
   if (!p.subvoxel) {
     seed_point[idx] = x;
     return inside;
+  }
+  // The level's central differences, only at seeds (a thin shell of the grid).
+  const float g = level_value(f, idx, p);
+  float grad[3];
+  for (int a = 0; a < 3; ++a) {
+    const int ip = i + di[a][0], jp = j + di[a][1], kp = k + di[a][2];
+    const int im = i - di[a][0], jm = j - di[a][1], km = k - di[a][2];
+    const bool has_p = voxel_in_bounds(d, ip, jp, kp), has_m = voxel_in_bounds(d, im, jm, km);
+    const float gp = has_p ? level_value(f, voxel_index(d, ip, jp, kp), p) : g;
+    const float gm = has_m ? level_value(f, voxel_index(d, im, jm, km), p) : g;
+    const float span = static_cast<float>((has_p ? 1 : 0) + (has_m ? 1 : 0));
+    grad[a] = span > 0.0f ? (gp - gm) / span : 0.0f;
   }
   // World gradient = inverse(axes)^T * index gradient.
   const Mat3<float>& inv = geom.inverse_axes;
@@ -73,48 +89,92 @@ HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<fl
   return inside;
 }
 
-// The exact distance from voxel (i, j, k) to the seed points of its feature and of its 26
-// neighbours' features (the correction pass of a feature transform); writes the best feature.
-HVC_HD inline void correct_feature(const int* feature_in, int* feature_out, const Vec3f* seed_point,
-                                   GridDims d, const GridGeometryT<float>& geom, int i, int j,
-                                   int k) {
-  const std::size_t idx = voxel_index(d, i, j, k);
-  const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
-  int best = feature_in[idx];
-  float best_d2 = 3.0e38f;
+// The nearest of voxel (i, j, k)'s own feature and its 26 neighbours' (the correction pass of a
+// feature transform: the seed voxel nearest a voxel's centre need not hold the nearest seed
+// point). nb.feature(di, dj, dk) gives a neighbour's feature (-1 outside the grid or for none)
+// and nb.seed(di, dj, dk) that feature's seed point: the CPU reads the volumes, the GPU a block's
+// tile of both in shared memory. Writes the squared distance to the chosen seed point (3e38 for
+// none).
+template <typename Neighbours>
+HVC_HD inline int nearest_feature(const Neighbours& nb, Vec3f x, float& best_d2) {
+  int best = nb.feature(0, 0, 0);
+  best_d2 = 3.0e38f;
   if (best >= 0) {
-    const Vec3f r = x - seed_point[best];
+    const Vec3f r = x - nb.seed(0, 0, 0);
     best_d2 = dot(r, r);
   }
+  int tried = best;  // neighbours mostly share a feature: each run of one is measured once
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       for (int dii = -1; dii <= 1; ++dii) {
-        if (!voxel_in_bounds(d, i + dii, j + dj, k + dk)) continue;
-        const int f = feature_in[voxel_index(d, i + dii, j + dj, k + dk)];
-        if (f < 0 || f == best) continue;
-        const Vec3f r = x - seed_point[f];
+        const int f = nb.feature(dii, dj, dk);
+        if (f < 0 || f == best || f == tried) continue;
+        tried = f;
+        const Vec3f r = x - nb.seed(dii, dj, dk);
         const float r2 = dot(r, r);
         if (r2 < best_d2) {
           best_d2 = r2;
           best = f;
         }
       }
-  feature_out[idx] = best;
+  return best;
 }
 
-// Signed distance of voxel (i, j, k) from its final feature; `empty_distance` where no seed
-// exists at all (an isovalue no voxel crosses): + outside everywhere, - inside everywhere.
+// Voxel (i, j, k)'s neighbours read from the whole volumes.
+struct VolumeNeighbours {
+  const int* features;
+  const Vec3f* seed_points;
+  GridDims d;
+  int i, j, k;
+  HVC_HD int feature(int di, int dj, int dk) const {
+    return voxel_in_bounds(d, i + di, j + dj, k + dk)
+               ? features[voxel_index(d, i + di, j + dj, k + dk)]
+               : -1;
+  }
+  HVC_HD Vec3f seed(int di, int dj, int dk) const { return seed_points[feature(di, dj, dk)]; }
+};
+
+// One correction pass at voxel (i, j, k) over the whole volume: writes its nearest feature.
+HVC_HD inline void correct_feature(const int* feature_in, int* feature_out, const Vec3f* seed_point,
+                                   GridDims d, const GridGeometryT<float>& geom, int i, int j,
+                                   int k) {
+  float d2;
+  feature_out[voxel_index(d, i, j, k)] =
+      nearest_feature(VolumeNeighbours{feature_in, seed_point, d, i, j, k},
+                      geom.world_from_index({float(i), float(j), float(k)}), d2);
+}
+
+// The signed distance of a voxel `d2` (squared) from its seed point, or `empty_distance` where no
+// seed exists at all (an isovalue no voxel crosses): + outside everywhere, - inside everywhere.
+HVC_HD inline float signed_distance(bool inside, int feature, float d2, float empty_distance) {
+  if (feature < 0) return inside ? -empty_distance : empty_distance;
+  const float dist = std::sqrt(d2);
+  return inside ? -dist : dist;
+}
+
+// The last correction pass and the signed distance in one: the distance to the nearest seed
+// point among the voxel's own feature and its neighbours'.
+template <typename Neighbours>
+HVC_HD inline float corrected_signed_distance(const Neighbours& nb, bool inside, Vec3f x,
+                                              float empty_distance) {
+  float d2;
+  const int best = nearest_feature(nb, x, d2);
+  return signed_distance(inside, best, d2, empty_distance);
+}
+
+// Signed distance of voxel (i, j, k) from its final feature (where no correction pass runs).
 HVC_HD inline float signed_distance_from_feature(const int* feature, const Vec3f* seed_point,
                                                  const float* f, const SeedParams& p, GridDims d,
                                                  const GridGeometryT<float>& geom,
                                                  float empty_distance, int i, int j, int k) {
   const std::size_t idx = voxel_index(d, i, j, k);
-  const bool inside = level_value(f, idx, p) > 0.0f;
   const int feat = feature[idx];
-  if (feat < 0) return inside ? -empty_distance : empty_distance;
-  const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
-  const float dist = length(x - seed_point[feat]);
-  return inside ? -dist : dist;
+  float d2 = 0.0f;
+  if (feat >= 0) {
+    const Vec3f r = geom.world_from_index({float(i), float(j), float(k)}) - seed_point[feat];
+    d2 = dot(r, r);
+  }
+  return signed_distance(voxel_inside(f, idx, p), feat, d2, empty_distance);
 }
 
 }  // namespace hvc

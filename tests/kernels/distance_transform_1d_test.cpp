@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -37,10 +38,11 @@ TEST(NearestSeedOnLine, EqualsTheLowerEnvelopeScanForSparseDenseAndEmptyLines) {
       const float spacing = 0.137f;
       const Line l = random_line(rng, n, share);
       std::vector<float> out(n);
-      std::vector<int> feat_out(n), v(n);
-      std::vector<float> z(n + 1);
+      std::vector<int> feat_out(n), samples(n), features(n);
+      std::vector<float> values(n), starts(n);
       squared_distance_line(l.f.data(), l.feature.data(), out.data(), feat_out.data(), 1, n,
-                            spacing, v.data(), z.data());
+                            spacing,
+                            {samples.data(), values.data(), features.data(), starts.data()});
       // The seeds, shuffled: the minimum does not depend on their order.
       std::vector<float> f;
       std::vector<int> where;
@@ -76,6 +78,52 @@ TEST(NearestSeedOnLine, BreaksExactTiesTowardTheLowestSample) {
   float d2;
   EXPECT_EQ(nearest_seed_on_line(f.data(), where.data(), 2, 4, 1.0f, d2), 2);
   EXPECT_FLOAT_EQ(d2, 4.5f);
+}
+
+// As the CUDA backend runs it: lines interleaved in memory and their scratch interleaved too
+// (stride = the line count), with long runs of samples where one parabola stays lowest and
+// stretches where each new sample pops the ones before it.
+TEST(LowerEnvelopeScan, GivesEachSamplesNearestSeedOnInterleavedLinesAndScratch) {
+  std::mt19937 rng(11);
+  constexpr int kLines = 3, kN = 97;
+  const float spacing = 0.21f;
+  std::vector<float> in(kLines * kN), out(kLines * kN);
+  std::vector<int> feat_in(kLines * kN), feat_out(kLines * kN);
+  std::vector<int> samples(kLines * kN), features(kLines * kN);
+  std::vector<float> values(kLines * kN), starts(kLines * kN);
+  for (int line = 0; line < kLines; ++line) {
+    Line l = random_line(rng, kN, line == 0 ? 0.05 : 0.6);
+    l.f[40] = 1.5f;  // at least one seed on every line
+    l.feature[40] = 1040;
+    for (int q = 0; q < kN; ++q) {
+      // Line 2 falls steeply: every new seed sits below the envelope's last parabolas.
+      in[line + q * kLines] = line == 2 && l.f[q] >= 0.0f ? float(kN - q) : l.f[q];
+      feat_in[line + q * kLines] = l.feature[q];
+    }
+  }
+  for (int line = 0; line < kLines; ++line) {
+    squared_distance_line(in.data() + line, feat_in.data() + line, out.data() + line,
+                          feat_out.data() + line, kLines, kN, spacing,
+                          {samples.data() + line, values.data() + line, features.data() + line,
+                           starts.data() + line, kLines});
+  }
+  for (int line = 0; line < kLines; ++line)
+    for (int q = 0; q < kN; ++q) {
+      float best = -1.0f;
+      for (int p = 0; p < kN; ++p) {
+        const float fp = in[line + p * kLines];
+        if (fp < 0.0f) continue;
+        const float dx = float(q - p) * spacing;
+        if (best < 0.0f || fp + dx * dx < best) best = fp + dx * dx;
+      }
+      const float got = out[line + q * kLines];
+      ASSERT_NEAR(got, best, 1e-5f * (1.0f + best)) << "line " << line << " sample " << q;
+      // The feature is that of a seed at this distance.
+      const int p = feat_out[line + q * kLines] - 1000;
+      ASSERT_GE(p, 0);
+      const float dx = float(q - p) * spacing;
+      EXPECT_NEAR(in[line + p * kLines] + dx * dx, got, 1e-5f * (1.0f + got));
+    }
 }
 
 }  // namespace
