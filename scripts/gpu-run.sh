@@ -7,7 +7,7 @@
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
 #   memcheck.log   compute-sanitizer memcheck over the CUDA tests (memcheck part)
 #   profile.log    ncu over the EDT's and the light sweep's kernels (profile part)
-#   bash scripts/gpu-run.sh [BUNDLE_DIR|BUNDLE.tar.xz] [tests,memcheck,quick,bench,cpubench,stream,pool,accuracy,devices,profile]
+#   bash scripts/gpu-run.sh [BUNDLE_DIR|BUNDLE.tar.xz] [tests,memcheck,quick,bench,cpubench,stream,pool,workers,accuracy,devices,profile]
 # (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
 # on the GPU host)
 set -uo pipefail
@@ -100,6 +100,17 @@ if has stream; then
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
 fi
 
+if has workers; then
+  # Where 200 independent 720p30 sessions stop (issue 15): a 720p frame's GPU time, then the
+  # sessions against the render workers that keep frames in flight (the default is 4 per device).
+  run "$bin/hvcast-bench" render --backend cuda --size 1280x720 --repeat 20
+  for w in 4 8 12 16; do
+    run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \
+      --clients 150,200,250 --encode-threads 14 --jpeg-from gpu --render-workers $w
+  done
+  grep -E '^=====|^SDF skipping|sessions sustained|sessions 1280x720' "$out/bench.log" | tail -n 30
+fi
+
 if has devices; then
   # Several GPUs (issue 23): independent 720p30 sessions on 1, 2, 4 and 8 of the host's devices
   # (goal: linear within 10 %), then one shared 1080p60 session's viewers on all of them.
@@ -119,7 +130,7 @@ fi
 if has profile; then
   # Where the EDT's and the light sweep's kernel time goes: ncu's speed-of-light, occupancy and
   # launch sections for one distance transform's kernels and two tile launches of the sweep.
-  for what in "seed_kernel|edt_|correct_kernel|finalize_kernel 7" "light_tile_kernel 2"; do
+  for what in "seed_kernel|edt_|correct_|finalize_kernel 6" "light_tile_kernel 2"; do
     set -- $what
     timeout 300 ncu -k "regex:$1" --launch-count "$2" --section SpeedOfLight --section Occupancy \
       --section LaunchStats "$bin/hvcast-bench" sdf --backend cuda --size 256 --repeat 1 \
@@ -145,7 +156,7 @@ if has quick; then
       --viewers 500 --encode-threads 14 --share-frames $share
   done
   timeout 120 compute-sanitizer --tool memcheck "$bin/hvcast_core_tests" --gtest_brief=1 \
-    --gtest_filter='LightSweep*:*RenderOutputs*:*Warp*:*Primitive*:*Resident*' \
+    --gtest_filter='LightSweep*:*RenderOutputs*:*Warp*:*Primitive*:*Resident*:*DistanceTransform*' \
     > "$out/memcheck.log" 2>&1 || status=1
   grep -E 'ERROR SUMMARY|API error|PASSED|FAILED' "$out/memcheck.log" | sort | uniq -c | head
   grep -E '^=====|^(EDT|sweep|re-eval)|speed-up|waiting for|one client|sessions sustained|viewers fed|not sustained' \

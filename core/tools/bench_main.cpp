@@ -4,6 +4,7 @@
 // volume for axis-aligned and oblique light, and the built-in scene's re-evaluation after a time
 // change. Times: median (min..max) of R runs; GPU kernel times exclude transfers and name the card.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "core/scene/evaluator.h"
 #include "core/tools/bench_util.h"
 #include "core/util/numbers.h"
+#include "kernels/lighting/light_sweep.h"
 #include "kernels/sdf/sdf_primitives.h"
 
 namespace {
@@ -105,6 +107,21 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
     return out->wait_ready();
   };
   const bool device = backend.kind() == hvc::BackendKind::kCuda;
+  // Error against the exact distance, in voxels: within two voxels of the surface (what
+  // rendering and skipping lean on most) and within eight.
+  auto errors = [&](const std::vector<float>& sdf, double band) {
+    double sum = 0, worst = 0, over = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < sdf.size(); ++i) {
+      if (std::fabs(exact[i]) > band * h) continue;
+      const double e = (sdf[i] - exact[i]) / h;
+      sum += std::fabs(e);
+      worst = std::max(worst, std::fabs(e));
+      over = std::max(over, e);
+      ++count;
+    }
+    return std::array<double, 3>{sum / std::max(count, 1), worst, over};
+  };
   for (const bool subvoxel : {true, false}) {
     hvc::DistanceTransformSettings s;
     s.seeds.isovalue = 1e-3f;
@@ -115,21 +132,32 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
                     result);
     });
     const std::vector<float>& sdf = result->values();
-    double sum = 0, worst = 0, over = 0;
-    int count = 0;
-    for (std::size_t i = 0; i < sdf.size(); ++i) {
-      if (std::fabs(exact[i]) > 2 * h) continue;
-      const double e = (sdf[i] - exact[i]) / h;
-      sum += std::fabs(e);
-      worst = std::max(worst, std::fabs(e));
-      over = std::max(over, e);
-      ++count;
-    }
-    char extra[160];
+    const auto near = errors(sdf, 2), band = errors(sdf, 8);
+    char extra[200];
     std::snprintf(extra, sizeof extra,
-                  "near-surface error mean %.4f max %.4f voxel (largest overestimate %.4f)",
-                  sum / count, worst, over);
+                  "near-surface error mean %.4f max %.4f voxel (largest overestimate %.4f), "
+                  "within 8 voxels mean %.4f max %.4f; %d correction passes",
+                  near[0], near[1], near[2], band[0], band[1], s.correction_passes);
     print_row(subvoxel ? "EDT, sub-voxel seeds" : "EDT, binary mask (voxel seeds)", t, extra);
+    if (subvoxel) {
+      // What accuracy costs in time: fewer correction passes over the 26 neighbours than the
+      // default's, with the error near the surface and within eight voxels.
+      for (int passes : {1, 0}) {
+        hvc::DistanceTransformSettings fewer = s;
+        fewer.correction_passes = passes;
+        hvc::VolumePtr made;
+        const auto tp = time_runs(repeat, backend, [&] {
+          return run_op([&] { return backend.make_signed_distance(**resident_field, fewer); },
+                        false, made);
+        });
+        const auto e2 = errors(made->values(), 2), e8 = errors(made->values(), 8);
+        std::snprintf(extra, sizeof extra,
+                      "%d correction pass%s: error mean %.4f max %.4f (2 voxels), mean %.4f max "
+                      "%.4f (8 voxels)",
+                      passes, passes == 1 ? "" : "es", e2[0], e2[1], e8[0], e8[1]);
+        print_row("EDT, sub-voxel seeds", tp, extra);
+      }
+    }
     if (device && subvoxel) {
       hvc::VolumePtr copied;
       const auto th = time_runs(repeat, backend, [&] {
@@ -168,10 +196,12 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
         return run_op([&] { return b.make_transmittance(**input, dir); }, host, made);
       });
     };
+    hvc::LightSweep planned;
+    if (!hvc::plan_light_sweep(l.geometry, l.dims, dir, planned)) std::exit(1);
     char tiles[96];
-    std::snprintf(tiles, sizeof tiles,
-                  "tiles of %d slices per launch, one CUDA graph, device to device",
-                  hvc::BackendOptions{}.cuda_sweep_slices_per_launch);
+    std::snprintf(
+        tiles, sizeof tiles, "tiles of %d slices per launch, one CUDA graph, device to device",
+        hvc::plan_sweep_launch(planned, hvc::BackendOptions{}.cuda_sweep_slices_per_launch).slices);
     print_row(name, sweep(backend, false), device ? tiles : "");
     if (!device) continue;
     const std::vector<float> tiled = made->values();
@@ -185,6 +215,18 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
       std::snprintf(text, sizeof text, "; largest difference from the tiles %.3g", most);
       return std::string(text);
     };
+    // Other slice counts per launch, to show the default's place: more slices mean fewer
+    // launches but, for a light that leans, larger halos made again.
+    for (int asked : {4, 12, 16}) {
+      auto other =
+          hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_sweep_slices_per_launch = asked});
+      if (!other.ok()) continue;
+      const auto t = sweep(**other, false);
+      char text[96];
+      std::snprintf(text, sizeof text, "tiles of %d slices per launch (another schedule)",
+                    hvc::plan_sweep_launch(planned, asked).slices);
+      print_row(name, t, text + differs());
+    }
     if (baselines.slice_graph != nullptr) {
       const auto t = sweep(*baselines.slice_graph, false);
       print_row(name, t, "a launch per slice, one CUDA graph (baseline)" + differs());

@@ -217,7 +217,8 @@ int main(int argc, char** argv) {
         });
       }
       for (auto& t : threads) t.join();
-      double min_fps = 1e9, mean_fps = 0;
+      double min_fps = 1e9, mean_fps = 0, kernel_ms = 0, encode_ms = 0, seconds_measured = 0;
+      long long frames = 0;
       std::vector<double> all;
       int errors = 0;
       for (const auto& r : results) {
@@ -225,6 +226,10 @@ int main(int argc, char** argv) {
         mean_fps += r.fps() / n;
         all.insert(all.end(), r.latency_ms.begin(), r.latency_ms.end());
         errors += r.ok ? 0 : 1;
+        kernel_ms += r.kernel_ms;
+        encode_ms += r.encode_ms;
+        frames += r.frames;
+        seconds_measured = std::max(seconds_measured, r.seconds);
       }
       const double p99 = percentile(all, 0.99);
       const bool pass = errors == 0 && min_fps >= 0.9 * fps_target && p99 < p99_limit;
@@ -234,6 +239,14 @@ int main(int argc, char** argv) {
           "p99 %.2f ms, %d errors: %s\n",
           n, size.width, size.height, fps_target, min_fps, mean_fps, percentile(all, 0.5), p99,
           errors, pass ? "sustained" : "not sustained");
+      // How busy the device was: the frames' kernel time per second of the run (1000 ms: one
+      // GPU's worth, unless kernels of several streams overlap), and encoding per frame.
+      if (gpu && frames > 0 && seconds_measured > 0) {
+        std::printf(
+            "      render kernels %.0f ms per second of the run (%.3f ms per frame), JPEG %.3f ms "
+            "per frame\n",
+            kernel_ms / seconds_measured, kernel_ms / double(frames), encode_ms / double(frames));
+      }
       if (!pass) break;
     }
     std::printf("sessions sustained at %.0f fps with p99 < %.0f ms: %d (of those tried)\n",

@@ -42,6 +42,9 @@ struct ClientResult {
   double seconds = 0;
   std::vector<double> latency_ms;
   std::uint64_t skipped = 0;
+  // Over the measured frames: the server's GPU kernel time (negative per frame on the CPU) and
+  // JPEG encoding time, as each frame's timings report them.
+  double kernel_ms = 0, encode_ms = 0;
   bool ok = true;
   std::string error;
   double fps() const { return seconds > 0 ? frames / seconds : 0; }
@@ -92,8 +95,12 @@ inline ClientResult run_client(std::shared_ptr<grpc::Channel> channel, const v1:
   while (stream->Read(&e)) {
     if (!e.has_frame()) continue;
     const auto now = Clock::now();
-    if (now >= measure_from && now <= end) ++frames_after;
     const auto& f = e.frame();
+    if (now >= measure_from && now <= end) {
+      ++frames_after;
+      r.kernel_ms += f.timings().kernel_ms();
+      r.encode_ms += f.timings().encode_ms();
+    }
     r.skipped = f.frames_skipped();
     if (f.update_sequence() > last && f.update_client_time_us() > 0) {
       last = f.update_sequence();
