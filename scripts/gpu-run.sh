@@ -102,7 +102,7 @@ fi
 
 if has workers; then
   # Where 200 independent 720p30 sessions stop (issue 15): a 720p frame's GPU time, then the
-  # sessions against the render workers that keep frames in flight (the default is 4 per device).
+  # sessions against the render workers that keep frames in flight (the default is 8 per device).
   run "$bin/hvcast-bench" render --backend cuda --size 1280x720 --repeat 20
   for w in 4 8 12 16; do
     run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \

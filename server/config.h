@@ -25,6 +25,10 @@ inline Status check_replica_id(std::string_view name) {
                           quote_input(name));
 }
 
+// Render workers per CUDA device where the configuration leaves it open: each renders on its own
+// stream, so this many frames are in flight on a device at once.
+constexpr int kCudaRenderWorkers = 8;
+
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   std::string metrics_listen;  // HOST:PORT for Prometheus' /metrics (HTTP); empty: none
@@ -51,7 +55,7 @@ struct ServerConfig {
   int refine_after_ms = 120;  // camera still this long: a FINAL frame follows
   int pipeline_depth = 3;     // frames of one session rendering or encoding at once
   int encode_threads = 0;     // 0: half the cores, at least 2
-  int render_workers = 0;     // 0: 4 on CUDA (each renders on its own stream), 1 on the CPU
+  int render_workers = 0;     // 0: kCudaRenderWorkers per CUDA device, 1 on the CPU
   int batch_workers = 1;      // render workers of the batch lane (RenderFrame, RenderSequence)
   // The most trilinear samples one frame may take by its bound (see above); 0: the backend's
   // default. A frame over it is refused with RESOURCE_EXHAUSTED.

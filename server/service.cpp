@@ -89,10 +89,14 @@ HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, DevicePool& dev
   const unsigned cores = std::max(2u, std::thread::hardware_concurrency());
   const int encoders = config_.encode_threads > 0 ? config_.encode_threads
                                                   : static_cast<int>(std::max(2u, cores / 2));
-  // Per device by default: four on CUDA (each renders on its own stream), one on the CPU.
-  const int renderers = config_.render_workers > 0
-                            ? config_.render_workers
-                            : devices.size() * (devices.kind() == BackendKind::kCuda ? 4 : 1);
+  // Per device by default: eight on CUDA (each renders on its own stream), one on the CPU.
+  // Near the device's limit, frames in flight decide latency: on an H100 150 sessions at 720p30
+  // had p50 50 ms with four workers and 15 ms with eight; twelve and sixteen did no better
+  // (docs/gpu-results/2026-12-21-h100-c69bccd).
+  const int renderers =
+      config_.render_workers > 0
+          ? config_.render_workers
+          : devices.size() * (devices.kind() == BackendKind::kCuda ? kCudaRenderWorkers : 1);
   pipeline_ = std::make_unique<FramePipeline>(renderers, config_.batch_workers, encoders, metrics_,
                                               pool_, config_.planar_jpeg);
   sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_, devices_);

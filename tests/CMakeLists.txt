@@ -77,10 +77,11 @@ add_executable(hvcast_server_tests
   server/metrics_test.cpp
   server/replica_test.cpp
   server/device_pool_test.cpp
+  server/tools/bench_stream_cli_test.cpp
   fuzz/replay_test.cpp
   client/client_cli_test.cpp
 )
-add_dependencies(hvcast_server_tests hvcast-client hvcast-soak)
+add_dependencies(hvcast_server_tests hvcast-client hvcast-soak hvcast-bench-stream)
 target_link_libraries(hvcast_server_tests PRIVATE hvcast::server Boost::headers hvcast::oggopus hvcast_fuzz_bodies
   GTest::gtest_main)
 target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")

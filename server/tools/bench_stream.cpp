@@ -42,11 +42,17 @@ using hvc::streamtest::orbit_camera;
 using hvc::streamtest::percentile;
 using hvc::streamtest::run_client;
 
-std::vector<int> parse_list(const std::string& text) {
+// "10,25,50" (--clients, --viewers): counts from 1 to 100000.
+hvc::StatusOr<std::vector<int>> parse_list(std::string_view flag, const std::string& text) {
   std::vector<int> out;
   std::stringstream ss(text);
   std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(std::stoi(item));
+  while (std::getline(ss, item, ',')) {
+    HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, item, 1, 100000));
+    out.push_back(static_cast<int>(n));
+  }
+  if (out.empty())
+    return hvc::invalid_argument(std::string(flag) + " needs a list such as 10,25,50");
   return out;
 }
 
@@ -66,7 +72,7 @@ int main(int argc, char** argv) {
   hvc::BackendKind kind = hvc::BackendKind::kAuto;
   hvc::ImageSize size{0, 0};
   double seconds = 4, rate = 0, p99_limit = 50, fps_target = 30;
-  std::string clients = "10,25,50,100", viewers = "10,50,100,200";
+  std::vector<int> clients = {10, 25, 50, 100}, viewers = {10, 50, 100, 200};
   int encode_threads = 0, render_workers = 0;
   bool planar = true;
   bool share_frames = true;             // ServerConfig::share_frame_bytes
@@ -90,19 +96,33 @@ int main(int argc, char** argv) {
       s = z.status();
       if (z.ok()) size = *z;
     } else if (flag == "--seconds") {
-      seconds = std::stod(std::string(*v));
+      auto x = hvc::parse_number_arg(flag, *v);
+      s = x.status();
+      if (x.ok()) seconds = *x;
     } else if (flag == "--update-rate") {
-      rate = std::stod(std::string(*v));
+      auto x = hvc::parse_number_arg(flag, *v);
+      s = x.status();
+      if (x.ok()) rate = *x;
     } else if (flag == "--fps") {
-      fps_target = std::stod(std::string(*v));
+      auto x = hvc::parse_number_arg(flag, *v);
+      s = x.status();
+      if (x.ok()) fps_target = *x;
     } else if (flag == "--p99-ms") {
-      p99_limit = std::stod(std::string(*v));
+      auto x = hvc::parse_number_arg(flag, *v);
+      s = x.status();
+      if (x.ok()) p99_limit = *x;
     } else if (flag == "--clients") {
-      clients = *v;
+      auto l = parse_list(flag, std::string(*v));
+      s = l.status();
+      if (l.ok()) clients = *l;
     } else if (flag == "--viewers") {
-      viewers = *v;
+      auto l = parse_list(flag, std::string(*v));
+      s = l.status();
+      if (l.ok()) viewers = *l;
     } else if (flag == "--encode-threads") {
-      encode_threads = std::stoi(std::string(*v));
+      auto x = hvc::parse_integer_arg(flag, *v, 1, 256);
+      s = x.status();
+      if (x.ok()) encode_threads = static_cast<int>(*x);
     } else if (flag == "--devices") {
       devices = *v;
     } else if (flag == "--share-frames") {
@@ -112,7 +132,9 @@ int main(int argc, char** argv) {
       }
       share_frames = *v == "on";
     } else if (flag == "--render-workers") {
-      render_workers = std::stoi(std::string(*v));
+      auto x = hvc::parse_integer_arg(flag, *v, 1, 256);
+      s = x.status();
+      if (x.ok()) render_workers = static_cast<int>(*x);
     } else if (flag == "--jpeg-from") {
       if (*v != "gpu" && *v != "yuv" && *v != "rgb") {
         s = hvc::invalid_argument("--jpeg-from must be gpu, yuv or rgb, not '" + std::string(*v) +
@@ -207,7 +229,7 @@ int main(int argc, char** argv) {
   } else if (mode == "many") {
     if (size.width == 0) size = gpu ? hvc::ImageSize{1280, 720} : hvc::ImageSize{320, 240};
     int sustained = 0;
-    for (int n : parse_list(clients)) {
+    for (int n : clients) {
       std::vector<ClientResult> results(static_cast<std::size_t>(n));
       std::vector<std::thread> threads;
       for (int i = 0; i < n; ++i) {
@@ -254,7 +276,7 @@ int main(int argc, char** argv) {
   } else {
     if (size.width == 0) size = gpu ? hvc::ImageSize{1920, 1080} : hvc::ImageSize{320, 240};
     int fed = 0;
-    for (int n : parse_list(viewers)) {
+    for (int n : viewers) {
       v1::CreateSessionRequest create;
       create.set_scene("hcn-hnc");
       create.mutable_image()->set_width(size.width);
