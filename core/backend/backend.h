@@ -199,6 +199,12 @@ struct BackendOptions {
   // On by default: the H200 run of 2026-12-17 measured 0.69x the software filter's kernel
   // time at the same RMSE against the reference (0.00447 vs 0.00446; docs/render.md).
   bool cuda_textures = true;
+  // The render kernel's registers capped so that this many blocks of 128 threads fit an SM
+  // (4, 6 or 8; kernels/cuda/render.cuh), or 0 for the compiler's own count (168 registers, 3
+  // blocks). More warps hide the march's latency; fewer registers may spill. hvcast-bench render
+  // measures each beside the default: on an H200, 6 (80 registers) took 0.88x the compiler's
+  // kernel time at 720p and 0.93x at 1080p for the same image; 4 made no difference.
+  int cuda_render_min_blocks = 6;
   // The distance transform's x pass as a block per line over the line's seeds (coalesced)
   // instead of the scan's thread per line (which strides by a row); off only to measure it.
   bool cuda_edt_block_lines = true;

@@ -482,6 +482,10 @@ class CudaBackend final : public Backend {
            (node_->device > 0 ? "device " + std::to_string(node_->device) + ", " : "") +
            prop_.name + ", sm_" + std::to_string(prop_.major) + std::to_string(prop_.minor) +
            (options_.cuda_textures ? ", hardware-filtered textures" : "") +
+           (options_.cuda_render_min_blocks > 0
+                ? ", registers for " + std::to_string(options_.cuda_render_min_blocks) +
+                      " render blocks an SM"
+                : "") +
            (nvjpeg_ ? ", JPEG by nvJPEG" : "") + ")";
   }
   std::string jpeg_encoder() const override { return nvjpeg_ ? "nvjpeg" : ""; }
@@ -883,10 +887,28 @@ class CudaBackend final : public Backend {
 
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(slot.begin, st));
     const dim3 block(16, 8);
+    static_assert(16 * 8 == cuda::kRenderBlockThreads);
     const dim3 grid((w + block.x - 1) / block.x, (h + block.y - 1) / block.y);
     auto launch = [&](auto volumes) {
-      cuda::render_kernel<<<grid, block, 0, st>>>(
-          rp, volumes, slot.rgb8.ptr, formats.rgb_float ? slot.rgb.ptr : nullptr, slot.samples.ptr);
+      using V = decltype(volumes);
+      float* rgb = formats.rgb_float ? slot.rgb.ptr : nullptr;
+      switch (options_.cuda_render_min_blocks) {
+        case 4:
+          cuda::render_kernel_bounded<V, 4>
+              <<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb, slot.samples.ptr);
+          break;
+        case 6:
+          cuda::render_kernel_bounded<V, 6>
+              <<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb, slot.samples.ptr);
+          break;
+        case 8:
+          cuda::render_kernel_bounded<V, 8>
+              <<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb, slot.samples.ptr);
+          break;
+        default:
+          cuda::render_kernel<<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb,
+                                                      slot.samples.ptr);
+      }
     };
     auto data_of = [&](const NodeVolume& v) { return device.at(&v).data; };
     auto texture_of = [&](const NodeVolume& v) { return device.at(&v).texture; };
@@ -1020,6 +1042,11 @@ int cuda_device_count() {
 }
 
 StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& options) {
+  const int blocks = options.cuda_render_min_blocks;
+  if (blocks != 0 && blocks != 4 && blocks != 6 && blocks != 8) {
+    return invalid_argument("cuda_render_min_blocks must be 0, 4, 6 or 8, not " +
+                            std::to_string(options.cuda_render_min_blocks));
+  }
   const int count = cuda_device_count();
   if (count == 0) {
     return failed_precondition("the CUDA backend was asked for, but no CUDA device is present");

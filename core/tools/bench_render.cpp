@@ -326,6 +326,26 @@ int bench_render(int argc, char** argv) {
         "hardware-filtered textures (default): %.2fx the software filter's time at RMSE %.5f vs "
         "%.5f\n",
         b / c, skipping.rmse, software.rmse);
+    // Registers against occupancy: the render kernel with the compiler's own register count and
+    // capped for 4, 6 and 8 blocks an SM, beside the default (the same image expected).
+    for (int blocks : {0, 4, 6, 8}) {
+      if (blocks == BackendOptions{}.cuda_render_min_blocks) continue;
+      BackendOptions capped;
+      capped.cuda_render_min_blocks = blocks;
+      auto other = make_backend(BackendKind::kCuda, capped);
+      exit_on_error(other.status(), "register-capped CUDA backend");
+      SceneRenderer other_renderer(shared, **other);
+      const Measured m = measure(other_renderer, r, reference->pixels.rgb, o.repeat);
+      char name[64];
+      if (blocks == 0) {
+        std::snprintf(name, sizeof name, "SDF skipping, compiler's registers");
+      } else {
+        std::snprintf(name, sizeof name, "SDF skipping, regs for %d blocks/SM", blocks);
+      }
+      print(name, m, pixels);
+      std::printf("%s: %.2fx the default's kernel time at RMSE %.5f vs %.5f\n", name + 14,
+                  m.kernel.median / std::max(skipping.kernel.median, 1e-9), m.rmse, skipping.rmse);
+    }
   }
   return 0;
 }

@@ -24,6 +24,24 @@ TEST(Backend, AsksForCudaWithoutADeviceIsAClearError) {
   EXPECT_EQ((*fallback)->kind(), BackendKind::kCpu);
 }
 
+TEST(Backend, RefusesARenderRegisterCapItHasNoKernelForWithOrWithoutADevice) {
+  if (!cuda_compiled()) GTEST_SKIP() << "this build has no CUDA backend";
+  for (int blocks : {-1, 1, 5, 7, 12}) {
+    auto b = make_backend(BackendKind::kCuda, {.cuda_render_min_blocks = blocks});
+    ASSERT_FALSE(b.ok()) << blocks;
+    EXPECT_EQ(b.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(b.status().message().find("cuda_render_min_blocks must be 0, 4, 6 or 8, not " +
+                                        std::to_string(blocks)),
+              std::string::npos)
+        << b.status().message();
+  }
+  if (cuda_device_count() == 0) return;  // the accepted values need a device to be made
+  for (int blocks : {0, 4, 6, 8}) {
+    auto b = make_backend(BackendKind::kCuda, {.cuda_render_min_blocks = blocks});
+    EXPECT_TRUE(b.ok()) << blocks << ": " << b.status().message();
+  }
+}
+
 std::vector<float> random_volume(GridDims d, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::vector<float> v(d.count());
