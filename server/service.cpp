@@ -92,7 +92,7 @@ HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, DevicePool& dev
   // Per device by default: eight on CUDA (each renders on its own stream), one on the CPU.
   // Near the device's limit, frames in flight decide latency: on an H100 150 sessions at 720p30
   // had p50 50 ms with four workers and 15 ms with eight; twelve and sixteen did no better
-  // (docs/gpu-results/2026-12-21-h100-c69bccd).
+  // (docs/gpu-results/2026-12-21-h100-6ce541e).
   const int renderers =
       config_.render_workers > 0
           ? config_.render_workers
