@@ -181,6 +181,10 @@ int cuda_device_count();
 // How the CUDA backend launches (the CPU backend has no options).
 enum class CpuPackets { kBest, kAvx2, kOff };
 
+// The register caps the CUDA render kernel is built for (BackendOptions::cuda_render_min_blocks):
+// 0, the compiler's own count, or registers for that many blocks of 128 threads an SM.
+inline constexpr int kCudaRenderMinBlocksChoices[] = {0, 4, 6, 8};
+
 struct BackendOptions {
   // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
   // instead of a launch per slice; off only to measure what the graph saves.
@@ -204,7 +208,7 @@ struct BackendOptions {
   // blocks). More warps hide the march's latency; fewer registers may spill. hvcast-bench render
   // measures each beside the default: on an H200, 6 (80 registers) took 0.88x the compiler's
   // kernel time at 720p and 0.93x at 1080p for the same image; 4 made no difference.
-  int cuda_render_min_blocks = 6;
+  int cuda_render_min_blocks = 6;  // one of kCudaRenderMinBlocksChoices
   // The distance transform's x pass as a block per line over the line's seeds (coalesced)
   // instead of the scan's thread per line (which strides by a row); off only to measure it.
   bool cuda_edt_block_lines = true;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <iterator>
 #include <list>
 #include <map>
 #include <memory>
@@ -617,11 +618,9 @@ class CudaBackend final : public Backend {
     HVC_ASSIGN_OR_RETURN(const float* sigma, device_input(input, uploaded));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
     float* t = out->data();
-    // A thread per voxel of a tile's region (its halo included) up to a block's 1024; see
-    // light_tile_kernel.
     const int per_launch = std::clamp(options_.cuda_sweep_slices_per_launch, 0, 16);
     const SweepLaunchPlan plan = plan_sweep_launch(sweep, std::max(per_launch, 1));
-    // light_tile_kernel makes one region voxel per thread.
+    // light_tile_kernel makes one voxel of a tile's region (its halo included) per thread.
     if (plan.region_cells > 1024)
       return internal_error("light sweep: a tile's region exceeds a block");
     const auto tile_threads = static_cast<unsigned>((plan.region_cells + 31) / 32 * 32);
@@ -891,23 +890,20 @@ class CudaBackend final : public Backend {
     const dim3 grid((w + block.x - 1) / block.x, (h + block.y - 1) / block.y);
     auto launch = [&](auto volumes) {
       using V = decltype(volumes);
-      float* rgb = formats.rgb_float ? slot.rgb.ptr : nullptr;
-      switch (options_.cuda_render_min_blocks) {
+      auto run = [&](auto kernel) {
+        kernel<<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr,
+                                       formats.rgb_float ? slot.rgb.ptr : nullptr,
+                                       slot.samples.ptr);
+      };
+      switch (options_.cuda_render_min_blocks) {  // one of kCudaRenderMinBlocksChoices
         case 4:
-          cuda::render_kernel_bounded<V, 4>
-              <<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb, slot.samples.ptr);
-          break;
+          return run(cuda::render_kernel_bounded<V, 4>);
         case 6:
-          cuda::render_kernel_bounded<V, 6>
-              <<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb, slot.samples.ptr);
-          break;
+          return run(cuda::render_kernel_bounded<V, 6>);
         case 8:
-          cuda::render_kernel_bounded<V, 8>
-              <<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb, slot.samples.ptr);
-          break;
+          return run(cuda::render_kernel_bounded<V, 8>);
         default:
-          cuda::render_kernel<<<grid, block, 0, st>>>(rp, volumes, slot.rgb8.ptr, rgb,
-                                                      slot.samples.ptr);
+          return run(cuda::render_kernel<V>);
       }
     };
     auto data_of = [&](const NodeVolume& v) { return device.at(&v).data; };
@@ -1042,8 +1038,9 @@ int cuda_device_count() {
 }
 
 StatusOr<std::unique_ptr<Backend>> make_cuda_backend(const BackendOptions& options) {
-  const int blocks = options.cuda_render_min_blocks;
-  if (blocks != 0 && blocks != 4 && blocks != 6 && blocks != 8) {
+  const auto& choices = kCudaRenderMinBlocksChoices;
+  if (std::find(std::begin(choices), std::end(choices), options.cuda_render_min_blocks) ==
+      std::end(choices)) {
     return invalid_argument("cuda_render_min_blocks must be 0, 4, 6 or 8, not " +
                             std::to_string(options.cuda_render_min_blocks));
   }

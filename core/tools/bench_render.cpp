@@ -328,7 +328,7 @@ int bench_render(int argc, char** argv) {
         b / c, skipping.rmse, software.rmse);
     // Registers against occupancy: the render kernel with the compiler's own register count and
     // capped for 4, 6 and 8 blocks an SM, beside the default (the same image expected).
-    for (int blocks : {0, 4, 6, 8}) {
+    for (int blocks : kCudaRenderMinBlocksChoices) {
       if (blocks == BackendOptions{}.cuda_render_min_blocks) continue;
       BackendOptions capped;
       capped.cuda_render_min_blocks = blocks;

@@ -159,10 +159,11 @@ HVC_HD inline void sweep_halo(float g, int slices, int t0, int tile, int n, int&
 }
 
 // The most voxels a tile's region spans along an axis where the step toward the light moves by
-// g voxels: the tile and a halo of `slices` on one side where the light leans, else the one voxel
-// below at the grid's upper border (sweep_halo).
+// g voxels: sweep_halo's halo for a tile at the grid's upper border, where it is largest.
 HVC_HD inline int sweep_region_extent(float g, int tile, int slices) {
-  return tile + (g != 0.0f ? slices : 1);
+  int below = 0, above = 0;
+  sweep_halo(g, slices, 0, tile, tile, below, above);
+  return tile + below + above;
 }
 
 HVC_HD inline SweepTile sweep_tile(const LightSweep& s, int a0, int b0, int tile_a, int tile_b,

@@ -36,7 +36,7 @@ TEST(Backend, RefusesARenderRegisterCapItHasNoKernelForWithOrWithoutADevice) {
         << b.status().message();
   }
   if (cuda_device_count() == 0) return;  // the accepted values need a device to be made
-  for (int blocks : {0, 4, 6, 8}) {
+  for (int blocks : kCudaRenderMinBlocksChoices) {
     auto b = make_backend(BackendKind::kCuda, {.cuda_render_min_blocks = blocks});
     EXPECT_TRUE(b.ok()) << blocks << ": " << b.status().message();
   }
