@@ -159,6 +159,15 @@ Status bring_back(const StatusOr<VolumePtr>& made, std::vector<float>& out) {
 }
 }  // namespace
 
+float correction_band_squared(const DistanceTransformSettings& settings,
+                              const VolumeLayout& layout) {
+  const float band = settings.correction_band_voxels;
+  if (!(band > 0.0f)) return kCorrectEverywhere;
+  float spacing = 0.0f;
+  for (int a = 0; a < 3; ++a) spacing = std::max(spacing, length(layout.geometry.axes.col(a)));
+  return band * spacing * band * spacing;
+}
+
 Status Backend::signed_distance(const VolumeLayout& layout, const std::vector<float>& field,
                                 const DistanceTransformSettings& settings,
                                 std::vector<float>& sdf) {

@@ -32,7 +32,16 @@ StatusOr<BackendKind> parse_backend_kind(std::string_view text);
 struct DistanceTransformSettings {
   SeedParams seeds;
   int correction_passes = 2;  // feature-transform corrections over the 26 neighbours
+  // Where the separable passes put the nearest seed voxel within this many voxels (of the
+  // largest spacing), the corrections look at the 26 neighbours; beyond it, at the 6 face
+  // neighbours, which keep the largest overestimate of the 26 there (most of a grid is far from
+  // the surface, and the 26 are the EDT's dearest step). 0: the 26 everywhere.
+  float correction_band_voxels = 8.0f;
 };
+// The band's radius squared in bohr^2 for the corrections (kCorrectEverywhere where it is 0 or not
+// a positive number).
+float correction_band_squared(const DistanceTransformSettings& settings,
+                              const VolumeLayout& layout);
 
 using VolumePtr = std::shared_ptr<const NodeVolume>;
 
@@ -209,8 +218,9 @@ struct BackendOptions {
   // measures each beside the default: on an H200, 6 (80 registers) took 0.88x the compiler's
   // kernel time at 720p and 0.93x at 1080p for the same image; 4 made no difference.
   int cuda_render_min_blocks = 6;  // one of kCudaRenderMinBlocksChoices
-  // The distance transform's x pass as a block per line over the line's seeds (coalesced)
-  // instead of the scan's thread per line (which strides by a row); off only to measure it.
+  // The distance transform's seeds and x pass in one kernel, a block per line over the line's
+  // seeds (coalesced), instead of a seed kernel then the scan's thread per line (which strides by
+  // a row); off only to measure it.
   bool cuda_edt_block_lines = true;
   // The CPU renderer's packets (core/backend/packet/): tiles of pixels in SIMD lanes, with the
   // best instruction set the CPU has (AVX-512, else AVX2), else one ray at a time. kAvx2 asks

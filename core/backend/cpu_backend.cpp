@@ -128,9 +128,11 @@ class CpuBackend final : public Backend {
     }
     int* current = fb.data();
     int* spare = fa.data();
+    const float* seed_d2 = d2b.data();  // the z pass's: each voxel's nearest seed voxel
+    const float band2 = correction_band_squared(settings, layout);
     for (int pass = 0; pass + 1 < settings.correction_passes; ++pass) {
       for_each_voxel(d, [&](int i, int j, int k) {
-        correct_feature(current, spare, seeds.data(), d, layout.geometry, i, j, k);
+        correct_feature(current, spare, seeds.data(), seed_d2, band2, d, layout.geometry, i, j, k);
       });
       std::swap(current, spare);
     }
@@ -140,6 +142,7 @@ class CpuBackend final : public Backend {
         const std::size_t idx = voxel_index(d, i, j, k);
         return corrected_signed_distance(
             VolumeNeighbours{current, seeds.data(), d, i, j, k},
+            within_correction_band(seed_d2[idx], band2),
             voxel_inside(field.data(), idx, settings.seeds),
             layout.geometry.world_from_index({float(i), float(j), float(k)}), empty);
       });

@@ -564,23 +564,27 @@ class CudaBackend final : public Backend {
 
     const dim3 block(8, 8, 4);
     const dim3 grid = voxel_blocks(d, block);
-    HVC_RETURN_IF_ERROR(timer_start());
-    cuda::seed_kernel<<<grid, block, 0, st>>>(field, d, layout.geometry, settings.seeds, d2a.ptr,
-                                              fa.ptr, seeds.ptr);
     float* d2[2] = {d2a.ptr, d2b.ptr};
     int* feat[2] = {fa.ptr, fb.ptr};
-    for (int axis = 0; axis < 3; ++axis) {
+    // A line's seeds fit the default 48 KB of shared memory up to 6144 points.
+    const std::size_t line_shared = static_cast<std::size_t>(d.nx) * (sizeof(float) + sizeof(int));
+    const bool block_lines = options_.cuda_edt_block_lines && line_shared <= 48 * 1024;
+    HVC_RETURN_IF_ERROR(timer_start());
+    if (block_lines) {  // the seeds and the x pass in one: a -> b
+      const int threads = std::min(256, (d.nx + 31) / 32 * 32);
+      cuda::edt_seed_x_pass_kernel<<<static_cast<unsigned>(edt_line_count(0, d)), threads,
+                                     line_shared, st>>>(field, d, layout.geometry, settings.seeds,
+                                                        length(layout.geometry.axes.col(0)),
+                                                        d2b.ptr, fb.ptr, seeds.ptr);
+    } else {
+      cuda::seed_kernel<<<grid, block, 0, st>>>(field, d, layout.geometry, settings.seeds, d2a.ptr,
+                                                fa.ptr, seeds.ptr);
+    }
+    // The separable passes: x (a -> b, unless made with the seeds), y (b -> a), z (a -> b).
+    for (int axis = block_lines ? 1 : 0; axis < 3; ++axis) {
       const int src = axis % 2, dst = 1 - src;
       const long long lines = edt_line_count(axis, d);
       const float spacing = length(layout.geometry.axes.col(axis));
-      // A line's seeds fit the default 48 KB of shared memory up to 6144 points.
-      const std::size_t shared = static_cast<std::size_t>(d.nx) * (sizeof(float) + sizeof(int));
-      if (axis == 0 && options_.cuda_edt_block_lines && shared <= 48 * 1024) {
-        const int threads = std::min(256, (d.nx + 31) / 32 * 32);
-        cuda::edt_x_pass_kernel<<<static_cast<unsigned>(lines), threads, shared, st>>>(
-            d, spacing, d2[src], feat[src], d2[dst], feat[dst]);
-        continue;
-      }
       cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128, 0, st>>>(
           axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], scratch);
     }
@@ -588,15 +592,17 @@ class CudaBackend final : public Backend {
     int* spare = fa.ptr;
     const dim3 correct_block(cuda::kCorrectBlockX, cuda::kCorrectBlockY, cuda::kCorrectBlockZ);
     const dim3 correct_grid = voxel_blocks(d, correct_block);
+    const float* seed_d2 = d2b.ptr;  // the z pass's: each voxel's nearest seed voxel
+    const float band2 = correction_band_squared(settings, layout);
     for (int pass = 0; pass + 1 < settings.correction_passes; ++pass) {
-      cuda::correct_kernel<<<correct_grid, correct_block, 0, st>>>(current, spare, seeds.ptr, d,
-                                                                   layout.geometry);
+      cuda::correct_kernel<<<correct_grid, correct_block, 0, st>>>(
+          current, spare, seeds.ptr, seed_d2, band2, d, layout.geometry);
       std::swap(current, spare);
     }
     if (settings.correction_passes > 0) {
       cuda::correct_final_kernel<<<correct_grid, correct_block, 0, st>>>(
-          current, seeds.ptr, field, settings.seeds, d, layout.geometry, grid_diagonal(layout),
-          out->data());
+          current, seeds.ptr, seed_d2, band2, field, settings.seeds, d, layout.geometry,
+          grid_diagonal(layout), out->data());
     } else {
       cuda::finalize_kernel<<<grid, block, 0, st>>>(current, seeds.ptr, field, settings.seeds, d,
                                                     layout.geometry, grid_diagonal(layout),

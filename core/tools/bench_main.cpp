@@ -108,7 +108,7 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
   };
   const bool device = backend.kind() == hvc::BackendKind::kCuda;
   // Error against the exact distance, in voxels: within two voxels of the surface (what
-  // rendering and skipping lean on most) and within eight.
+  // rendering and skipping lean on most), within eight, and over the whole grid.
   auto errors = [&](const std::vector<float>& sdf, double band) {
     double sum = 0, worst = 0, over = 0;
     int count = 0;
@@ -122,6 +122,27 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
     }
     return std::array<double, 3>{sum / std::max(count, 1), worst, over};
   };
+  auto error_text = [&](const std::vector<float>& sdf) {
+    const auto e2 = errors(sdf, 2), e8 = errors(sdf, 8), all = errors(sdf, 1e30);
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "error mean %.4f max %.4f (2 voxels, largest overestimate %.4f), mean %.4f max "
+                  "%.4f (8 voxels), mean %.4f max %.4f (all, largest overestimate %.4f)",
+                  e2[0], e2[1], e2[2], e8[0], e8[1], all[0], all[1], all[2]);
+    return std::string(text);
+  };
+  auto correction_text = [](const hvc::DistanceTransformSettings& s) {
+    char text[80];
+    if (s.correction_passes == 0) return std::string("no correction pass");
+    if (s.correction_band_voxels > 0) {
+      std::snprintf(text, sizeof text, "%d correction pass%s within %g voxels", s.correction_passes,
+                    s.correction_passes == 1 ? "" : "es", s.correction_band_voxels);
+    } else {
+      std::snprintf(text, sizeof text, "%d correction pass%s everywhere", s.correction_passes,
+                    s.correction_passes == 1 ? "" : "es");
+    }
+    return std::string(text);
+  };
   for (const bool subvoxel : {true, false}) {
     hvc::DistanceTransformSettings s;
     s.seeds.isovalue = 1e-3f;
@@ -132,30 +153,25 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
                     result);
     });
     const std::vector<float>& sdf = result->values();
-    const auto near = errors(sdf, 2), band = errors(sdf, 8);
-    char extra[200];
-    std::snprintf(extra, sizeof extra,
-                  "near-surface error mean %.4f max %.4f voxel (largest overestimate %.4f), "
-                  "within 8 voxels mean %.4f max %.4f; %d correction passes",
-                  near[0], near[1], near[2], band[0], band[1], s.correction_passes);
-    print_row(subvoxel ? "EDT, sub-voxel seeds" : "EDT, binary mask (voxel seeds)", t, extra);
+    print_row(subvoxel ? "EDT, sub-voxel seeds" : "EDT, binary mask (voxel seeds)", t,
+              correction_text(s) + ": " + error_text(sdf));
     if (subvoxel) {
-      // What accuracy costs in time: fewer correction passes over the 26 neighbours than the
-      // default's, with the error near the surface and within eight voxels.
-      for (int passes : {1, 0}) {
-        hvc::DistanceTransformSettings fewer = s;
-        fewer.correction_passes = passes;
+      // What accuracy costs in time: the corrections over the 26 neighbours everywhere (the
+      // default before the band), in a narrower band, fewer of them.
+      std::vector<hvc::DistanceTransformSettings> variants(5, s);
+      variants[4].correction_band_voxels = 16;
+      variants[0].correction_band_voxels = 0;
+      variants[1].correction_band_voxels = 4;
+      variants[2].correction_passes = 1;
+      variants[3].correction_passes = 0;
+      for (const hvc::DistanceTransformSettings& other : variants) {
         hvc::VolumePtr made;
         const auto tp = time_runs(repeat, backend, [&] {
-          return run_op([&] { return backend.make_signed_distance(**resident_field, fewer); },
+          return run_op([&] { return backend.make_signed_distance(**resident_field, other); },
                         false, made);
         });
-        const auto e2 = errors(made->values(), 2), e8 = errors(made->values(), 8);
-        std::snprintf(extra, sizeof extra,
-                      "%d correction pass%s: error mean %.4f max %.4f (2 voxels), mean %.4f max "
-                      "%.4f (8 voxels)",
-                      passes, passes == 1 ? "" : "es", e2[0], e2[1], e8[0], e8[1]);
-        print_row("EDT, sub-voxel seeds", tp, extra);
+        print_row("EDT, sub-voxel seeds", tp,
+                  correction_text(other) + ": " + error_text(made->values()));
       }
     }
     if (device && subvoxel) {
@@ -173,6 +189,7 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
       double differs = 0;
       for (std::size_t i = 0; i < sdf.size(); ++i)
         differs = std::max(differs, double(std::fabs(sdf[i] - baseline->values()[i])));
+      char extra[120];
       std::snprintf(
           extra, sizeof extra,
           "x pass a thread per line, host copies (baseline); largest difference %.3g bohr",

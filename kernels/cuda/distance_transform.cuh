@@ -28,25 +28,31 @@ __global__ void edt_pass_kernel(int axis, GridDims d, float spacing, const float
                         l.stride, l.n, spacing, mine);
 }
 
-// The x pass as one block per line (voxels of a line are contiguous in memory): the line's
-// seeds gathered into shared memory, then each thread takes samples' nearest seed
-// (nearest_seed_on_line). A thread per line would stride by a row at every step. Dynamic shared
-// memory: nx floats and nx ints.
-__global__ void edt_x_pass_kernel(GridDims d, float spacing, const float* d2_in, const int* feat_in,
-                                  float* d2_out, int* feat_out) {
+// The seeds and the x pass in one, a block per x line (voxels of a line are contiguous in
+// memory): each thread tests its voxels for seeds (writing their seed points) and gathers the
+// line's seeds into shared memory, then takes samples' nearest seed (nearest_seed_on_line). A
+// seed's squared distance is 0 and its feature its own index, so neither goes through global
+// memory, as a seed kernel then an x pass would write and read them; and a thread per line would
+// stride by a row at every step. Dynamic shared memory: nx floats and nx ints.
+__global__ void edt_seed_x_pass_kernel(const float* field, GridDims d, GridGeometryT<float> geom,
+                                       SeedParams p, float spacing, float* d2_out, int* feat_out,
+                                       Vec3f* seeds) {
   extern __shared__ float line_seeds[];
   const int n = d.nx;
   float* f = line_seeds;
   int* where = reinterpret_cast<int*>(line_seeds + n);
   __shared__ int count;
-  const long long start = static_cast<long long>(blockIdx.x) * n;
+  const int j = static_cast<int>(blockIdx.x % static_cast<unsigned>(d.ny));
+  const int k = static_cast<int>(blockIdx.x / static_cast<unsigned>(d.ny));
+  const long long start = static_cast<long long>(blockIdx.x) * n;  // voxel (0, j, k)
   if (threadIdx.x == 0) count = 0;
   __syncthreads();
   for (int q = threadIdx.x; q < n; q += blockDim.x) {
-    const float fq = d2_in[start + q];
-    if (fq >= 0.0f) {
+    bool inside;
+    if (surface_seed(field, d, p, q, j, k, inside)) {
+      seeds[start + q] = surface_seed_point(field, d, geom, p, q, j, k);
       const int slot = atomicAdd(&count, 1);
-      f[slot] = fq;
+      f[slot] = 0.0f;
       where[slot] = q;
     }
   }
@@ -54,9 +60,9 @@ __global__ void edt_x_pass_kernel(GridDims d, float spacing, const float* d2_in,
   const int m = count;
   for (int q = threadIdx.x; q < n; q += blockDim.x) {
     float d2;
-    const int p = nearest_seed_on_line(f, where, m, q, spacing, d2);
+    const int seed = nearest_seed_on_line(f, where, m, q, spacing, d2);
     d2_out[start + q] = d2;
-    feat_out[start + q] = p < 0 ? -1 : feat_in[start + p];
+    feat_out[start + q] = seed < 0 ? -1 : static_cast<int>(start + seed);
   }
 }
 
@@ -107,32 +113,61 @@ __device__ inline TileNeighbours load_tile(const int* feature, const Vec3f* seed
                         static_cast<int>(threadIdx.y) + 1, static_cast<int>(threadIdx.z) + 1};
 }
 
+// Whether this thread's voxel is in the grid and within the correction band, and whether any
+// of its block's is: a block with none takes its 6 face neighbours from the volumes (cached) and
+// loads no tile (most of a grid lies far from the surface).
+struct BandVote {
+  bool mine, near, block_near;
+  std::size_t idx;
+};
+__device__ inline BandVote vote_band(GridDims d, const float* seed_d2, float band2, int& i, int& j,
+                                     int& k) {
+  BandVote v;
+  v.mine = voxel_of_thread(d, i, j, k);
+  v.idx = v.mine ? voxel_index(d, i, j, k) : 0;
+  v.near = v.mine && within_correction_band(seed_d2[v.idx], band2);
+  v.block_near = __syncthreads_or(v.near) != 0;
+  return v;
+}
+
 // A correction pass (blocks of kCorrectBlock*): each voxel's nearest feature.
-__global__ void correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds, GridDims d,
+__global__ void correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds,
+                               const float* seed_d2, float band2, GridDims d,
                                GridGeometryT<float> geom) {
   __shared__ int tile_features[kTileCells];
   __shared__ float tile_seeds[3 * kTileCells];
-  const TileNeighbours nb = load_tile(feat_in, seeds, d, tile_features, tile_seeds);
   int i, j, k;
-  if (!voxel_of_thread(d, i, j, k)) return;
+  const BandVote v = vote_band(d, seed_d2, band2, i, j, k);
+  if (!v.block_near) {
+    if (v.mine) correct_feature(feat_in, feat_out, seeds, seed_d2, band2, d, geom, i, j, k);
+    return;
+  }
+  const TileNeighbours nb = load_tile(feat_in, seeds, d, tile_features, tile_seeds);
+  if (!v.mine) return;
   float d2;
-  feat_out[voxel_index(d, i, j, k)] =
-      nearest_feature(nb, geom.world_from_index({float(i), float(j), float(k)}), d2);
+  feat_out[v.idx] =
+      corrected_feature(nb, v.near, geom.world_from_index({float(i), float(j), float(k)}), d2);
 }
 
 // The last correction pass and the signed distance in one (blocks of kCorrectBlock*).
-__global__ void correct_final_kernel(const int* feature, const Vec3f* seeds, const float* field,
-                                     SeedParams p, GridDims d, GridGeometryT<float> geom,
-                                     float empty, float* sdf) {
+__global__ void correct_final_kernel(const int* feature, const Vec3f* seeds, const float* seed_d2,
+                                     float band2, const float* field, SeedParams p, GridDims d,
+                                     GridGeometryT<float> geom, float empty, float* sdf) {
   __shared__ int tile_features[kTileCells];
   __shared__ float tile_seeds[3 * kTileCells];
-  const TileNeighbours nb = load_tile(feature, seeds, d, tile_features, tile_seeds);
   int i, j, k;
-  if (!voxel_of_thread(d, i, j, k)) return;
-  const std::size_t idx = voxel_index(d, i, j, k);
-  sdf[idx] =
-      corrected_signed_distance(nb, voxel_inside(field, idx, p),
-                                geom.world_from_index({float(i), float(j), float(k)}), empty);
+  const BandVote v = vote_band(d, seed_d2, band2, i, j, k);
+  const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
+  if (!v.block_near) {
+    if (v.mine) {
+      sdf[v.idx] = corrected_signed_distance(VolumeNeighbours{feature, seeds, d, i, j, k}, false,
+                                             voxel_inside(field, v.idx, p), x, empty);
+    }
+    return;
+  }
+  const TileNeighbours nb = load_tile(feature, seeds, d, tile_features, tile_seeds);
+  if (!v.mine) return;
+  sdf[v.idx] = corrected_signed_distance(nb, v.near, voxel_inside(field, v.idx, p), x, empty);
 }
 
 // Signed distances where no correction pass runs.

@@ -33,13 +33,11 @@ HVC_HD inline bool voxel_inside(const float* f, std::size_t idx, const SeedParam
   return p.log_space ? fmaxf(v, 1e-30f) > p.isovalue : v > p.isovalue;
 }
 
-// Writes d2 = 0 and feature = own index for a seed, d2 = -1 and feature = -1 otherwise, and the
-// seed point (world, bohr) for seeds. Returns whether the voxel is inside.
-HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<float>& geom,
-                              const SeedParams& p, int i, int j, int k, float* d2, int* feature,
-                              Vec3f* seed_point) {
-  const std::size_t idx = voxel_index(d, i, j, k);
-  const bool inside = voxel_inside(f, idx, p);
+// Whether voxel (i, j, k) is a seed: a face neighbour lies on the other side of the isovalue.
+// Writes whether the voxel is inside.
+HVC_HD inline bool surface_seed(const float* f, GridDims d, const SeedParams& p, int i, int j,
+                                int k, bool& inside) {
+  inside = voxel_inside(f, voxel_index(d, i, j, k), p);
   const int di[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   bool seed = false;
   for (int a = 0; a < 3; ++a) {
@@ -51,15 +49,18 @@ HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<fl
            (voxel_in_bounds(d, im, jm, km) &&
             voxel_inside(f, voxel_index(d, im, jm, km), p) != inside);
   }
-  d2[idx] = seed ? 0.0f : -1.0f;
-  feature[idx] = seed ? static_cast<int>(idx) : -1;
-  if (!seed) return inside;
+  return seed;
+}
+
+// A seed's estimate of its nearest surface point (world, bohr): one Newton step on the level,
+// or the voxel centre for a binary-mask EDT.
+HVC_HD inline Vec3f surface_seed_point(const float* f, GridDims d, const GridGeometryT<float>& geom,
+                                       const SeedParams& p, int i, int j, int k) {
   const Vec3f x = geom.world_from_index({float(i), float(j), float(k)});
-  if (!p.subvoxel) {
-    seed_point[idx] = x;
-    return inside;
-  }
+  if (!p.subvoxel) return x;
   // The level's central differences, only at seeds (a thin shell of the grid).
+  const std::size_t idx = voxel_index(d, i, j, k);
+  const int di[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   const float g = level_value(f, idx, p);
   float grad[3];
   for (int a = 0; a < 3; ++a) {
@@ -85,39 +86,95 @@ HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<fl
     const Vec3f diag = geom.world_from_index({1.0f, 1.0f, 1.0f}) - geom.origin;
     if (dot(s - x, s - x) > dot(diag, diag)) s = x;
   }
-  seed_point[idx] = s;
+  return s;
+}
+
+// Writes d2 = 0 and feature = own index for a seed, d2 = -1 and feature = -1 otherwise, and the
+// seed point for seeds. Returns whether the voxel is inside.
+HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<float>& geom,
+                              const SeedParams& p, int i, int j, int k, float* d2, int* feature,
+                              Vec3f* seed_point) {
+  const std::size_t idx = voxel_index(d, i, j, k);
+  bool inside = false;
+  const bool seed = surface_seed(f, d, p, i, j, k, inside);
+  d2[idx] = seed ? 0.0f : -1.0f;
+  feature[idx] = seed ? static_cast<int>(idx) : -1;
+  if (seed) seed_point[idx] = surface_seed_point(f, d, geom, p, i, j, k);
   return inside;
 }
 
-// The nearest of voxel (i, j, k)'s own feature and its 26 neighbours' (the correction pass of a
-// feature transform: the seed voxel nearest a voxel's centre need not hold the nearest seed
-// point). nb.feature(di, dj, dk) gives a neighbour's feature (-1 outside the grid or for none)
-// and nb.seed(di, dj, dk) that feature's seed point: the CPU reads the volumes, the GPU a block's
-// tile of both in shared memory. Writes the squared distance to the chosen seed point (3e38 for
-// none).
+// The nearest seed point among voxel (i, j, k)'s own feature and its neighbours' (the correction
+// pass of a feature transform: the seed voxel nearest a voxel's centre need not hold the nearest
+// seed point). nb.feature(di, dj, dk) gives a neighbour's feature (-1 outside the grid or for
+// none) and nb.seed(di, dj, dk) that feature's seed point: the CPU reads the volumes, the GPU a
+// block's tile of both in shared memory. d2 is the squared distance to the chosen seed point
+// (3e38 for none).
+template <typename Neighbours>
+struct NearestFeature {
+  const Neighbours& nb;
+  Vec3f x;
+  int best;
+  float d2 = 3.0e38f;
+  int tried;  // neighbours mostly share a feature: each run of one is measured once
+  HVC_HD NearestFeature(const Neighbours& n, Vec3f at) : nb(n), x(at), best(n.feature(0, 0, 0)) {
+    tried = best;
+    if (best >= 0) {
+      const Vec3f r = x - nb.seed(0, 0, 0);
+      d2 = dot(r, r);
+    }
+  }
+  HVC_HD void consider(int di, int dj, int dk) {
+    const int f = nb.feature(di, dj, dk);
+    if (f < 0 || f == best || f == tried) return;
+    tried = f;
+    const Vec3f r = x - nb.seed(di, dj, dk);
+    const float r2 = dot(r, r);
+    if (r2 < d2) {
+      d2 = r2;
+      best = f;
+    }
+  }
+};
+
+// Among the 26 neighbours (within the correction band). Writes the squared distance.
 template <typename Neighbours>
 HVC_HD inline int nearest_feature(const Neighbours& nb, Vec3f x, float& best_d2) {
-  int best = nb.feature(0, 0, 0);
-  best_d2 = 3.0e38f;
-  if (best >= 0) {
-    const Vec3f r = x - nb.seed(0, 0, 0);
-    best_d2 = dot(r, r);
-  }
-  int tried = best;  // neighbours mostly share a feature: each run of one is measured once
+  NearestFeature<Neighbours> s(nb, x);
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
-      for (int dii = -1; dii <= 1; ++dii) {
-        const int f = nb.feature(dii, dj, dk);
-        if (f < 0 || f == best || f == tried) continue;
-        tried = f;
-        const Vec3f r = x - nb.seed(dii, dj, dk);
-        const float r2 = dot(r, r);
-        if (r2 < best_d2) {
-          best_d2 = r2;
-          best = f;
-        }
-      }
-  return best;
+      for (int di = -1; di <= 1; ++di) s.consider(di, dj, dk);
+  best_d2 = s.d2;
+  return s.best;
+}
+
+// Among the 6 face neighbours (beyond the band, where features change slowly from voxel to
+// voxel: enough to keep the overestimate, which empty-space skipping must cover, of the 26).
+template <typename Neighbours>
+HVC_HD inline int nearest_face_feature(const Neighbours& nb, Vec3f x, float& best_d2) {
+  NearestFeature<Neighbours> s(nb, x);
+  s.consider(-1, 0, 0);
+  s.consider(1, 0, 0);
+  s.consider(0, -1, 0);
+  s.consider(0, 1, 0);
+  s.consider(0, 0, -1);
+  s.consider(0, 0, 1);
+  best_d2 = s.d2;
+  return s.best;
+}
+
+// The correction passes' band (DistanceTransformSettings::correction_band_voxels): whether a
+// voxel whose nearest seed voxel lies `d2` (bohr^2, -1 for none) away takes its 26 neighbours
+// (else its 6 face neighbours), for the band's radius squared `band2` (kCorrectEverywhere:
+// every voxel does).
+constexpr float kCorrectEverywhere = -1.0f;
+HVC_HD inline bool within_correction_band(float d2, float band2) {
+  return band2 < 0.0f || d2 <= band2;
+}
+
+// A correction's choice for a voxel at x: among the 26 neighbours within the band, the 6 beyond.
+template <typename Neighbours>
+HVC_HD inline int corrected_feature(const Neighbours& nb, bool near, Vec3f x, float& best_d2) {
+  return near ? nearest_feature(nb, x, best_d2) : nearest_face_feature(nb, x, best_d2);
 }
 
 // Voxel (i, j, k)'s neighbours read from the whole volumes.
@@ -135,13 +192,15 @@ struct VolumeNeighbours {
 };
 
 // One correction pass at voxel (i, j, k) over the whole volume: writes its nearest feature.
+// seed_d2: the separable passes' squared distances (for the band).
 HVC_HD inline void correct_feature(const int* feature_in, int* feature_out, const Vec3f* seed_point,
-                                   GridDims d, const GridGeometryT<float>& geom, int i, int j,
-                                   int k) {
+                                   const float* seed_d2, float band2, GridDims d,
+                                   const GridGeometryT<float>& geom, int i, int j, int k) {
+  const std::size_t idx = voxel_index(d, i, j, k);
   float d2;
-  feature_out[voxel_index(d, i, j, k)] =
-      nearest_feature(VolumeNeighbours{feature_in, seed_point, d, i, j, k},
-                      geom.world_from_index({float(i), float(j), float(k)}), d2);
+  feature_out[idx] = corrected_feature(VolumeNeighbours{feature_in, seed_point, d, i, j, k},
+                                       within_correction_band(seed_d2[idx], band2),
+                                       geom.world_from_index({float(i), float(j), float(k)}), d2);
 }
 
 // The signed distance of a voxel `d2` (squared) from its seed point, or `empty_distance` where no
@@ -155,10 +214,10 @@ HVC_HD inline float signed_distance(bool inside, int feature, float d2, float em
 // The last correction pass and the signed distance in one: the distance to the nearest seed
 // point among the voxel's own feature and its neighbours'.
 template <typename Neighbours>
-HVC_HD inline float corrected_signed_distance(const Neighbours& nb, bool inside, Vec3f x,
+HVC_HD inline float corrected_signed_distance(const Neighbours& nb, bool near, bool inside, Vec3f x,
                                               float empty_distance) {
   float d2;
-  const int best = nearest_feature(nb, x, d2);
+  const int best = corrected_feature(nb, near, x, d2);
   return signed_distance(inside, best, d2, empty_distance);
 }
 

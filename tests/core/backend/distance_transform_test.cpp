@@ -107,6 +107,50 @@ TEST_P(DistanceTransformOnEachBackend,
   EXPECT_LT(e.far_max, 0.5);
 }
 
+// The correction band: within it the 26 neighbours, as when they are taken everywhere; beyond
+// it the 6 face neighbours, which must keep the largest overestimate (what empty-space skipping's
+// margin covers) of taking the 26 everywhere.
+TEST_P(DistanceTransformOnEachBackend,
+       CorrectsNearTheSurfaceAsEverywhereAndKeepsTheLargestOverestimateFarFromIt) {
+  Backend* b = &backend();
+  const float h = 0.1f;
+  const VolumeLayout l =
+      layout({64, 64, 64}, {-3.2f, -3.2f, -3.2f}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
+  const Vec3f c{0.037f, -0.061f, 0.023f};
+  auto exact = [&](Vec3f p) { return sdf_sphere(p, c, 1.6f); };
+  const auto field = density_from_sdf(l, exact, 1e-3f);
+  DistanceTransformSettings banded = settings(1e-3f), everywhere = banded;
+  ASSERT_EQ(banded.correction_band_voxels, 8.0f);  // the default
+  everywhere.correction_band_voxels = 0.0f;
+  std::vector<float> in_band, all;
+  ASSERT_TRUE(b->signed_distance(l, field, banded, in_band).ok());
+  ASSERT_TRUE(b->signed_distance(l, field, everywhere, all).ok());
+  double over_banded = 0, over_all = 0;
+  int near_differ = 0, far_differ = 0;
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        const std::size_t idx = voxel_index(l.dims, i, j, k);
+        const float e = exact(l.geometry.world_from_index({float(i), float(j), float(k)}));
+        over_banded = std::max(over_banded, double(in_band[idx] - e) / h);
+        over_all = std::max(over_all, double(all[idx] - e) / h);
+        // Within the band less the two passes' reach and the seed voxels' offset: the same.
+        if (std::fabs(e) < 4 * h) {
+          near_differ += in_band[idx] != all[idx];
+        } else {
+          far_differ += in_band[idx] != all[idx];
+        }
+      }
+  std::printf(
+      "[ measure  ] %s: largest overestimate %.4f voxel in the band, %.4f everywhere; %d far "
+      "voxels differ\n",
+      b->describe().c_str(), over_banded, over_all, far_differ);
+  EXPECT_EQ(near_differ, 0);
+  EXPECT_GT(far_differ, 0);  // the band is in force
+  EXPECT_LE(over_banded, over_all + 0.02);
+  EXPECT_LT(over_banded, 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
+}
+
 TEST_F(DistanceTransform, SubVoxelSeedsBeatTheBinaryMask) {
   const VolumeLayout l =
       layout({40, 40, 40}, {-4, -4, -4}, {0.2f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.2f});
