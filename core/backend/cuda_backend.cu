@@ -635,9 +635,23 @@ class CudaBackend final : public Backend {
     auto launches = [&](cudaStream_t stream) {
       const int steps = d[sweep.axis];
       if (per_launch > 0) {
+        // Each launch after the first may start while the one before sweeps (a programmatic
+        // dependent launch): its blocks load their extinction, then wait for that launch's
+        // slices. The first waits in full for what made the extinction.
+        cudaLaunchAttribute overlap{};
+        overlap.id = cudaLaunchAttributeProgrammaticStreamSerialization;
+        overlap.val.programmaticStreamSerializationAllowed = 1;
         for (int first = 0; first < steps; first += plan.slices) {
-          cuda::light_tile_kernel<<<grid, tile_threads, plan.shared_bytes, stream>>>(
-              sigma, t, d, sweep, first, plan.slices, kSweepTile, na, nb);
+          cudaLaunchConfig_t config{};
+          config.gridDim = grid;
+          config.blockDim = dim3(tile_threads);
+          config.dynamicSmemBytes = plan.shared_bytes;
+          config.stream = stream;
+          const bool overlapped = options_.cuda_sweep_overlap && first > 0;
+          config.attrs = overlapped ? &overlap : nullptr;
+          config.numAttrs = overlapped ? 1 : 0;
+          cudaLaunchKernelEx(&config, cuda::light_tile_kernel, sigma, t, d, sweep, first,
+                             plan.slices, kSweepTile, na, nb);
         }
         return;
       }

@@ -232,6 +232,12 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
       std::snprintf(text, sizeof text, "; largest difference from the tiles %.3g", most);
       return std::string(text);
     };
+    // The tile launches each starting when the one before has ended, not overlapping it.
+    if (auto plain = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_sweep_overlap = false});
+        plain.ok()) {
+      print_row(name, sweep(**plain, false),
+                "tiles, each launch starting when the one before ends (baseline)" + differs());
+    }
     // Other slice counts per launch, to show the default's place: more slices mean fewer
     // launches but, for a light that leans, larger halos made again.
     for (int asked : {4, 12, 16}) {

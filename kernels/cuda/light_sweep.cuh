@@ -2,6 +2,7 @@
 // baseline), or tiles of several slices per launch.
 #pragma once
 
+#include "kernels/cuda/launch_overlap.cuh"
 #include "kernels/lighting/light_sweep.h"
 
 namespace hvc::cuda {
@@ -20,7 +21,9 @@ __global__ void light_slice_kernel(const float* sigma, float* transmittance, Gri
 // (every load in flight together), so no slice then waits on global memory; plan_sweep_launch
 // sizes the launch, and the host gives a thread per region voxel (at most 1024 for any plan).
 // Dynamic shared memory (SweepLaunchPlan::shared_bytes): the transmittance of the previous slice
-// and of the one being made, then the extinction, slice after slice.
+// and of the one being made, then the extinction, slice after slice. Launched to overlap the
+// launch before it (BackendOptions::cuda_sweep_overlap), a block loads the extinction while that
+// launch still sweeps and waits for it only before reading its last slice.
 __global__ void light_tile_kernel(const float* sigma, float* transmittance, GridDims d,
                                   LightSweep sweep, int first_step, int slices, int tile, int na,
                                   int nb) {
@@ -37,10 +40,12 @@ __global__ void light_tile_kernel(const float* sigma, float* transmittance, Grid
   float* extinction = region + 2 * cells;  // step first_loaded + s at extinction + s * cells
   auto slice_of = [&](int step) { return sweep.first_slice + step * sweep.step; };
   auto index_of = [&](int slice, int c) { return sweep_region_index(d, sweep, t, slice, c); };
+  let_next_launch_start();
   for (int e = thread; e < (last - first_loaded) * cells; e += threads) {
     const int s = e / cells;
     extinction[e] = sigma[index_of(slice_of(first_loaded + s), e - s * cells)];
   }
+  wait_for_previous_launch();
   if (first_step > 0) {  // the slice before, made by the last launch
     const int slice = slice_of(first_step - 1);
     for (int c = thread; c < cells; c += threads) prev_t[c] = transmittance[index_of(slice, c)];

@@ -83,8 +83,9 @@ namespace {
 
 // The CUDA graph is captured per call and updated or instantiated again when the slice count
 // changes; every call, in any order of shapes and lights, must give what a launch per slice gives,
-// and so must the tiles of several slices per launch, graph or not (the schedules differ, the
-// values may not: each voxel reads only the slice before it).
+// and so must the tiles of several slices per launch, graph or not, each launch overlapping the
+// one before or not (the schedules differ, the values may not: each voxel reads only the slice
+// before it).
 TEST(LightSweep, CudaTilesAndGraphsGiveWhatALaunchPerSliceGivesAcrossShapesAndLights) {
   if (cuda_device_count() == 0) GTEST_SKIP() << "no CUDA device: the graph runs on the GPU machine";
   auto loop =
@@ -92,13 +93,16 @@ TEST(LightSweep, CudaTilesAndGraphsGiveWhatALaunchPerSliceGivesAcrossShapesAndLi
   ASSERT_TRUE(loop.ok());
   std::vector<std::unique_ptr<Backend>> others;
   for (bool graphs : {true, false})
-    for (int per_launch : {0, 1, 5, 8, 16}) {
-      if (!graphs && per_launch == 0) continue;  // the baseline itself
-      auto b = make_backend(BackendKind::kCuda,
-                            {.cuda_graphs = graphs, .cuda_sweep_slices_per_launch = per_launch});
-      ASSERT_TRUE(b.ok());
-      others.push_back(std::move(b).value());
-    }
+    for (int per_launch : {0, 1, 5, 8, 16})
+      for (bool overlap : {true, false}) {
+        if (!graphs && per_launch == 0) continue;   // the baseline itself
+        if (per_launch == 0 && !overlap) continue;  // a launch per slice never overlaps
+        auto b = make_backend(BackendKind::kCuda, {.cuda_graphs = graphs,
+                                                   .cuda_sweep_slices_per_launch = per_launch,
+                                                   .cuda_sweep_overlap = overlap});
+        ASSERT_TRUE(b.ok());
+        others.push_back(std::move(b).value());
+      }
   int calls = 0;
   for (GridDims d :
        {GridDims{16, 12, 20}, GridDims{30, 9, 11}, GridDims{16, 12, 20}, GridDims{37, 41, 19}}) {
