@@ -7,7 +7,8 @@
 #   accuracy.md/.csv/.svg   hvcast-bench accuracy on the CUDA backend
 #   memcheck.log   compute-sanitizer memcheck over the CUDA tests (memcheck part)
 #   profile.log    ncu over the EDT's and the light sweep's kernels (profile part)
-#   bash scripts/gpu-run.sh [BUNDLE_DIR|BUNDLE.tar.xz] [tests,memcheck,quick,bench,cpubench,stream,pool,workers,accuracy,devices,profile]
+#   render-profile.log  ncu over the 720p render kernel at the default register cap (renderprofile)
+#   bash scripts/gpu-run.sh [BUNDLE_DIR|BUNDLE.tar.xz] [tests,memcheck,quick,bench,cpubench,stream,pool,workers,accuracy,devices,profile,renderprofile]
 # (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
 # on the GPU host)
 set -uo pipefail
@@ -130,7 +131,7 @@ fi
 if has profile; then
   # Where the EDT's and the light sweep's kernel time goes: ncu's speed-of-light, occupancy and
   # launch sections for one distance transform's kernels and two tile launches of the sweep.
-  for what in "seed_kernel|edt_|correct_|finalize_kernel 6" "light_tile_kernel 2"; do
+  for what in "seed_kernel|edt_|correct_|finalize_kernel 5" "light_tile_kernel 3"; do
     set -- $what
     timeout 300 ncu -k "regex:$1" --launch-count "$2" --section SpeedOfLight --section Occupancy \
       --section LaunchStats "$bin/hvcast-bench" sdf --backend cuda --size 256 --repeat 1 \
@@ -138,6 +139,18 @@ if has profile; then
   done
   grep -E '^  [a-z_:]+kernel|Duration|Memory Throughput|Compute \(SM\) Throughput|Achieved Occupancy|Registers Per' \
     "$out/profile.log" | head -80
+fi
+
+if has renderprofile; then
+  # Where a 720p frame's render kernel time goes at the default register cap (issue 15's 200
+  # sessions): warp stalls, issue, pipes and memory for two launches of the default rows.
+  timeout 300 ncu -k regex:render_kernel_bounded --launch-skip 4 --launch-count 2 \
+    --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats \
+    --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis --section SchedulerStats \
+    --section InstructionStats "$bin/hvcast-bench" render --backend cuda --size 1280x720 --repeat 3 \
+    > "$out/render-profile.log" 2>&1 || status=1
+  grep -E '^  void|Duration|Registers Per|Achieved Occupancy|Compute \(SM\) Throughput|Memory Throughput|Stall|Issued Warp' \
+    "$out/render-profile.log" | head -60
 fi
 
 if has quick; then
