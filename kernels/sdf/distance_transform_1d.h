@@ -49,8 +49,11 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
     return Parabola{scratch.sample[at], scratch.value[at], scratch.feature[at], scratch.start[at]};
   };
   constexpr float kNone = -3.0e38f, kEnd = 3.0e38f;
-  int k = -1;  // entries 0..k - 1 in the scratch, entry k in `top`
-  Parabola top{};
+  // Entries 0..k - 2 in the scratch, entry k - 1 in `below` (k >= 1) and entry k in `top`: a pop
+  // takes `below` at once and loads the entry under it for the next pop, so the scan does not
+  // wait on a load at every pop (on a GPU, a thread per line, those waits were the z pass's time).
+  int k = -1;
+  Parabola top{}, below{};
   // The line is read kAhead samples ahead of the scan (in registers on a GPU), so a load's
   // latency passes under the scan of the samples before it.
   constexpr int kAhead = 8;
@@ -82,10 +85,14 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
         const float xp = static_cast<float>(top.sample) * spacing;
         const float s = ((fq + xq * xq) - (top.value + xp * xp)) / (2.0f * (xq - xp));
         if (s <= top.start) {
-          if (--k >= 0) top = load(k);
+          if (--k >= 0) {
+            top = below;
+            if (k >= 1) below = load(k - 1);
+          }
           continue;
         }
-        store(k, top);
+        if (k >= 1) store(k - 1, below);
+        below = top;
         ++k;
         top = Parabola{q, fq, feat_q, s};
         break;
@@ -99,17 +106,21 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
     }
     return;
   }
+  if (k >= 1) store(k - 1, below);
   store(k, top);
-  // The parabola lowest at each sample; the next one is loaded before it is needed.
+  // The parabola lowest at each sample; the two after it are loaded before they are needed.
+  const Parabola end{0, 0.0f, -1, kEnd};
   int j = 0;
   Parabola here = load(0);
-  Parabola next = k > 0 ? load(1) : Parabola{0, 0.0f, -1, kEnd};
+  Parabola next = k >= 1 ? load(1) : end;
+  Parabola after = k >= 2 ? load(2) : end;
   for (int q = 0; q < n; ++q) {
     const float xq = static_cast<float>(q) * spacing;
     while (next.start < xq) {
       here = next;
+      next = after;
       ++j;
-      next = j < k ? load(j + 1) : Parabola{0, 0.0f, -1, kEnd};
+      after = j + 2 <= k ? load(j + 2) : end;
     }
     const float dx = xq - static_cast<float>(here.sample) * spacing;
     out[q * stride] = here.value + dx * dx;
