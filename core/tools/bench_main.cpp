@@ -232,11 +232,15 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
       std::snprintf(text, sizeof text, "; largest difference from the tiles %.3g", most);
       return std::string(text);
     };
-    // The tile launches each starting when the one before has ended, not overlapping it.
-    if (auto plain = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_sweep_overlap = false});
-        plain.ok()) {
-      print_row(name, sweep(**plain, false),
-                "tiles, each launch starting when the one before ends (baseline)" + differs());
+    // The tile launches overlapping the one before (a programmatic dependent launch) or not,
+    // whichever the default is not.
+    const bool overlap = !hvc::BackendOptions{}.cuda_sweep_overlap;
+    if (auto other = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_sweep_overlap = overlap});
+        other.ok()) {
+      print_row(name, sweep(**other, false),
+                std::string(overlap ? "tiles, each launch overlapping the one before"
+                                    : "tiles, each launch starting when the one before ends") +
+                    " (another schedule)" + differs());
     }
     // Other slice counts per launch, to show the default's place: more slices mean fewer
     // launches but, for a light that leans, larger halos made again.
