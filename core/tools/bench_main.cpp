@@ -157,13 +157,13 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
               correction_text(s) + ": " + error_text(sdf));
     if (subvoxel) {
       // What accuracy costs in time: the corrections over the 26 neighbours everywhere (the
-      // default before the band), in a narrower band, fewer of them.
+      // default before the band), in a narrower and a wider band, fewer of them.
       std::vector<hvc::DistanceTransformSettings> variants(5, s);
-      variants[4].correction_band_voxels = 16;
       variants[0].correction_band_voxels = 0;
       variants[1].correction_band_voxels = 4;
-      variants[2].correction_passes = 1;
-      variants[3].correction_passes = 0;
+      variants[2].correction_band_voxels = 16;
+      variants[3].correction_passes = 1;
+      variants[4].correction_passes = 0;
       for (const hvc::DistanceTransformSettings& other : variants) {
         hvc::VolumePtr made;
         const auto tp = time_runs(repeat, backend, [&] {
