@@ -162,8 +162,10 @@ if has quick; then
   run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 20
   run "$bin/hvcast-bench-stream" single --backend cuda --size 1920x1080 --seconds 2 \
     --encode-threads 12 --jpeg-from gpu
-  run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \
-    --clients 200 --encode-threads 14 --jpeg-from gpu
+  for texels in float half; do
+    run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \
+      --clients 200 --encode-threads 14 --jpeg-from gpu --texels $texels
+  done
   for share in off on; do
     run "$bin/hvcast-bench-stream" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 3 \
       --viewers 500 --encode-threads 14 --share-frames $share

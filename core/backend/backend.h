@@ -217,6 +217,12 @@ struct BackendOptions {
   // On by default: the H200 run of 2026-12-17 measured 0.69x the software filter's kernel
   // time at the same RMSE against the reference (0.00447 vs 0.00446; docs/render.md).
   bool cuda_textures = true;
+  // The textures' texels as 16-bit floats (11-bit significands: a value moves by at most 1/2048
+  // of itself, beside the weights' 1/512 of a step) instead of 32-bit: half the bytes a fetch
+  // reads, so more of a frame's volumes stay in the texture cache. Off by default until a GPU run
+  // has measured it (hvcast-bench render prints it beside the default). No effect without
+  // cuda_textures; the exact derivative still reads the 32-bit values in memory.
+  bool cuda_half_texels = false;
   // The render kernel's registers capped so that this many blocks of 128 threads fit an SM
   // (4, 6 or 8; kernels/cuda/render.cuh), or 0 for the compiler's own count (168 registers, 3
   // blocks). More warps hide the march's latency; fewer registers may spill. hvcast-bench render

@@ -217,6 +217,22 @@ const CudaVolume* resident_on(const NodeVolume& v, const NodeStream* node) {
   return c != nullptr && c->node() == node ? c : nullptr;
 }
 
+dim3 voxel_blocks(GridDims d, dim3 block) {
+  return dim3((d.nx + block.x - 1) / block.x, (d.ny + block.y - 1) / block.y,
+              (d.nz + block.z - 1) / block.z);
+}
+
+// Runs a node's voxel body over the grid on `stream`, a thread per voxel, into out (the CPU
+// backend's for_each_voxel does the same on its threads).
+template <typename Body, typename T>
+Status for_each_voxel(cudaStream_t stream, GridDims d, const Body& body, T* out) {
+  if (d.count() == 0) return ok_status();
+  const dim3 block(8, 8, 4);
+  cuda::for_each_voxel_kernel<<<voxel_blocks(d, block), block, 0, stream>>>(d, body, out);
+  HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
+  return ok_status();
+}
+
 // A node volume on the device: its values in global memory, and where textures are on, the same
 // values in a 3D array behind a texture object.
 struct DeviceVolume {
@@ -229,7 +245,8 @@ struct DeviceVolume {
 // it (a new time, an eviction). Expired entries are freed at the next lookup.
 class DeviceVolumeCache {
  public:
-  DeviceVolumeCache(bool textures, const NodeStream* node) : textures_(textures), node_(node) {}
+  DeviceVolumeCache(bool textures, bool half_texels, const NodeStream* node)
+      : textures_(textures), half_texels_(half_texels), node_(node) {}
   ~DeviceVolumeCache() {
     for (auto& [key, e] : entries_) release(e);
   }
@@ -267,20 +284,28 @@ class DeviceVolumeCache {
       HVC_CUDA_RETURN_IF_ERROR(
           cudaMemcpy(e.data, volume.values().data(), volume.bytes(), cudaMemcpyHostToDevice));
     }
-    if (textures_) HVC_RETURN_IF_ERROR(make_texture(volume, e));
+    if (textures_) HVC_RETURN_IF_ERROR(make_texture(volume, half_texels_, e));
     // cudaMemcpy from pageable memory may return before its DMA lands; renders read the copies
     // from their own non-blocking streams, so wait for them here (once per volume).
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamSynchronize(nullptr));
     return ok_status();
   }
-  static Status make_texture(const NodeVolume& volume, Entry& e) {
-    // From the device copy just made (or borrowed).
+  static Status make_texture(const NodeVolume& volume, bool half_texels, Entry& e) {
+    // From the device copy just made (or borrowed), on the legacy stream, which the caller
+    // synchronises.
     const GridDims d = volume.layout.dims;
     const cudaExtent extent = make_cudaExtent(d.nx, d.ny, d.nz);
-    const cudaChannelFormatDesc format = cudaCreateChannelDesc<float>();
+    const cudaChannelFormatDesc format =
+        half_texels ? cudaCreateChannelDescHalf() : cudaCreateChannelDesc<float>();
     HVC_CUDA_RETURN_IF_ERROR(cudaMalloc3DArray(&e.array, &format, extent));
+    StreamBuffer<__half> halves(nullptr);  // the values rounded to 16 bits, for the array's copy
+    if (half_texels) {
+      HVC_RETURN_IF_ERROR(halves.allocate(d.count()));
+      HVC_RETURN_IF_ERROR(for_each_voxel(nullptr, d, cuda::HalfTexelOf{e.data, d}, halves.ptr));
+    }
     cudaMemcpy3DParms copy{};
-    copy.srcPtr = make_cudaPitchedPtr(e.data, d.nx * sizeof(float), d.nx, d.ny);
+    copy.srcPtr = half_texels ? make_cudaPitchedPtr(halves.ptr, d.nx * sizeof(__half), d.nx, d.ny)
+                              : make_cudaPitchedPtr(e.data, d.nx * sizeof(float), d.nx, d.ny);
     copy.dstArray = e.array;
     copy.extent = extent;
     copy.kind = cudaMemcpyDeviceToDevice;
@@ -313,6 +338,7 @@ class DeviceVolumeCache {
     }
   }
   bool textures_;
+  bool half_texels_;
   const NodeStream* node_;  // the backend's: volumes resident there are borrowed
   std::map<const NodeVolume*, Entry> entries_;
 };
@@ -448,22 +474,6 @@ struct RenderSlot {
   }
 };
 
-dim3 voxel_blocks(GridDims d, dim3 block) {
-  return dim3((d.nx + block.x - 1) / block.x, (d.ny + block.y - 1) / block.y,
-              (d.nz + block.z - 1) / block.z);
-}
-
-// Runs a node's voxel body over the grid on `stream`, a thread per voxel, into out (the CPU
-// backend's for_each_voxel does the same on its threads).
-template <typename Body, typename T>
-Status for_each_voxel(cudaStream_t stream, GridDims d, const Body& body, T* out) {
-  if (d.count() == 0) return ok_status();
-  const dim3 block(8, 8, 4);
-  cuda::for_each_voxel_kernel<<<voxel_blocks(d, block), block, 0, stream>>>(d, body, out);
-  HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
-  return ok_status();
-}
-
 class CudaBackend final : public Backend {
  public:
   CudaBackend(cudaDeviceProp prop, BackendOptions options, std::shared_ptr<NvjpegLibrary> nvjpeg,
@@ -472,7 +482,7 @@ class CudaBackend final : public Backend {
         options_(options),
         nvjpeg_(std::move(nvjpeg)),
         node_(std::move(node)),
-        volumes_(options.cuda_textures, node_.get()) {}
+        volumes_(options.cuda_textures, options.cuda_half_texels, node_.get()) {}
   ~CudaBackend() override {
     NodeLock lock(*node_);
     for (auto& [key, f] : frames_) cudaFreeAsync(f.data, node_->stream);
@@ -483,6 +493,7 @@ class CudaBackend final : public Backend {
            (node_->device > 0 ? "device " + std::to_string(node_->device) + ", " : "") +
            prop_.name + ", sm_" + std::to_string(prop_.major) + std::to_string(prop_.minor) +
            (options_.cuda_textures ? ", hardware-filtered textures" : "") +
+           (options_.cuda_textures && options_.cuda_half_texels ? " of 16-bit texels" : "") +
            (options_.cuda_render_min_blocks > 0
                 ? ", registers for " + std::to_string(options_.cuda_render_min_blocks) +
                       " render blocks an SM"

@@ -6,6 +6,9 @@
 // derivative still reads the values in memory, in the software cell of the same position.
 #pragma once
 
+#include <cuda_fp16.h>
+
+#include "kernels/field/grid_index.h"
 #include "kernels/render/volume_view.h"
 
 namespace hvc::cuda {
@@ -31,6 +34,16 @@ struct TextureFilter {
   }
   HVC_HD static Vec3f derivative(const float* data, GridDims d, const Cell& c, NoCorners) {
     return trilinear_derivative(data, software_cell(d, c));
+  }
+};
+
+// A voxel's value rounded to a 16-bit float, for textures of half texels (the texture unit
+// widens them to float as it filters).
+struct HalfTexelOf {
+  const float* values;
+  GridDims dims;
+  __device__ __half operator()(int i, int j, int k) const {
+    return __float2half_rn(values[voxel_index(dims, i, j, k)]);
   }
 };
 

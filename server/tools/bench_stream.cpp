@@ -12,7 +12,8 @@
 //            (as the server runs) against off (malloc's defaults: frames fault in again)
 // --jpeg-from picks the encoder of 4:2:0 frames: gpu (the default: nvJPEG on the CUDA backend
 // where it loads, else as yuv), yuv (the backend's YUV planes to libjpeg-turbo) or rgb (RGB to
-// libjpeg-turbo, the first baseline).
+// libjpeg-turbo, the first baseline). --texels half reads the CUDA backend's volumes through
+// textures of 16-bit texels (BackendOptions::cuda_half_texels).
 #include <grpcpp/grpcpp.h>
 #include <malloc.h>
 #include <sys/resource.h>
@@ -142,6 +143,11 @@ int main(int argc, char** argv) {
       }
       planar = *v != "rgb";
       backend_options.cuda_jpeg = *v == "gpu";
+    } else if (flag == "--texels") {
+      if (*v != "float" && *v != "half") {
+        s = hvc::invalid_argument("--texels must be float or half, not '" + std::string(*v) + "'");
+      }
+      backend_options.cuda_half_texels = *v == "half";
     } else {
       s = hvc::invalid_argument("unknown option '" + flag + "'");
     }
@@ -156,7 +162,7 @@ int main(int argc, char** argv) {
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
                  "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
                  "       [--render-workers N] [--jpeg-from gpu|yuv|rgb] [--devices all|0,1,...]\n"
-                 "       [--share-frames on|off]\n");
+                 "       [--share-frames on|off] [--texels float|half]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;

@@ -247,26 +247,33 @@ TEST(Renderer, CudaMatchesTheCpuReferenceOverCamerasTimesAndEffects) {
 TEST(Renderer, CudaTexturesMatchTheCpuReferenceWithinTheirFilterPrecision) {
   if (cuda_device_count() == 0)
     GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
-  auto tex = make_backend(BackendKind::kCuda);
-  ASSERT_TRUE(tex.ok()) << tex.status().message();
-  EXPECT_NE((*tex)->describe().find("hardware-filtered textures"), std::string::npos)
-      << "textures are the CUDA backend's default";
   auto cpu_backend = make_cpu_backend();
   SceneRenderer cpu(builtin_scene(), *cpu_backend);
-  SceneRenderer cuda(builtin_scene(), **tex);
-  for (double time : {0.0, 0.6})
-    for (double az : {30.0, 160.0}) {
-      RenderRequest r = framed_request(*builtin_scene(), 80, 60, az, 15);
-      r.time = time;
-      auto a = cpu.render(r);
-      auto b = cuda.render(r);
-      ASSERT_TRUE(a.ok() && b.ok());
-      // The texture unit's 8-bit weights move a value by up to 1/512 of its neighbours' step:
-      // within 4/255 on 99% of the pixels, RMSE under 1/255.
-      const auto d = compare_float(a->pixels.rgb, b->pixels.rgb, 4.0 / 255.0);
-      EXPECT_LT(d.share_over, 0.01) << "t=" << time << " az=" << az << " max " << d.max;
-      EXPECT_LT(d.rmse, 1.0 / 255.0) << "t=" << time << " az=" << az;
-    }
+  // The default 32-bit texels, and 16-bit ones: their rounding (1/2048 of a value) is well
+  // inside the weights' 1/512 of a step, so the same bounds hold.
+  for (bool half : {false, true}) {
+    auto tex = make_backend(BackendKind::kCuda, {.cuda_half_texels = half});
+    ASSERT_TRUE(tex.ok()) << tex.status().message();
+    const std::string described = (*tex)->describe();
+    EXPECT_NE(described.find("hardware-filtered textures"), std::string::npos)
+        << "textures are the CUDA backend's default";
+    EXPECT_EQ(described.find("16-bit texels") != std::string::npos, half) << described;
+    SceneRenderer cuda(builtin_scene(), **tex);
+    for (double time : {0.0, 0.6})
+      for (double az : {30.0, 160.0}) {
+        RenderRequest r = framed_request(*builtin_scene(), 80, 60, az, 15);
+        r.time = time;
+        auto a = cpu.render(r);
+        auto b = cuda.render(r);
+        ASSERT_TRUE(a.ok() && b.ok());
+        // The texture unit's 8-bit weights move a value by up to 1/512 of its neighbours' step:
+        // within 4/255 on 99% of the pixels, RMSE under 1/255.
+        const auto d = compare_float(a->pixels.rgb, b->pixels.rgb, 4.0 / 255.0);
+        EXPECT_LT(d.share_over, 0.01)
+            << described << " t=" << time << " az=" << az << " max " << d.max;
+        EXPECT_LT(d.rmse, 1.0 / 255.0) << described << " t=" << time << " az=" << az;
+      }
+  }
 }
 
 TEST(Renderer, RefusesBadRequestsNamingTheField) {
