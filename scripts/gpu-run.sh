@@ -162,9 +162,11 @@ if has quick; then
   run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 20
   run "$bin/hvcast-bench-stream" single --backend cuda --size 1920x1080 --seconds 2 \
     --encode-threads 12 --jpeg-from gpu
-  for texels in float half; do
+  # The default, then each render option that is off by default until measured.
+  for variant in "--texels float" "--texels half" "--read-ahead on"; do
+    # shellcheck disable=SC2086  # the variant is two words
     run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \
-      --clients 200 --encode-threads 14 --jpeg-from gpu --texels $texels
+      --clients 200 --encode-threads 14 --jpeg-from gpu $variant
   done
   for share in off on; do
     run "$bin/hvcast-bench-stream" viewers --backend cuda --size 1920x1080 --fps 60 --seconds 3 \

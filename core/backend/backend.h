@@ -223,6 +223,10 @@ struct BackendOptions {
   // has measured it (hvcast-bench render prints it beside the default). No effect without
   // cuda_textures; the exact derivative still reads the 32-bit values in memory.
   bool cuda_half_texels = false;
+  // With textures, the march reads the next sample's SDF while it shades this one, so that the
+  // fetch's latency passes under the shading (the kernel is latency bound); the same image and
+  // samples. Off by default until a GPU run has measured it (hvcast-bench render prints it).
+  bool cuda_read_ahead = false;
   // The render kernel's registers capped so that this many blocks of 128 threads fit an SM
   // (4, 6 or 8; kernels/cuda/render.cuh), or 0 for the compiler's own count (168 registers, 3
   // blocks). More warps hide the march's latency; fewer registers may spill. hvcast-bench render

@@ -326,20 +326,27 @@ int bench_render(int argc, char** argv) {
         "hardware-filtered textures (default): %.2fx the software filter's time at RMSE %.5f vs "
         "%.5f\n",
         b / c, skipping.rmse, software.rmse);
-    // 16-bit texels against the default's: half the bytes a fetch reads, for what error.
-    {
+    // The texture options each flipped from the default: 16-bit texels (half the bytes a fetch
+    // reads, for what error), the march reading the next SDF ahead (the same image), both.
+    auto flipped = [&](const char* name, bool half, bool ahead) {
       BackendOptions options;
-      options.cuda_half_texels = !options.cuda_half_texels;
+      if (half) options.cuda_half_texels = !options.cuda_half_texels;
+      if (ahead) options.cuda_read_ahead = !options.cuda_read_ahead;
       auto other = make_backend(BackendKind::kCuda, options);
-      exit_on_error(other.status(), "CUDA backend of other texels");
+      exit_on_error(other.status(), name);
       SceneRenderer other_renderer(shared, **other);
       const Measured m = measure(other_renderer, r, reference->pixels.rgb, o.repeat);
-      const char* name =
-          options.cuda_half_texels ? "SDF skipping, 16-bit texels" : "SDF skipping, 32-bit texels";
       print(name, m, pixels);
       std::printf("%s: %.2fx the default's kernel time at RMSE %.5f vs %.5f\n", name + 14,
                   m.kernel.median / std::max(skipping.kernel.median, 1e-9), m.rmse, skipping.rmse);
-    }
+    };
+    const BackendOptions defaults;
+    flipped(
+        defaults.cuda_half_texels ? "SDF skipping, 32-bit texels" : "SDF skipping, 16-bit texels",
+        true, false);
+    flipped(defaults.cuda_read_ahead ? "SDF skipping, no read ahead" : "SDF skipping, read ahead",
+            false, true);
+    flipped("SDF skipping, both flipped", true, true);
     // Registers against occupancy: the render kernel with the compiler's own register count and
     // capped for 4, 6 and 8 blocks an SM, beside the default (the same image expected).
     for (int blocks : kCudaRenderMinBlocksChoices) {

@@ -13,7 +13,8 @@
 // --jpeg-from picks the encoder of 4:2:0 frames: gpu (the default: nvJPEG on the CUDA backend
 // where it loads, else as yuv), yuv (the backend's YUV planes to libjpeg-turbo) or rgb (RGB to
 // libjpeg-turbo, the first baseline). --texels half reads the CUDA backend's volumes through
-// textures of 16-bit texels (BackendOptions::cuda_half_texels).
+// textures of 16-bit texels (BackendOptions::cuda_half_texels); --read-ahead on has the march read
+// the next SDF while it shades (BackendOptions::cuda_read_ahead).
 #include <grpcpp/grpcpp.h>
 #include <malloc.h>
 #include <sys/resource.h>
@@ -143,6 +144,11 @@ int main(int argc, char** argv) {
       }
       planar = *v != "rgb";
       backend_options.cuda_jpeg = *v == "gpu";
+    } else if (flag == "--read-ahead") {
+      if (*v != "on" && *v != "off") {
+        s = hvc::invalid_argument("--read-ahead must be on or off, not '" + std::string(*v) + "'");
+      }
+      backend_options.cuda_read_ahead = *v == "on";
     } else if (flag == "--texels") {
       if (*v != "float" && *v != "half") {
         s = hvc::invalid_argument("--texels must be float or half, not '" + std::string(*v) + "'");
@@ -162,7 +168,7 @@ int main(int argc, char** argv) {
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
                  "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
                  "       [--render-workers N] [--jpeg-from gpu|yuv|rgb] [--devices all|0,1,...]\n"
-                 "       [--share-frames on|off] [--texels float|half]\n");
+                 "       [--share-frames on|off] [--texels float|half] [--read-ahead on|off]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;
