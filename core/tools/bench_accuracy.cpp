@@ -619,6 +619,15 @@ int bench_accuracy(int argc, char** argv) {
     r.settings = quality_settings(QualityPreset::kInteractive);
     c.rows.push_back(
         measure(c, renderer, r, "volume filtering", "software filter (float weights)"));
+    // Half storage as the kernels read it: textures of 16-bit texels (the rows above round the
+    // values but read them as floats).
+    BackendOptions half_options;
+    half_options.cuda_half_texels = true;
+    auto half_backend = make_backend(BackendKind::kCuda, half_options);
+    exit_on_error(half_backend.status(), "CUDA backend of 16-bit texels");
+    SceneRenderer half_renderer(c.scene, **half_backend);
+    c.rows.push_back(
+        measure(c, half_renderer, r, "storage precision", "half texels (16-bit CUDA textures)"));
   }
   for (QualityPreset p :
        {QualityPreset::kDraft, QualityPreset::kInteractive, QualityPreset::kFinal}) {
