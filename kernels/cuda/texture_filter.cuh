@@ -9,6 +9,7 @@
 #include <cuda_fp16.h>
 
 #include "kernels/field/grid_index.h"
+#include "kernels/render/ray_march.h"
 #include "kernels/render/volume_view.h"
 
 namespace hvc::cuda {
