@@ -363,12 +363,10 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
   Mask have_colour{};  // and c_prev the colour there
   Vec3<F> c_prev{F(0.0f), F(0.0f), F(0.0f)};
   constexpr bool kReadsAhead = Volumes::View::kReadsAhead;
-  Mask have_ahead{};  // read ahead: u_ahead and d_ahead hold this iteration's position and SDF
-  Vec3<F> u_ahead{F(0.0f), F(0.0f), F(0.0f)};
+  Mask have_ahead{};  // read ahead: d_ahead holds the SDF at this iteration's position
   F d_ahead(0.0f);
   while (any(live)) {
-    Vec3<F> u = u_origin + u_direction * t;
-    if constexpr (kReadsAhead) u = select(have_ahead, u_ahead, u);
+    const Vec3<F> u = u_origin + u_direction * t;
     const auto cell = v.geometry.cell(u);
     const auto corners = v.geometry.corners(cell);  // again for the gradient, where shaded
     F d;
@@ -389,10 +387,8 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
     }
     if constexpr (kReadsAhead) {
       have_ahead = live & !skipping;
-      if (any(have_ahead)) {
-        u_ahead = u_origin + u_direction * (t + step);
-        d_ahead = v.geometry.sample_index(u_ahead);
-      }
+      // At t + step, where the loop's end moves a sample that steps on: the same position.
+      if (any(have_ahead)) d_ahead = v.geometry.sample_index(u_origin + u_direction * (t + step));
     }
     const Mask marching = preintegrate ? live & (have_prev | !skipping) : live & !skipping;
     Mask shaded{};
