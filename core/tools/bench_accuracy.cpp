@@ -623,9 +623,8 @@ int bench_accuracy(int argc, char** argv) {
     // values but read them as floats).
     BackendOptions half_options;
     half_options.cuda_half_texels = true;
-    auto half_backend = make_backend(BackendKind::kCuda, half_options);
-    exit_on_error(half_backend.status(), "CUDA backend of 16-bit texels");
-    SceneRenderer half_renderer(c.scene, **half_backend);
+    const auto half_backend = make_cuda_variant(half_options, "CUDA backend of 16-bit texels");
+    SceneRenderer half_renderer(c.scene, *half_backend);
     c.rows.push_back(
         measure(c, half_renderer, r, "storage precision", "half texels (16-bit CUDA textures)"));
   }

@@ -326,46 +326,42 @@ int bench_render(int argc, char** argv) {
         "hardware-filtered textures (default): %.2fx the software filter's time at RMSE %.5f vs "
         "%.5f\n",
         b / c, skipping.rmse, software.rmse);
-    // The texture options each flipped from the default: 16-bit texels (half the bytes a fetch
-    // reads, for what error), the march reading the next SDF ahead (the same image), both.
-    auto flipped = [&](const char* name, bool half, bool ahead) {
-      BackendOptions options;
-      if (half) options.cuda_half_texels = !options.cuda_half_texels;
-      if (ahead) options.cuda_read_ahead = !options.cuda_read_ahead;
-      auto other = make_backend(BackendKind::kCuda, options);
-      exit_on_error(other.status(), name);
-      SceneRenderer other_renderer(shared, **other);
+    // A variant of the CUDA backend beside the default, with the same frames: its time as a
+    // ratio of the default's kernel time, and its error.
+    auto variant = [&](const char* name, const BackendOptions& options) {
+      const auto other = make_cuda_variant(options, name);
+      SceneRenderer other_renderer(shared, *other);
       const Measured m = measure(other_renderer, r, reference->pixels.rgb, o.repeat);
       print(name, m, pixels);
       std::printf("%s: %.2fx the default's kernel time at RMSE %.5f vs %.5f\n", name + 14,
                   m.kernel.median / std::max(skipping.kernel.median, 1e-9), m.rmse, skipping.rmse);
     };
+    // The texture options each flipped from the default: 16-bit texels (half the bytes a fetch
+    // reads, for what error), the march reading the next SDF ahead (the same image), both.
     const BackendOptions defaults;
-    flipped(
-        defaults.cuda_half_texels ? "SDF skipping, 32-bit texels" : "SDF skipping, 16-bit texels",
-        true, false);
-    flipped(defaults.cuda_read_ahead ? "SDF skipping, no read ahead" : "SDF skipping, read ahead",
-            false, true);
-    flipped("SDF skipping, both flipped", true, true);
+    BackendOptions half = defaults, ahead = defaults;
+    half.cuda_half_texels = !defaults.cuda_half_texels;
+    ahead.cuda_read_ahead = !defaults.cuda_read_ahead;
+    BackendOptions both = half;
+    both.cuda_read_ahead = ahead.cuda_read_ahead;
+    variant(half.cuda_half_texels ? "SDF skipping, 16-bit texels" : "SDF skipping, 32-bit texels",
+            half);
+    variant(ahead.cuda_read_ahead ? "SDF skipping, read ahead" : "SDF skipping, no read ahead",
+            ahead);
+    variant("SDF skipping, both flipped", both);
     // Registers against occupancy: the render kernel with the compiler's own register count and
     // capped for 4, 6 and 8 blocks an SM, beside the default (the same image expected).
     for (int blocks : kCudaRenderMinBlocksChoices) {
-      if (blocks == BackendOptions{}.cuda_render_min_blocks) continue;
+      if (blocks == defaults.cuda_render_min_blocks) continue;
       BackendOptions capped;
       capped.cuda_render_min_blocks = blocks;
-      auto other = make_backend(BackendKind::kCuda, capped);
-      exit_on_error(other.status(), "register-capped CUDA backend");
-      SceneRenderer other_renderer(shared, **other);
-      const Measured m = measure(other_renderer, r, reference->pixels.rgb, o.repeat);
       char name[64];
       if (blocks == 0) {
         std::snprintf(name, sizeof name, "SDF skipping, compiler's registers");
       } else {
         std::snprintf(name, sizeof name, "SDF skipping, regs for %d blocks/SM", blocks);
       }
-      print(name, m, pixels);
-      std::printf("%s: %.2fx the default's kernel time at RMSE %.5f vs %.5f\n", name + 14,
-                  m.kernel.median / std::max(skipping.kernel.median, 1e-9), m.rmse, skipping.rmse);
+      variant(name, capped);
     }
   }
   return 0;

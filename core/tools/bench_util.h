@@ -52,12 +52,18 @@ inline void exit_on_error(const Status& s, const char* what) {
 // The CUDA backend reading node volumes through the software trilinear filter (float weights)
 // over global memory: measured beside the default hardware-filtered textures by the render and
 // accuracy benchmarks.
+// The CUDA backend with `options` (a variant measured beside the default), or the benchmark ends
+// saying which (`what`) could not be made.
+inline std::unique_ptr<Backend> make_cuda_variant(const BackendOptions& options, const char* what) {
+  auto backend = make_backend(BackendKind::kCuda, options);
+  exit_on_error(backend.status(), what);
+  return std::move(backend).value();
+}
+
 inline std::unique_ptr<Backend> make_software_filter_cuda_backend() {
   BackendOptions software;
   software.cuda_textures = false;
-  auto backend = make_backend(BackendKind::kCuda, software);
-  exit_on_error(backend.status(), "software-filter CUDA backend");
-  return std::move(backend).value();
+  return make_cuda_variant(software, "software-filter CUDA backend");
 }
 
 }  // namespace hvc::bench
