@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test binary per layer keeps link time low on 2-core machines.
 add_executable(hvcast_core_tests
   core/util/status_test.cpp
+  core/util/cli_args_test.cpp
   core/util/numbers_test.cpp
   core/util/json_message_test.cpp
   core/util/api_token_test.cpp

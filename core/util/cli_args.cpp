@@ -43,6 +43,20 @@ StatusOr<std::array<double, 3>> parse_vec3_arg(std::string_view flag, std::strin
   return out;
 }
 
+StatusOr<int> parse_choice_arg(std::string_view flag, std::string_view text,
+                               std::initializer_list<std::string_view> choices) {
+  std::string listed;
+  int place = 0;
+  for (std::string_view c : choices) {
+    if (c == text) return place;
+    ++place;
+    listed += (place == 1 ? "" : (place == static_cast<int>(choices.size()) ? " or " : ", "));
+    listed += c;
+  }
+  return invalid_argument(std::string(flag) + " must be " + listed + ", not '" + std::string(text) +
+                          "'");
+}
+
 StatusOr<ImageSize> parse_size_arg(std::string_view flag, std::string_view text) {
   const std::size_t x = text.find('x');
   if (x == std::string_view::npos) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -15,6 +16,10 @@ StatusOr<double> parse_number_arg(std::string_view flag, std::string_view text);
 // A whole number in [lo, hi].
 StatusOr<long long> parse_integer_arg(std::string_view flag, std::string_view text, long long lo,
                                       long long hi);
+// One of `choices` ("on", "off"): its place in the list. Otherwise an error listing them
+// ("--flag must be on or off, not 'x'").
+StatusOr<int> parse_choice_arg(std::string_view flag, std::string_view text,
+                               std::initializer_list<std::string_view> choices);
 // "x,y,z", finite (plain numbers: this bottom library knows no kernel types).
 StatusOr<std::array<double, 3>> parse_vec3_arg(std::string_view flag, std::string_view text);
 // "WxH".

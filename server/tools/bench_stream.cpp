@@ -128,32 +128,28 @@ int main(int argc, char** argv) {
     } else if (flag == "--devices") {
       devices = *v;
     } else if (flag == "--share-frames") {
-      if (*v != "on" && *v != "off") {
-        s = hvc::invalid_argument("--share-frames must be on or off, not '" + std::string(*v) +
-                                  "'");
-      }
-      share_frames = *v == "on";
+      auto c = hvc::parse_choice_arg(flag, *v, {"on", "off"});
+      s = c.status();
+      if (c.ok()) share_frames = *c == 0;
     } else if (flag == "--render-workers") {
       auto x = hvc::parse_integer_arg(flag, *v, 1, 256);
       s = x.status();
       if (x.ok()) render_workers = static_cast<int>(*x);
     } else if (flag == "--jpeg-from") {
-      if (*v != "gpu" && *v != "yuv" && *v != "rgb") {
-        s = hvc::invalid_argument("--jpeg-from must be gpu, yuv or rgb, not '" + std::string(*v) +
-                                  "'");
+      auto c = hvc::parse_choice_arg(flag, *v, {"gpu", "yuv", "rgb"});
+      s = c.status();
+      if (c.ok()) {
+        planar = *c != 2;
+        backend_options.cuda_jpeg = *c == 0;
       }
-      planar = *v != "rgb";
-      backend_options.cuda_jpeg = *v == "gpu";
     } else if (flag == "--read-ahead") {
-      if (*v != "on" && *v != "off") {
-        s = hvc::invalid_argument("--read-ahead must be on or off, not '" + std::string(*v) + "'");
-      }
-      backend_options.cuda_read_ahead = *v == "on";
+      auto c = hvc::parse_choice_arg(flag, *v, {"on", "off"});
+      s = c.status();
+      if (c.ok()) backend_options.cuda_read_ahead = *c == 0;
     } else if (flag == "--texels") {
-      if (*v != "float" && *v != "half") {
-        s = hvc::invalid_argument("--texels must be float or half, not '" + std::string(*v) + "'");
-      }
-      backend_options.cuda_half_texels = *v == "half";
+      auto c = hvc::parse_choice_arg(flag, *v, {"float", "half"});
+      s = c.status();
+      if (c.ok()) backend_options.cuda_half_texels = *c == 1;
     } else {
       s = hvc::invalid_argument("unknown option '" + flag + "'");
     }
