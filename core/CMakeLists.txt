@@ -67,6 +67,9 @@ if(HVCAST_HAVE_CUDA)
   # nvJPEG is opened at run time (dlopen), never linked: the build needs neither its header nor
   # its library.
   target_link_libraries(hvcast_core PUBLIC CUDA::cudart_static PRIVATE ${CMAKE_DL_LIBS})
+  # Line tables in the device code (the same machine code): ncu's source counters and
+  # compute-sanitizer's reports then name the source line of a stall or a fault.
+  target_compile_options(hvcast_core PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo>)
 endif()
 hvcast_warnings(hvcast_core)
 

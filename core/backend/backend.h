@@ -205,10 +205,11 @@ struct BackendOptions {
   // fewer where a block's shared memory would not hold them (plan_sweep_launch).
   int cuda_sweep_slices_per_launch = 8;
   // Each of the sweep's tile launches after the first starts while the one before it runs and
-  // loads its extinction then (a programmatic dependent launch, sm_90), waiting only to read that
-  // launch's last slice; off, each launch starts when the one before has ended. Off by default
-  // until a GPU run has measured it (hvcast-bench sdf prints it beside the default).
-  bool cuda_sweep_overlap = false;
+  // loads its extinction then (a programmatic dependent launch, sm_90 and later; earlier devices
+  // launch as without it), waiting only to read that launch's last slice; off, each launch starts
+  // when the one before has ended. On: an H100 run of 4128950 measured 0.69x (axis-aligned
+  // light) and 0.75x (oblique) the kernel time of launches that wait (docs/gpu-results/).
+  bool cuda_sweep_overlap = true;
   // 4:2:0 JPEG encoded on the GPU with nvJPEG, loaded at run time where the CUDA runtime has
   // it (core/backend/nvjpeg_library.h); off, or where it is missing, the caller encodes.
   bool cuda_jpeg = true;

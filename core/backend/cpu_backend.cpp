@@ -207,7 +207,7 @@ class CpuBackend final : public Backend {
     const RenderVolumes volumes = make_render_volumes(
         frame, [](const NodeVolume& v) { return v.values().data(); },
         [](const NodeVolume&) { return 0ull; }, frame.atoms.data());
-    const RenderParams& rp = frame.params;
+    const RenderParams rp = with_render_terms(frame.params);
     const int w = rp.camera.width, h = rp.camera.height;
     out.width = w;
     out.height = h;

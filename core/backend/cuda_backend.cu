@@ -482,6 +482,8 @@ class CudaBackend final : public Backend {
         options_(options),
         nvjpeg_(std::move(nvjpeg)),
         node_(std::move(node)),
+        // Programmatic dependent launch needs sm_90; an earlier device launches as without it.
+        sweep_overlap_(options.cuda_sweep_overlap && prop.major >= 9),
         volumes_(options.cuda_textures, options.cuda_half_texels, node_.get()) {}
   ~CudaBackend() override {
     NodeLock lock(*node_);
@@ -659,7 +661,7 @@ class CudaBackend final : public Backend {
           config.blockDim = dim3(tile_threads);
           config.dynamicSmemBytes = plan.shared_bytes;
           config.stream = stream;
-          const bool overlapped = options_.cuda_sweep_overlap && first > 0;
+          const bool overlapped = sweep_overlap_ && first > 0;
           config.attrs = overlapped ? &overlap : nullptr;
           config.numAttrs = overlapped ? 1 : 0;
           cudaLaunchKernelEx(&config, cuda::light_tile_kernel, sigma, t, d, sweep, first,
@@ -903,7 +905,7 @@ class CudaBackend final : public Backend {
                                                frame.atoms.size() * sizeof(AtomPaint),
                                                cudaMemcpyHostToDevice, st));
     }
-    const RenderParams& rp = frame.params;
+    const RenderParams rp = with_render_terms(frame.params);
     const int w = rp.camera.width, h = rp.camera.height;
     const std::size_t channels = static_cast<std::size_t>(w) * h * 3;
     const Yuv420Layout yuv = yuv420_layout(w, h);
@@ -1046,6 +1048,7 @@ class CudaBackend final : public Backend {
   BackendOptions options_;
   std::shared_ptr<NvjpegLibrary> nvjpeg_;  // null: JPEG on the CPU
   std::shared_ptr<NodeStream> node_;
+  bool sweep_overlap_;      // options_.cuda_sweep_overlap where the device has it
   SweepGraph sweep_graph_;  // guarded by node_->mutex
   // Series frames on the device, by their host values; guarded by node_->mutex.
   struct DeviceFrame {

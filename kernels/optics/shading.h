@@ -78,9 +78,13 @@ HVC_HD inline SurfaceCoefficientsT<F> phong_at(const ShadingParams& s, F near) {
 // The surface weight w itself: 1 at the isosurface, falling linearly to 0 a shell thickness away
 // on either side (0 for NaN).
 template <typename F>
-HVC_HD inline F surface_weight(F sdf, float shell_thickness) {
-  const F w = 1.0f - lane_abs(sdf) / shell_thickness;
+HVC_HD inline F surface_weight_inverse(F sdf, float inverse_shell) {  // 1 / shell thickness
+  const F w = 1.0f - lane_abs(sdf) * inverse_shell;
   return select(w > 0.0f, w, F(0.0f));
+}
+template <typename F>
+HVC_HD inline F surface_weight(F sdf, float shell_thickness) {
+  return surface_weight_inverse(sdf, 1.0f / shell_thickness);
 }
 
 // The coefficients from a surface weight w in [0, 1] (surface_weight of the sample's SDF, or its
@@ -105,10 +109,22 @@ HVC_HD inline SurfaceCoefficientsT<F> surface_coefficients(const ShadingParams& 
                               highlight_threshold, near);
 }
 
+// The depth cue 1 / (k_1 + slope d) with slope = k_2 / depth_scale, made once per frame so that
+// a sample divides once.
+struct DepthCue {
+  float k1 = 1.0f, slope = 0.6f;
+};
+HVC_HD inline DepthCue depth_cue_of(const ShadingParams& s) {
+  return {s.depth_k1, s.depth_k2 / s.depth_scale};
+}
 // depth: the perpendicular distance from the picture plane, bohr.
 template <typename F>
+HVC_HD inline F depth_cue(const DepthCue& c, F depth) {
+  return 1.0f / (c.k1 + c.slope * depth);
+}
+template <typename F>
 HVC_HD inline F depth_cue(const ShadingParams& s, F depth) {
-  return 1.0f / (s.depth_k1 + s.depth_k2 * depth / s.depth_scale);
+  return depth_cue(depth_cue_of(s), depth);
 }
 
 // n: unit normal; to_light, to_eye: unit vectors from the sample; light: light reaching it (RGB).

@@ -37,15 +37,57 @@ struct TransferFunctionParams {
   HighlightFormula highlight_formula = HighlightFormula::kBanded;
 };
 
+// The transfer function as the per-sample functions below read it: its parameters'
+// reciprocals and products, made once. A pre-integrated march sample would otherwise divide by
+// the shell's thickness or the ramp's length some twenty times, and on the GPU a division costs
+// about eight instructions where a product with a kernel parameter costs one. RenderParams
+// carries one made per frame (RenderTerms); elsewhere a TransferFunctionParams converts to it at
+// the call. Not a number until made, so a frame whose terms were never derived draws nothing.
+struct TransferFunctionTerms {
+  float extinction = NAN;       // E, per bohr
+  float inverse_shell = NAN;    // 1 / T
+  float inverse_ramp = NAN;     // 1 / R
+  float inside_integral = NAN;  // E T / 3: the antiderivative's inside part at the surface
+  float ramp_integral = NAN;    // E R / 2: the outside ramp's whole integral
+  float weighted_inside = NAN;  // E T / 4
+  float weighted_square = NAN;  // E (1 / R + 1 / T) / 2
+  float weighted_cube = NAN;    // E / (3 R T)
+  float weighted_reach = NAN;   // min(R, T)
+  float flat_segment = NAN;     // below this difference of d a segment is flat (tf_flat_segment)
+  float faint_matter = NAN;     // 1e-4 E T: below this a segment's matter is noise
+
+  TransferFunctionTerms() = default;
+  // Implicit: a TransferFunctionParams may stand wherever its terms are read.
+  HVC_HD TransferFunctionTerms(const TransferFunctionParams& tf)
+      : extinction(tf.surface_extinction),
+        inverse_shell(1.0f / tf.shell_thickness),
+        inverse_ramp(1.0f / tf.outside_ramp),
+        inside_integral(tf.surface_extinction * tf.shell_thickness * (1.0f / 3.0f)),
+        ramp_integral(0.5f * tf.surface_extinction * tf.outside_ramp),
+        weighted_inside(0.25f * tf.surface_extinction * tf.shell_thickness),
+        weighted_square(tf.surface_extinction * 0.5f *
+                        (1.0f / tf.outside_ramp + 1.0f / tf.shell_thickness)),
+        weighted_cube(tf.surface_extinction / (3.0f * tf.outside_ramp * tf.shell_thickness)),
+        weighted_reach(tf.outside_ramp < tf.shell_thickness ? tf.outside_ramp : tf.shell_thickness),
+        flat_segment(1e-3f * weighted_reach),
+        faint_matter(1e-4f * tf.surface_extinction * tf.shell_thickness) {}
+};
+
 // F: float, or a packet of lanes (kernels/math/lanes.h).
 template <typename F>
-HVC_HD inline F tf_extinction(const TransferFunctionParams& tf, F sdf) {
+HVC_HD inline F tf_extinction(const TransferFunctionTerms& tf, F sdf) {
   const auto inside = sdf <= 0.0f;
   // Inside: 1 at the surface, 0 at the shell's floor, squared; outside: a linear ramp. A NaN
   // lands on the outside side with a NaN weight, which the last test turns into no matter.
-  const F w = select(inside, 1.0f + sdf / tf.shell_thickness, 1.0f - sdf / tf.outside_ramp);
-  const F e = select(inside, tf.surface_extinction * w * w, tf.surface_extinction * w);
+  const F w = select(inside, 1.0f + sdf * tf.inverse_shell, 1.0f - sdf * tf.inverse_ramp);
+  const F e = select(inside, tf.extinction * w * w, tf.extinction * w);
   return select(w > 0.0f, e, F(0.0f));
+}
+
+// shading.h's surface weight from the terms: 1 at the isosurface, 0 a shell thickness away.
+template <typename F>
+HVC_HD inline F tf_surface_weight(const TransferFunctionTerms& tf, F sdf) {
+  return surface_weight_inverse(sdf, tf.inverse_shell);
 }
 
 // Pre-integration (Engel et al. 2001, in closed form): between two march samples the SDF is
@@ -58,29 +100,24 @@ HVC_HD inline F tf_extinction(const TransferFunctionParams& tf, F sdf) {
 //        = E T / 3 (1 + d / T)^3           -T < d <= 0   (the squared inside falloff)
 //        = E T / 3 + E R / 2 (1 - w^2)     0 < d, w = max(1 - d / R, 0)   (the linear ramp)
 template <typename F>
-HVC_HD inline F tf_ramp_integral(const TransferFunctionParams& tf, F sdf) {  // d >= 0 part
-  const F w = lane_max(1.0f - lane_max(sdf, F(0.0f)) / tf.outside_ramp, F(0.0f));
-  return (0.5f * tf.surface_extinction * tf.outside_ramp) * (1.0f - w * w);
+HVC_HD inline F tf_ramp_integral(const TransferFunctionTerms& tf, F sdf) {  // d >= 0 part
+  const F w = lane_max(1.0f - lane_max(sdf, F(0.0f)) * tf.inverse_ramp, F(0.0f));
+  return tf.ramp_integral * (1.0f - w * w);
 }
 template <typename F>
-HVC_HD inline F tf_extinction_integral(const TransferFunctionParams& tf, F sdf) {
-  const F w = lane_max(1.0f + lane_min(sdf, F(0.0f)) / tf.shell_thickness, F(0.0f));
-  return (tf.surface_extinction * tf.shell_thickness * (1.0f / 3.0f)) * (w * w * w) +
-         tf_ramp_integral(tf, sdf);
-}
-
-// Below this difference of d across a segment the difference quotient would cancel in float;
-// there the extinction at the segment's middle is the mean to second order.
-HVC_HD inline float tf_flat_segment(const TransferFunctionParams& tf) {
-  return 1e-3f * (tf.outside_ramp < tf.shell_thickness ? tf.outside_ramp : tf.shell_thickness);
+HVC_HD inline F tf_extinction_integral(const TransferFunctionTerms& tf, F sdf) {
+  const F w = lane_max(1.0f + lane_min(sdf, F(0.0f)) * tf.inverse_shell, F(0.0f));
+  return tf.inside_integral * (w * w * w) + tf_ramp_integral(tf, sdf);
 }
 
 // The mean extinction over a segment whose SDF runs linearly from d_front to d_back. NaN at
-// either end: no matter, as a point sample would give.
+// either end: no matter, as a point sample would give. Below TransferFunctionTerms::flat_segment
+// of difference in d the difference quotient would cancel in float; there the extinction at the
+// segment's middle is the mean to second order.
 template <typename F>
-HVC_HD inline F tf_segment_extinction(const TransferFunctionParams& tf, F d_front, F d_back) {
+HVC_HD inline F tf_segment_extinction(const TransferFunctionTerms& tf, F d_front, F d_back) {
   const F delta = d_back - d_front;
-  const auto flat = lane_abs(delta) < tf_flat_segment(tf);
+  const auto flat = lane_abs(delta) < tf.flat_segment;
   const F quotient = (tf_extinction_integral(tf, d_back) - tf_extinction_integral(tf, d_front)) /
                      select(flat, F(1.0f), delta);
   const F mean = select(flat, tf_extinction(tf, 0.5f * (d_front + d_back)), quotient);
@@ -95,26 +132,23 @@ HVC_HD inline F tf_segment_extinction(const TransferFunctionParams& tf, F d_fron
 //   W(d) = E T / 4 (1 + d_i / T)^4 + E (d_o - d_o^2 (1 / R + 1 / T) / 2 + d_o^3 / (3 R T)),
 // with d_i = clamp(d, -T, 0) and d_o = clamp(d, 0, m).
 template <typename F>
-HVC_HD inline F tf_weighted_integral(const TransferFunctionParams& tf, F sdf) {
-  const float T = tf.shell_thickness, R = tf.outside_ramp;
-  const float m = R < T ? R : T;
-  const F wi = lane_max(1.0f + lane_min(sdf, F(0.0f)) / T, F(0.0f));
-  const F o = lane_min(lane_max(sdf, F(0.0f)), F(m));
-  const F inside = (0.25f * tf.surface_extinction * T) * (wi * wi) * (wi * wi);
-  const F outside = tf.surface_extinction * (o - o * o * (0.5f * (1.0f / R + 1.0f / T)) +
-                                             o * o * o * (1.0f / (3.0f * R * T)));
+HVC_HD inline F tf_weighted_integral(const TransferFunctionTerms& tf, F sdf) {
+  const F wi = lane_max(1.0f + lane_min(sdf, F(0.0f)) * tf.inverse_shell, F(0.0f));
+  const F o = lane_min(lane_max(sdf, F(0.0f)), F(tf.weighted_reach));
+  const F inside = tf.weighted_inside * (wi * wi) * (wi * wi);
+  const F outside = o * (tf.extinction - o * (tf.weighted_square - o * tf.weighted_cube));
   return inside + outside;
 }
 template <typename F>
-HVC_HD inline F tf_segment_surface_weight(const TransferFunctionParams& tf, F d_front, F d_back) {
+HVC_HD inline F tf_segment_surface_weight(const TransferFunctionTerms& tf, F d_front, F d_back) {
   const F matter = tf_extinction_integral(tf, d_back) - tf_extinction_integral(tf, d_front);
   // Little matter, or a segment along a level set: the quotient of two small differences of
   // rounded integrals would be noise; the weight at the middle is the mean there.
-  const auto faint = (lane_abs(matter) < 1e-4f * tf.surface_extinction * tf.shell_thickness) |
-                     (lane_abs(d_back - d_front) < tf_flat_segment(tf));
+  const auto faint =
+      (lane_abs(matter) < tf.faint_matter) | (lane_abs(d_back - d_front) < tf.flat_segment);
   const F mean = (tf_weighted_integral(tf, d_back) - tf_weighted_integral(tf, d_front)) /
                  select(faint, F(1.0f), matter);
-  const F at_mid = surface_weight(0.5f * (d_front + d_back), tf.shell_thickness);
+  const F at_mid = tf_surface_weight(tf, 0.5f * (d_front + d_back));
   const F w = select(faint, at_mid, mean);
   return select(w > 0.0f, lane_min(w, F(1.0f)), F(0.0f));  // NaN: no surface
 }
@@ -162,9 +196,9 @@ HVC_HD inline float highlight_coefficient(const TransferFunctionParams& tf, floa
 // is shaped by o_h, sigma = surface_extinction * o_h, so the shell shows as f nested isosurfaces
 // with clear space between them (the paper's highlight); outside the surface the ramp stays.
 template <typename F>
-HVC_HD inline F highlighted_extinction(const TransferFunctionParams& tf, F sigma, F sdf,
+HVC_HD inline F highlighted_extinction(const TransferFunctionTerms& tf, F sigma, F sdf,
                                        F highlight) {
-  return select(sdf < 0.0f, tf.surface_extinction * highlight, sigma);
+  return select(sdf < 0.0f, tf.extinction * highlight, sigma);
 }
 
 // The segment's mean extinction where the highlight shapes the inside: outside the surface the
@@ -173,11 +207,11 @@ HVC_HD inline F highlighted_extinction(const TransferFunctionParams& tf, F sigma
 // kHighlightSubsamples points (transfer-function evaluations only, no volume samples).
 constexpr int kHighlightSubsamples = 4;
 template <typename F>
-HVC_HD inline F highlighted_segment_extinction(const TransferFunctionParams& tf,
+HVC_HD inline F highlighted_segment_extinction(const TransferFunctionTerms& tf,
                                                const HighlightShape& shape, F d_front, F d_back) {
   const F lo = lane_min(d_front, d_back), hi = lane_max(d_front, d_back);
   const F width = hi - lo;
-  const auto flat = width < tf_flat_segment(tf);
+  const auto flat = width < tf.flat_segment;
   const F outside = tf_ramp_integral(tf, hi) - tf_ramp_integral(tf, lo);
   const F in_lo = lane_min(lo, F(0.0f));
   const F part = (lane_min(hi, F(0.0f)) - in_lo) * (1.0f / kHighlightSubsamples);
@@ -185,7 +219,7 @@ HVC_HD inline F highlighted_segment_extinction(const TransferFunctionParams& tf,
   for (int k = 0; k < kHighlightSubsamples; ++k) {
     inside = inside + highlight_coefficient(shape, in_lo + (float(k) + 0.5f) * part);
   }
-  inside = inside * (tf.surface_extinction * part);
+  inside = inside * (tf.extinction * part);
   const F mid = 0.5f * (d_front + d_back);
   const F at_mid =
       highlighted_extinction(tf, tf_extinction(tf, mid), mid, highlight_coefficient(shape, mid));

@@ -74,6 +74,16 @@ struct AtomPaint {
   Vec3f colour;
 };
 
+// What a frame's samples read that follows from its parameters alone, made once per frame so
+// that no sample divides by a parameter or derives a constant again (on the GPU they are kernel
+// parameters, read as operands without a register).
+struct RenderTerms {
+  TransferFunctionTerms tf;  // not a number until derived: such a frame draws nothing
+  HighlightShape highlight;
+  ColourScale colour;
+  DepthCue depth_cue;
+};
+
 struct RenderParams {
   CameraModel camera;
   MarchParams march;
@@ -85,7 +95,19 @@ struct RenderParams {
   Vec3f to_light{0, 0, 1};                 // unit vector toward the light
   Vec3f light_radiance{1.0f, 1.0f, 1.0f};  // the light's colour times its intensity
   Vec3f background{0.06f, 0.06f, 0.08f};
+  // Derived from the fields above by with_render_terms, which both backends call before the
+  // first pixel: a caller sets the parameters, never these.
+  RenderTerms terms;
 };
+
+// rp with its terms derived from its parameters.
+inline RenderParams with_render_terms(RenderParams rp) {
+  rp.terms.tf = TransferFunctionTerms(rp.tf);
+  rp.terms.highlight = highlight_shape(rp.tf);
+  rp.terms.colour = colour_scale(rp.tf.colour_min, rp.tf.colour_max);
+  rp.terms.depth_cue = depth_cue_of(rp.shading);
+  return rp;
+}
 
 // The frame's volumes, all read through one filter (View is a VolumeViewT).
 template <typename ViewT>
@@ -213,8 +235,7 @@ HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes
                                            const RayOpticsT<F>& ray, F depth, Vec3<F> p, Vec3<F> u,
                                            const Cell& cell, const Corners& corners, F surface,
                                            F highlight) {
-  const Vec3<F> base =
-      diverging_colour(v.colour.sample_cell(cell), rp.tf.colour_min, rp.tf.colour_max);
+  const Vec3<F> base = diverging_colour(rp.terms.colour, v.colour.sample_cell(cell));
   const bool scattering = rp.effects.single_scattering;
   if (!rp.effects.shading && !scattering) return base;
   const Vec3<F> light = light_in_cell(rp, v, p, cell);
@@ -234,7 +255,7 @@ HVC_HD inline Vec3<F> volume_sample_colour(const RenderParams& rp, const Volumes
     g = v.geometry.gradient_at_index(u, GradientMethod::kCentralDifference);
   }
   const Vec3<F> n = safe_normal(g, to_eye);
-  return blinn_phong(k, base, n, rp.to_light, to_eye, light, depth_cue(rp.shading, depth)) +
+  return blinn_phong(k, base, n, rp.to_light, to_eye, light, depth_cue(rp.terms.depth_cue, depth)) +
          in_scattered;
 }
 
@@ -250,7 +271,7 @@ HVC_HD inline Vec3f overlay_surface_colour(const RenderParams& rp, const Volumes
   const SurfaceCoefficients k = phong_at(rp.shading, near_atom_weight(rp, v, p));
   const float depth = t * dot(ray.direction, rp.camera.forward);
   return blinn_phong(k, base, n, rp.to_light, -ray.direction, light_at(rp, v, p),
-                     depth_cue(rp.shading, depth));
+                     depth_cue(rp.terms.depth_cue, depth));
 }
 
 // The jitter of pixel (x, y) in [0, 1): interleaved gradient noise (Jimenez 2014), whose
@@ -326,8 +347,9 @@ HVC_HD inline Vec3<F> sample_colour_at(const RenderParams& rp, const Volumes& v,
 template <typename F>
 HVC_HD inline F preintegrated_depth(const RenderParams& rp, const HighlightShape& highlight,
                                     F d_prev, F d, F sigma, F tail) {
-  const F mean = rp.effects.highlight ? highlighted_segment_extinction(rp.tf, highlight, d_prev, d)
-                                      : tf_segment_extinction(rp.tf, d_prev, d);
+  const F mean = rp.effects.highlight
+                     ? highlighted_segment_extinction(rp.terms.tf, highlight, d_prev, d)
+                     : tf_segment_extinction(rp.terms.tf, d_prev, d);
   return mean * rp.march.step + sigma * tail;
 }
 
@@ -354,7 +376,7 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
   const SkipBand skip = skip_band(rp.tf, rp.march);
   const float step = rp.march.step;
   const bool preintegrate = rp.march.preintegrate;
-  const HighlightShape highlight = highlight_shape(rp.tf);
+  const HighlightShape& highlight = rp.terms.highlight;
   const int shade_cost = volume_sample_cost(rp, v);
   const RayOpticsT<F> optics = ray_optics(rp, to_eye);
   Mask live = t < t_end;
@@ -393,9 +415,9 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
     const Mask marching = preintegrate ? live & (have_prev | !skipping) : live & !skipping;
     Mask shaded{};
     if (any(marching)) {
-      F sigma = tf_extinction(rp.tf, d);
+      F sigma = tf_extinction(rp.terms.tf, d);
       const F h = rp.effects.highlight ? highlight_coefficient(highlight, d) : F(0.0f);
-      if (rp.effects.highlight) sigma = highlighted_extinction(rp.tf, sigma, d, h);
+      if (rp.effects.highlight) sigma = highlighted_extinction(rp.terms.tf, sigma, d, h);
       F alpha, tau(0.0f);
       if (preintegrate) {
         const Mask fresh = marching & !have_prev;
@@ -420,8 +442,8 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
         // The shading's surface weight: the segment's under pre-integration (without the
         // highlight, whose bands set their own), else the sample's.
         const F surface = preintegrate && !rp.effects.highlight
-                              ? tf_segment_surface_weight(rp.tf, d_prev, d)
-                              : surface_weight(d, rp.tf.shell_thickness);
+                              ? tf_segment_surface_weight(rp.terms.tf, d_prev, d)
+                              : tf_surface_weight(rp.terms.tf, d);
         Vec3<F> c = volume_sample_colour(rp, v, to_eye, optics, t * optics.depth_per_t, p, u, cell,
                                          corners, surface, h);
         samples = samples + select(shaded, Int(shade_cost), Int(0));

@@ -44,6 +44,7 @@ TEST(FastMath, RenderedPixelsOfHardVolumesAreFinite) {
     rp.tf.band_count = 4;
     rp.effects.shading = true;
     rp.to_light = {0, 0, 1};
+    rp = with_render_terms(rp);
     RenderVolumes v;
     v.geometry = {shape->data(), d, g};
     v.colour = {esp.data(), d, g};

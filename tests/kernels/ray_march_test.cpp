@@ -37,7 +37,7 @@ struct SphereScene {
     rp.march.step = 0.05f;
     rp.effects.single_scattering = true;
     rp.to_light = {0, 1, 0};
-    return rp;
+    return with_render_terms(rp);
   }
   RenderVolumes volumes() const {
     RenderVolumes v;
@@ -63,6 +63,47 @@ TEST(RayMarch, LightingReadInTheSampleCellGivesWhatItsOwnTransformGives) {
       lit += a.alpha > 0.1f;
     }
   EXPECT_GT(lit, 20);  // the sphere covers part of the image
+}
+
+TEST(RayMarch, AFrameWhoseTermsWereNeverDerivedDrawsNothing) {
+  // A path that forgot with_render_terms cannot pass for right: its transfer function has no
+  // matter, so every ray shows the background.
+  const SphereScene s;
+  const RenderParams derived = s.params();
+  RenderParams underived = derived;
+  underived.terms = RenderTerms{};
+  const RenderVolumes v = s.volumes();
+  ASSERT_GT(render_pixel(derived, v, 12, 9).alpha, 0.5f);
+  const PixelResult r = render_pixel(underived, v, 12, 9);
+  EXPECT_EQ(r.alpha, 0.0f);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(r.colour[c], underived.background[c]);
+}
+
+TEST(RayMarch, TermsFollowTheParametersTheyAreDerivedFrom) {
+  RenderParams rp;
+  rp.tf.shell_thickness = 0.8f;
+  rp.tf.outside_ramp = 0.4f;
+  rp.tf.surface_extinction = 3.0f;
+  rp.tf.colour_min = -0.2f;
+  rp.tf.colour_max = 0.1f;
+  rp.shading.depth_k2 = 0.9f;
+  rp.shading.depth_scale = 3.0f;
+  rp = with_render_terms(rp);
+  EXPECT_FLOAT_EQ(rp.terms.tf.inverse_shell, 1.25f);
+  EXPECT_FLOAT_EQ(rp.terms.tf.inverse_ramp, 2.5f);
+  EXPECT_FLOAT_EQ(rp.terms.tf.inside_integral, 3.0f * 0.8f / 3.0f);
+  EXPECT_FLOAT_EQ(rp.terms.tf.ramp_integral, 0.5f * 3.0f * 0.4f);
+  EXPECT_FLOAT_EQ(rp.terms.colour.mid, -0.05f);
+  EXPECT_FLOAT_EQ(rp.terms.colour.inverse_half, 1.0f / 0.15f);
+  EXPECT_FLOAT_EQ(rp.terms.depth_cue.slope, 0.3f);
+  // The per-sample functions read the same transfer function through the terms as through the
+  // parameters (which convert at the call).
+  for (float d : {-1.0f, -0.5f, -0.1f, 0.0f, 0.2f, 0.5f}) {
+    EXPECT_EQ(tf_extinction(rp.terms.tf, d), tf_extinction(rp.tf, d)) << d;
+    EXPECT_EQ(tf_segment_surface_weight(rp.terms.tf, d, d + 0.3f),
+              tf_segment_surface_weight(rp.tf, d, d + 0.3f))
+        << d;
+  }
 }
 
 TEST(RayMarch, RayMissingTheBandBoxTakesNoSampleAndShowsTheBackground) {
@@ -113,6 +154,8 @@ TEST(RayMarch, ReadingTheNextSdfAheadGivesTheSameImageAndSampleCounts) {
           rp.march.jitter = jitter;
           rp.march.termination = termination;
           rp.effects.highlight = preintegrate;
+          rp.tf.band_count = preintegrate ? 3.0f : 0.0f;
+          rp = with_render_terms(rp);
           for (int y = 0; y < rp.camera.height; ++y)
             for (int x = 0; x < rp.camera.width; ++x) {
               const PixelResult a = render_pixel(rp, plain, x, y);
