@@ -162,8 +162,8 @@ if has quick; then
   run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 20
   run "$bin/hvcast-bench-stream" single --backend cuda --size 1920x1080 --seconds 2 \
     --encode-threads 12 --jpeg-from gpu
-  # The default, then each render option that is off by default until measured.
-  for variant in "--texels float" "--texels half" "--read-ahead on"; do
+  # The default, then 16-bit texels (half the texture memory; off by default).
+  for variant in "--texels float" "--texels half"; do
     # shellcheck disable=SC2086  # the variant is two words
     run "$bin/hvcast-bench-stream" many --backend cuda --size 1280x720 --fps 30 --seconds 3 \
       --clients 200 --encode-threads 14 --jpeg-from gpu $variant

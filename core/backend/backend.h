@@ -219,15 +219,12 @@ struct BackendOptions {
   // time at the same RMSE against the reference (0.00447 vs 0.00446; docs/render.md).
   bool cuda_textures = true;
   // The textures' texels as 16-bit floats (11-bit significands: a value moves by at most 1/2048
-  // of itself, beside the weights' 1/512 of a step) instead of 32-bit: half the bytes a fetch
-  // reads, so more of a frame's volumes stay in the texture cache. Off by default until a GPU run
-  // has measured it (hvcast-bench render prints it beside the default). No effect without
-  // cuda_textures; the exact derivative still reads the 32-bit values in memory.
+  // of itself, beside the weights' 1/512 of a step) instead of 32-bit: half the device memory of
+  // the texture arrays. No faster: an H100 run at 4128950 and at 1317ef0 measured 1.00x the
+  // default's 720p kernel time (hvcast-bench render prints it beside the default), so off by
+  // default. No effect without cuda_textures; the exact derivative still reads the 32-bit values
+  // in memory.
   bool cuda_half_texels = false;
-  // With textures, the march reads the next sample's SDF while it shades this one, so that the
-  // fetch's latency passes under the shading (the kernel is latency bound); the same image and
-  // samples. Off by default until a GPU run has measured it (hvcast-bench render prints it).
-  bool cuda_read_ahead = false;
   // The render kernel's registers capped so that this many blocks of 128 threads fit an SM
   // (4, 6 or 8; kernels/cuda/render.cuh), or 0 for the compiler's own count (168 registers, 3
   // blocks). More warps hide the march's latency; fewer registers may spill. hvcast-bench render

@@ -496,7 +496,6 @@ class CudaBackend final : public Backend {
            prop_.name + ", sm_" + std::to_string(prop_.major) + std::to_string(prop_.minor) +
            (options_.cuda_textures ? ", hardware-filtered textures" : "") +
            (options_.cuda_textures && options_.cuda_half_texels ? " of 16-bit texels" : "") +
-           (options_.cuda_textures && options_.cuda_read_ahead ? ", reading ahead" : "") +
            (options_.cuda_render_min_blocks > 0
                 ? ", registers for " + std::to_string(options_.cuda_render_min_blocks) +
                       " render blocks an SM"
@@ -942,10 +941,7 @@ class CudaBackend final : public Backend {
     };
     auto data_of = [&](const NodeVolume& v) { return device.at(&v).data; };
     auto texture_of = [&](const NodeVolume& v) { return device.at(&v).texture; };
-    if (options_.cuda_textures && options_.cuda_read_ahead) {
-      launch(make_render_volumes<cuda::TextureReadAheadRenderVolumes>(frame, data_of, texture_of,
-                                                                      slot.atoms.ptr));
-    } else if (options_.cuda_textures) {
+    if (options_.cuda_textures) {
       launch(make_render_volumes<cuda::TextureRenderVolumes>(frame, data_of, texture_of,
                                                              slot.atoms.ptr));
     } else {

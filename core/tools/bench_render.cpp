@@ -336,19 +336,13 @@ int bench_render(int argc, char** argv) {
       std::printf("%s: %.2fx the default's kernel time at RMSE %.5f vs %.5f\n", name + 14,
                   m.kernel.median / std::max(skipping.kernel.median, 1e-9), m.rmse, skipping.rmse);
     };
-    // The texture options each flipped from the default: 16-bit texels (half the bytes a fetch
-    // reads, for what error), the march reading the next SDF ahead (the same image), both.
+    // The texels' width flipped from the default: 16-bit texels (half the texture memory, for
+    // what error and time).
     const BackendOptions defaults;
-    BackendOptions half = defaults, ahead = defaults;
+    BackendOptions half = defaults;
     half.cuda_half_texels = !defaults.cuda_half_texels;
-    ahead.cuda_read_ahead = !defaults.cuda_read_ahead;
-    BackendOptions both = half;
-    both.cuda_read_ahead = ahead.cuda_read_ahead;
     variant(half.cuda_half_texels ? "SDF skipping, 16-bit texels" : "SDF skipping, 32-bit texels",
             half);
-    variant(ahead.cuda_read_ahead ? "SDF skipping, read ahead" : "SDF skipping, no read ahead",
-            ahead);
-    variant("SDF skipping, both flipped", both);
     // Registers against occupancy: the render kernel with the compiler's own register count and
     // capped for 4, 6 and 8 blocks an SM, beside the default (the same image expected).
     for (int blocks : kCudaRenderMinBlocksChoices) {

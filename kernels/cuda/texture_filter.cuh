@@ -18,7 +18,6 @@ struct TextureFilter {
   struct Cell {
     Vec3f texel;  // texel coordinates: index space + 1/2 (the texture's samples sit at centres)
   };
-  static constexpr bool kReadsAhead = false;
   HVC_HD static Cell locate(GridDims, Vec3f u) { return {{u.x + 0.5f, u.y + 0.5f, u.z + 0.5f}}; }
   // Clamped addressing repeats the border texel beyond the grid, as the software filter does.
   __device__ static float read(const float*, unsigned long long texture, const Cell& c) {
@@ -49,14 +48,7 @@ struct HalfTexelOf {
   }
 };
 
-// The same fetches, with the march reading the next sample's SDF while it shades this one, so
-// that the fetch's latency passes under the shading (BackendOptions::cuda_read_ahead).
-struct TextureFilterReadingAhead : TextureFilter {
-  static constexpr bool kReadsAhead = true;
-};
-
 using TextureVolumeView = VolumeViewT<TextureFilter>;
 using TextureRenderVolumes = RenderVolumesT<TextureVolumeView>;
-using TextureReadAheadRenderVolumes = RenderVolumesT<VolumeViewT<TextureFilterReadingAhead>>;
 
 }  // namespace hvc::cuda

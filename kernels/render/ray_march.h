@@ -362,10 +362,6 @@ HVC_HD inline F preintegrated_depth(const RenderParams& rp, const HighlightShape
 // Under pre-integration a sample about to skip still closes the segment behind it (the shell's
 // outer ramp lies just inside the skip band), and the first sample after a landing or the ray's
 // entry reads the SDF one step back to open its segment.
-// Where the volumes' filter reads ahead (VolumeViewT::kReadsAhead), a sample that steps on reads
-// the next sample's SDF before it is shaded, at the position the next iteration marches from, so
-// that the read's latency passes under the shading; the image and the sample count are the same
-// (the one read past a ray's end is not counted).
 template <typename Volumes, typename F>
 HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F> to_eye,
                                 Vec3<F> origin, Vec3<F> direction, Vec3<F> u_origin,
@@ -384,21 +380,11 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
   F d_prev(0.0f);
   Mask have_colour{};  // and c_prev the colour there
   Vec3<F> c_prev{F(0.0f), F(0.0f), F(0.0f)};
-  constexpr bool kReadsAhead = Volumes::View::kReadsAhead;
-  Mask have_ahead{};  // read ahead: d_ahead holds the SDF at this iteration's position
-  F d_ahead(0.0f);
   while (any(live)) {
     const Vec3<F> u = u_origin + u_direction * t;
     const auto cell = v.geometry.cell(u);
     const auto corners = v.geometry.corners(cell);  // again for the gradient, where shaded
-    F d;
-    if constexpr (kReadsAhead) {
-      d = all(have_ahead | !live)
-              ? d_ahead
-              : select(have_ahead, d_ahead, v.geometry.sample_corners(cell, corners));
-    } else {
-      d = v.geometry.sample_corners(cell, corners);
-    }
+    const F d = v.geometry.sample_corners(cell, corners);
     samples = samples + select(live, Int(1), Int(0));
     Mask skipping{};
     F clear(0.0f);
@@ -406,11 +392,6 @@ HVC_HD inline void march_volume(const RenderParams& rp, const Volumes& v, Vec3<F
       clear = select(d > skip.outside, d - skip.outside,
                      select(-d > skip.inside, -d - skip.inside, F(0.0f)));
       skipping = live & (clear > 0.0f);
-    }
-    if constexpr (kReadsAhead) {
-      have_ahead = live & !skipping;
-      // At t + step, where the loop's end moves a sample that steps on: the same position.
-      if (any(have_ahead)) d_ahead = v.geometry.sample_index(u_origin + u_direction * (t + step));
     }
     const Mask marching = preintegrate ? live & (have_prev | !skipping) : live & !skipping;
     Mask shaded{};

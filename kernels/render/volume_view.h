@@ -25,9 +25,6 @@ enum class GradientMethod : int {
 // has the hardware-filtered one.
 struct SoftwareFilter {
   using Cell = TrilinearCell;
-  // Whether the march reads the next sample's SDF while it shades this one (ray_march.h's
-  // march_volume): a choice of when reads are issued, not of what they return.
-  static constexpr bool kReadsAhead = false;
   template <typename T>
   HVC_HD static TrilinearCellT<T> locate(GridDims d, Vec3<T> u) {
     return trilinear_cell(d, u);
@@ -62,7 +59,6 @@ struct SoftwareFilter {
 template <typename Filter>
 struct VolumeViewT {
   using Cell = typename Filter::Cell;
-  static constexpr bool kReadsAhead = Filter::kReadsAhead;
 
   const float* data = nullptr;
   GridDims dims{};

@@ -13,8 +13,7 @@
 // --jpeg-from picks the encoder of 4:2:0 frames: gpu (the default: nvJPEG on the CUDA backend
 // where it loads, else as yuv), yuv (the backend's YUV planes to libjpeg-turbo) or rgb (RGB to
 // libjpeg-turbo, the first baseline). --texels half reads the CUDA backend's volumes through
-// textures of 16-bit texels (BackendOptions::cuda_half_texels); --read-ahead on has the march read
-// the next SDF while it shades (BackendOptions::cuda_read_ahead).
+// textures of 16-bit texels (BackendOptions::cuda_half_texels).
 #include <grpcpp/grpcpp.h>
 #include <malloc.h>
 #include <sys/resource.h>
@@ -142,10 +141,6 @@ int main(int argc, char** argv) {
         planar = *c != 2;
         backend_options.cuda_jpeg = *c == 0;
       }
-    } else if (flag == "--read-ahead") {
-      auto c = hvc::parse_choice_arg(flag, *v, {"on", "off"});
-      s = c.status();
-      if (c.ok()) backend_options.cuda_read_ahead = *c == 0;
     } else if (flag == "--texels") {
       auto c = hvc::parse_choice_arg(flag, *v, {"float", "half"});
       s = c.status();
@@ -164,7 +159,7 @@ int main(int argc, char** argv) {
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
                  "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
                  "       [--render-workers N] [--jpeg-from gpu|yuv|rgb] [--devices all|0,1,...]\n"
-                 "       [--share-frames on|off] [--texels float|half] [--read-ahead on|off]\n");
+                 "       [--share-frames on|off] [--texels float|half]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;

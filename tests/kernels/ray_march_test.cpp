@@ -122,54 +122,5 @@ TEST(RayMarch, RayMissingTheBandBoxTakesNoSampleAndShowsTheBackground) {
   EXPECT_GT(render_pixel(rp, v, 12, 9).alpha, 0.5f);
 }
 
-// The software filter with the march reading the next sample's SDF ahead, as CUDA's textures
-// may (BackendOptions::cuda_read_ahead): the same reads, issued earlier. Both instantiations are
-// made here, so that the compiler treats their arithmetic alike (the library's copy of the plain
-// march may be optimised otherwise, a rounding apart).
-template <bool kAhead>
-struct SoftwareFilterReading : SoftwareFilter {
-  static constexpr bool kReadsAhead = kAhead;
-};
-template <bool kAhead>
-RenderVolumesT<VolumeViewT<SoftwareFilterReading<kAhead>>> sphere_volumes(const SphereScene& s) {
-  RenderVolumesT<VolumeViewT<SoftwareFilterReading<kAhead>>> v;
-  v.geometry = {s.sdf.data(), s.d, s.g};
-  v.colour = {s.esp.data(), s.d, s.g};
-  v.lighting = {s.light.data(), s.d, s.g};
-  return v;
-}
-
-TEST(RayMarch, ReadingTheNextSdfAheadGivesTheSameImageAndSampleCounts) {
-  const SphereScene s;
-  const auto plain = sphere_volumes<false>(s);
-  const auto ahead = sphere_volumes<true>(s);
-  int cases = 0, skipped_rays = 0;
-  for (bool skip : {true, false})
-    for (bool preintegrate : {false, true})
-      for (bool jitter : {false, true})
-        for (float termination : {0.01f, 0.6f}) {  // 0.6: rays end early, mid-band
-          RenderParams rp = s.params();
-          rp.march.skip_empty = skip;
-          rp.march.preintegrate = preintegrate;
-          rp.march.jitter = jitter;
-          rp.march.termination = termination;
-          rp.effects.highlight = preintegrate;
-          rp.tf.band_count = preintegrate ? 3.0f : 0.0f;
-          rp = with_render_terms(rp);
-          for (int y = 0; y < rp.camera.height; ++y)
-            for (int x = 0; x < rp.camera.width; ++x) {
-              const PixelResult a = render_pixel(rp, plain, x, y);
-              const PixelResult b = render_pixel(rp, ahead, x, y);
-              for (int c = 0; c < 3; ++c) ASSERT_EQ(a.colour[c], b.colour[c]) << x << "," << y;
-              ASSERT_EQ(a.alpha, b.alpha) << x << "," << y;
-              ASSERT_EQ(a.samples, b.samples) << x << "," << y;
-              skipped_rays += skip && a.alpha > 0.1f;
-            }
-          ++cases;
-        }
-  EXPECT_EQ(cases, 16);
-  EXPECT_GT(skipped_rays, 100);  // rays that skipped to the band and marched through it
-}
-
 }  // namespace
 }  // namespace hvc

@@ -276,30 +276,6 @@ TEST(Renderer, CudaTexturesMatchTheCpuReferenceWithinTheirFilterPrecision) {
   }
 }
 
-TEST(Renderer, CudaReadingAheadRendersTheImageOfTheMarchWithoutIt) {
-  if (cuda_device_count() == 0)
-    GTEST_SKIP() << "no CUDA device: the comparison runs on the GPU machine";
-  auto plain = make_backend(BackendKind::kCuda, {.cuda_read_ahead = false});
-  auto ahead = make_backend(BackendKind::kCuda, {.cuda_read_ahead = true});
-  ASSERT_TRUE(plain.ok() && ahead.ok());
-  EXPECT_NE((*ahead)->describe().find("reading ahead"), std::string::npos) << (*ahead)->describe();
-  SceneRenderer a_renderer(builtin_scene(), **plain);
-  SceneRenderer b_renderer(builtin_scene(), **ahead);
-  for (double time : {0.0, 0.6})
-    for (int fx_case = 0; fx_case < testing::kEffectVariants; ++fx_case) {
-      RenderRequest r = framed_request(*builtin_scene(), 80, 60, 40, 15);
-      r.time = time;
-      r.effects = testing::effects_variant(fx_case);
-      auto a = a_renderer.render(r);
-      auto b = b_renderer.render(r);
-      ASSERT_TRUE(a.ok() && b.ok());
-      // The same fetches at the same positions: equal but for the compiler's contractions.
-      const auto d = compare_float(a->pixels.rgb, b->pixels.rgb, 1.0 / 255.0);
-      EXPECT_LT(d.share_over, 0.001) << "t=" << time << " effects " << fx_case << " max " << d.max;
-      EXPECT_EQ(a->pixels.samples, b->pixels.samples) << "t=" << time << " effects " << fx_case;
-    }
-}
-
 TEST(Renderer, RefusesBadRequestsNamingTheField) {
   auto cpu = make_cpu_backend();
   SceneRenderer renderer(builtin_scene(), *cpu);

@@ -13,7 +13,7 @@ TEST(CliArgs, AChoiceGivesItsPlaceAndAnythingElseAnErrorListingTheChoices) {
             "--jpeg-from must be gpu, yuv or rgb, not 'png'");
   EXPECT_EQ(parse_choice_arg("--texels", "", {"float", "half"}).status().message(),
             "--texels must be float or half, not ''");
-  EXPECT_FALSE(parse_choice_arg("--read-ahead", "On", {"on", "off"}).ok());  // exact words
+  EXPECT_FALSE(parse_choice_arg("--share-frames", "On", {"on", "off"}).ok());  // exact words
 }
 
 }  // namespace

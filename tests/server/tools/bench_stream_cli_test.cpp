@@ -26,7 +26,6 @@ TEST(BenchStreamCli, NamesTheFlagAndTheValueOfABadNumberOrList) {
         {"many --render-workers 999",
          "--render-workers: expected a whole number in 1..256, got '999'"},
         {"many --texels quarter", "--texels must be float or half, not 'quarter'"},
-        {"many --read-ahead yes", "--read-ahead must be on or off, not 'yes'"},
         {"many --fps", "--fps"}}) {
     const ToolRun r = run_bench_stream(args);
     EXPECT_EQ(r.exit_code, 2) << args;
