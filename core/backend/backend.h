@@ -37,7 +37,16 @@ struct DistanceTransformSettings {
   // neighbours, which keep the largest overestimate of the 26 there (most of a grid is far from
   // the surface, and the 26 are the EDT's dearest step). 0: the 26 everywhere.
   float correction_band_voxels = 8.0f;
+  // How many of the correction passes (the last ones; the last always) also correct beyond the
+  // band; in the passes before them a voxel there keeps its feature. Far from the surface the
+  // passes change little and cost the most (most of a grid is there).
+  int far_correction_passes = 2;
 };
+// Whether correction pass `pass` (0-based, of settings.correction_passes) corrects beyond the
+// band.
+inline bool corrects_far(const DistanceTransformSettings& settings, int pass) {
+  return pass >= settings.correction_passes - settings.far_correction_passes;
+}
 // The band's radius squared in bohr^2 for the corrections (kCorrectEverywhere where it is 0 or not
 // a positive number).
 float correction_band_squared(const DistanceTransformSettings& settings,
@@ -235,6 +244,11 @@ struct BackendOptions {
   // seeds (coalesced), instead of a seed kernel then the scan's thread per line (which strides by
   // a row); off only to measure it.
   bool cuda_edt_block_lines = true;
+  // The distance transform's separable passes with this many threads per line, each making the
+  // lower envelope of a part of it (kernels/sdf/distance_transform_1d.h; at most
+  // kEnvelopeLineParts, which the CPU backend uses too); 1, a thread per line, only to measure
+  // what the parts gain.
+  int cuda_edt_line_parts = 2;
   // The CPU renderer's packets (core/backend/packet/): tiles of pixels in SIMD lanes, with the
   // best instruction set the CPU has (AVX-512, else AVX2), else one ray at a time. kAvx2 asks
   // for AVX2 even where AVX-512 exists, and kOff for one ray at a time: both only to measure

@@ -115,10 +115,8 @@ class CpuBackend final : public Backend {
       const float spacing = length(layout.geometry.axes.col(axis));
       pool_.parallel_for(edt_line_count(axis, d), [&](long long b, long long e) {
         const auto per_line = static_cast<std::size_t>(d[axis]);
-        std::vector<int> samples(per_line), features(per_line);
-        std::vector<float> values(per_line), starts(per_line);
-        const EnvelopeScratch scratch{samples.data(), values.data(), features.data(),
-                                      starts.data()};
+        std::vector<EnvelopeEntry> entries(per_line);
+        const EnvelopeScratch scratch{entries.data()};
         for (long long line = b; line < e; ++line) {
           const EdtLine l = edt_line(axis, d, line);
           squared_distance_line(d2[src] + l.start, feat[src] + l.start, d2[dst] + l.start,
@@ -132,7 +130,8 @@ class CpuBackend final : public Backend {
     const float band2 = correction_band_squared(settings, layout);
     for (int pass = 0; pass + 1 < settings.correction_passes; ++pass) {
       for_each_voxel(d, [&](int i, int j, int k) {
-        correct_feature(current, spare, seeds.data(), seed_d2, band2, d, layout.geometry, i, j, k);
+        correct_feature(current, spare, seeds.data(), seed_d2, band2, corrects_far(settings, pass),
+                        d, layout.geometry, i, j, k);
       });
       std::swap(current, spare);
     }

@@ -554,8 +554,9 @@ class CudaBackend final : public Backend {
     const std::size_t n = d.count();
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> uploaded(st), d2a(st), d2b(st), value_scratch(st), start_scratch(st);
-    StreamBuffer<int> fa(st), fb(st), sample_scratch(st), feature_scratch(st);
+    StreamBuffer<float> uploaded(st), d2a(st), d2b(st);
+    StreamBuffer<int> fa(st), fb(st);
+    StreamBuffer<EnvelopeEntry> envelope_scratch(st);
     StreamBuffer<Vec3f> seeds(st);
     HVC_ASSIGN_OR_RETURN(const float* field, device_input(input, uploaded));
     HVC_RETURN_IF_ERROR(d2a.allocate(n));
@@ -567,12 +568,8 @@ class CudaBackend final : public Backend {
     long long most_lines = 0;
     for (int a = 0; a < 3; ++a) most_lines = std::max(most_lines, edt_line_count(a, d));
     const auto scratch_entries = static_cast<std::size_t>(most_lines) * longest;
-    HVC_RETURN_IF_ERROR(sample_scratch.allocate(scratch_entries));
-    HVC_RETURN_IF_ERROR(value_scratch.allocate(scratch_entries));
-    HVC_RETURN_IF_ERROR(feature_scratch.allocate(scratch_entries));
-    HVC_RETURN_IF_ERROR(start_scratch.allocate(scratch_entries));
-    const EnvelopeScratch scratch{sample_scratch.ptr, value_scratch.ptr, feature_scratch.ptr,
-                                  start_scratch.ptr};
+    HVC_RETURN_IF_ERROR(envelope_scratch.allocate(scratch_entries));
+    const EnvelopeScratch scratch{envelope_scratch.ptr};
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(n));
 
     const dim3 block(8, 8, 4);
@@ -594,12 +591,15 @@ class CudaBackend final : public Backend {
                                                 fa.ptr, seeds.ptr);
     }
     // The separable passes: x (a -> b, unless made with the seeds), y (b -> a), z (a -> b).
+    const int line_parts = std::clamp(options_.cuda_edt_line_parts, 1, kEnvelopeLineParts);
     for (int axis = block_lines ? 1 : 0; axis < 3; ++axis) {
       const int src = axis % 2, dst = 1 - src;
       const long long lines = edt_line_count(axis, d);
       const float spacing = length(layout.geometry.axes.col(axis));
-      cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + 127) / 128), 128, 0, st>>>(
-          axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], scratch);
+      cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + cuda::kEdtPassLines - 1) /
+                                                    cuda::kEdtPassLines),
+                              cuda::kEdtPassLines * line_parts, 0, st>>>(
+          axis, d, spacing, line_parts, d2[src], feat[src], d2[dst], feat[dst], scratch);
     }
     int* current = fb.ptr;
     int* spare = fa.ptr;
@@ -609,7 +609,8 @@ class CudaBackend final : public Backend {
     const float band2 = correction_band_squared(settings, layout);
     for (int pass = 0; pass + 1 < settings.correction_passes; ++pass) {
       cuda::correct_kernel<<<correct_grid, correct_block, 0, st>>>(
-          current, spare, seeds.ptr, seed_d2, band2, d, layout.geometry);
+          current, spare, seeds.ptr, seed_d2, band2, corrects_far(settings, pass), d,
+          layout.geometry);
       std::swap(current, spare);
     }
     if (settings.correction_passes > 0) {

@@ -135,8 +135,11 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
     char text[80];
     if (s.correction_passes == 0) return std::string("no correction pass");
     if (s.correction_band_voxels > 0) {
-      std::snprintf(text, sizeof text, "%d correction pass%s within %g voxels", s.correction_passes,
-                    s.correction_passes == 1 ? "" : "es", s.correction_band_voxels);
+      const int far = std::clamp(s.far_correction_passes, 1, s.correction_passes);
+      std::snprintf(text, sizeof text, "%d correction pass%s within %g voxels%s",
+                    s.correction_passes, s.correction_passes == 1 ? "" : "es",
+                    s.correction_band_voxels,
+                    far < s.correction_passes ? (far == 1 ? ", 1 beyond" : ", fewer beyond") : "");
     } else {
       std::snprintf(text, sizeof text, "%d correction pass%s everywhere", s.correction_passes,
                     s.correction_passes == 1 ? "" : "es");
@@ -158,12 +161,14 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
     if (subvoxel) {
       // What accuracy costs in time: the corrections over the 26 neighbours everywhere (the
       // default before the band), in a narrower and a wider band, fewer of them.
-      std::vector<hvc::DistanceTransformSettings> variants(5, s);
+      std::vector<hvc::DistanceTransformSettings> variants(6, s);
       variants[0].correction_band_voxels = 0;
       variants[1].correction_band_voxels = 4;
       variants[2].correction_band_voxels = 16;
       variants[3].correction_passes = 1;
       variants[4].correction_passes = 0;
+      // Beyond the band one pass where the default makes two (or two where it makes one).
+      variants[5].far_correction_passes = s.far_correction_passes >= 2 ? 1 : 2;
       for (const hvc::DistanceTransformSettings& other : variants) {
         hvc::VolumePtr made;
         const auto tp = time_runs(repeat, backend, [&] {
@@ -195,6 +200,28 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
           "x pass a thread per line, host copies (baseline); largest difference %.3g bohr",
           differs);
       print_row("EDT, sub-voxel seeds", tb, extra);
+    }
+    if (device && subvoxel) {
+      // The y and z passes with a thread per line instead of a thread per part of one.
+      auto other = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_edt_line_parts = 1});
+      auto own_field = other.ok() ? (*other)->make_resident(field_volume)
+                                  : hvc::StatusOr<hvc::VolumePtr>(other.status());
+      if (own_field.ok()) {
+        hvc::VolumePtr made;
+        const auto tw = time_runs(repeat, **other, [&] {
+          return run_op([&] { return (*other)->make_signed_distance(**own_field, s); }, false,
+                        made);
+        });
+        double differs = 0;
+        for (std::size_t i = 0; i < sdf.size(); ++i)
+          differs = std::max(differs, double(std::fabs(sdf[i] - made->values()[i])));
+        char extra[140];
+        std::snprintf(extra, sizeof extra,
+                      "separable passes a thread per line (another schedule); largest difference "
+                      "%.3g bohr",
+                      differs);
+        print_row("EDT, sub-voxel seeds", tw, extra);
+      }
     }
   }
   std::printf("== lighting volume, %d^3\n", n);

@@ -13,19 +13,34 @@ __global__ void seed_kernel(const float* field, GridDims d, GridGeometryT<float>
   if (voxel_of_thread(d, i, j, k)) seed_voxel(field, d, geom, p, i, j, k, d2, feature, seeds);
 }
 
-// One thread per line; the scratch holds `n` entries per line, interleaved across lines.
-__global__ void edt_pass_kernel(int axis, GridDims d, float spacing, const float* d2_in,
+// Lines per block of the separable passes; each line is made by `parts` threads (at most
+// kEnvelopeLineParts), one per part (kernels/sdf/distance_transform_1d.h), so that the device
+// runs that many times the threads of a thread per line (the scan is sequential along a line).
+// Blocks of kEdtPassLines * parts threads; a warp holds one part of 32 neighbouring lines,
+// which sit side by side in memory. The scratch holds `n` entries per line, interleaved across
+// lines.
+constexpr int kEdtPassLines = 64;
+
+__global__ void edt_pass_kernel(int axis, GridDims d, float spacing, int parts, const float* d2_in,
                                 const int* feat_in, float* d2_out, int* feat_out,
                                 EnvelopeScratch scratch) {
-  const long long line = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  __shared__ int sizes[kEdtPassLines][kEnvelopeLineParts];
+  const int part = static_cast<int>(threadIdx.x) / kEdtPassLines;
+  const int local = static_cast<int>(threadIdx.x) % kEdtPassLines;
+  const long long line = static_cast<long long>(blockIdx.x) * kEdtPassLines + local;
   const long long lines = edt_line_count(axis, d);
-  if (line >= lines) return;
-  const EdtLine l = edt_line(axis, d, line);
+  const bool mine = line < lines;
+  const EdtLine l = edt_line(axis, d, mine ? line : 0);
   // Element e of this line's scratch at [line + e * lines].
-  const EnvelopeScratch mine{scratch.sample + line, scratch.value + line, scratch.feature + line,
-                             scratch.start + line, lines};
-  squared_distance_line(d2_in + l.start, feat_in + l.start, d2_out + l.start, feat_out + l.start,
-                        l.stride, l.n, spacing, mine);
+  const EnvelopeScratch line_scratch{scratch.entries + line, lines};
+  if (mine) {
+    sizes[local][part] = line_part_envelope(d2_in + l.start, feat_in + l.start, l.stride, l.n, part,
+                                            parts, spacing, line_scratch);
+  }
+  __syncthreads();  // every part's envelope of the block's lines is made
+  if (!mine) return;
+  fill_line_part(d2_out + l.start, feat_out + l.start, l.stride, l.n, part, parts, spacing,
+                 line_scratch, sizes[local]);
 }
 
 // The seeds and the x pass in one, a block per x line (voxels of a line are contiguous in
@@ -130,20 +145,25 @@ __device__ inline BandVote vote_band(GridDims d, const float* seed_d2, float ban
   return v;
 }
 
-// A correction pass (blocks of kCorrectBlock*): each voxel's nearest feature.
+// A correction pass (blocks of kCorrectBlock*): each voxel's nearest feature; beyond the band
+// only where `far` (else a voxel there keeps its feature).
 __global__ void correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds,
-                               const float* seed_d2, float band2, GridDims d,
+                               const float* seed_d2, float band2, bool far, GridDims d,
                                GridGeometryT<float> geom) {
   __shared__ int tile_features[kTileCells];
   __shared__ float tile_seeds[3 * kTileCells];
   int i, j, k;
   const BandVote v = vote_band(d, seed_d2, band2, i, j, k);
   if (!v.block_near) {
-    if (v.mine) correct_feature(feat_in, feat_out, seeds, seed_d2, band2, d, geom, i, j, k);
+    if (v.mine) correct_feature(feat_in, feat_out, seeds, seed_d2, band2, far, d, geom, i, j, k);
     return;
   }
   const TileNeighbours nb = load_tile(feat_in, seeds, d, tile_features, tile_seeds);
   if (!v.mine) return;
+  if (!v.near && !far) {
+    feat_out[v.idx] = feat_in[v.idx];
+    return;
+  }
   float d2;
   feat_out[v.idx] =
       corrected_feature(nb, v.near, geom.world_from_index({float(i), float(j), float(k)}), d2);

@@ -3,7 +3,8 @@
 // line, carrying the feature (the seed each distance is measured to). Three passes, one per
 // axis, give the exact squared distance from every voxel centre to the nearest seed voxel
 // centre on an orthogonal grid with any spacing. Written once for host and device: the CPU
-// backend runs it per line on threads, the CUDA backend a thread per line for the y and z passes.
+// backend runs it per line on threads, the CUDA backend a thread per part of a line (below) for
+// the y and z passes.
 #pragma once
 
 #include "kernels/field/grid_index.h"
@@ -11,44 +12,57 @@
 
 namespace hvc {
 
-// One line's lower envelope, n entries, entry e at [e * stride] of each array: a parabola's
-// sample, its value there and its feature, and where along the line it starts to be the lowest.
-// The CUDA backend interleaves the scratch of neighbouring lines (stride = line count) so that a
-// warp's threads, one line each, touch neighbouring words instead of one sector each.
+// One entry of a line's lower envelope: a parabola's sample, its value there and its feature,
+// and where along the line it starts to be the lowest. 16 bytes, so that a GPU thread stores or
+// loads an entry in one access.
+struct alignas(16) EnvelopeEntry {
+  int sample;
+  float value;
+  int feature;
+  float start;
+};
+
+// One line's lower envelope, n entries, entry e at entries[e * stride]. The CUDA backend
+// interleaves the scratch of neighbouring lines (stride = line count) so that a warp's threads,
+// one line each, touch neighbouring entries instead of one sector each.
 struct EnvelopeScratch {
-  int* sample = nullptr;
-  float* value = nullptr;
-  int* feature = nullptr;
-  float* start = nullptr;
+  EnvelopeEntry* entries = nullptr;
   long long stride = 1;
 };
 
-// Line of n samples at in[q * stride] (squared distances, negative = no seed yet) with features
-// feat_in[q * stride]; writes out/feat_out at the same offsets. spacing: sample distance (bohr).
+// A line's parts: the scan is sequential along a line, so a line is cut into parts whose
+// envelopes are made at once (a GPU thread each, where a thread per line would leave most of
+// the device idle), and each sample then takes the lowest of the parts' lowest parabolas: the
+// lower envelope of a union is the pointwise minimum of the parts' envelopes. The CPU cuts its
+// lines the same way, so both backends make the same choices.
+constexpr int kEnvelopeLineParts = 2;
+
+// Samples [first, first + count) of part `part` of `parts` of a line of n samples. Part p's
+// entries start at entry `first` of the line's scratch (a part's envelope has at most as many
+// entries as samples).
+struct LinePart {
+  int first = 0, count = 0;
+};
+HVC_HD inline LinePart line_part(int n, int part, int parts) {
+  const int first = static_cast<int>(static_cast<long long>(n) * part / parts);
+  const int end = static_cast<int>(static_cast<long long>(n) * (part + 1) / parts);
+  return {first, end - first};
+}
+
+constexpr float kEnvelopeNone = -3.0e38f, kEnvelopeEnd = 3.0e38f;
+
+// The lower envelope of the parabolas of samples [first, first + count) of a line of samples at
+// in[q * stride] (squared distances, negative = no seed yet) with features feat_in[q * stride]:
+// its entries at scratch entry 0, 1, ... in order along the line; returns how many (0 where no
+// seed reaches the part). spacing: sample distance (bohr).
 // The envelope's top parabola is kept in registers and each entry carries its value and feature,
 // so the scan reads the line only in order, several samples ahead, and never waits on a load of
 // a sample it read before: on a GPU, a thread per line, those waits were the pass's time.
-HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, float* out,
-                                         int* feat_out, long long stride, int n, float spacing,
-                                         const EnvelopeScratch& scratch) {
-  struct Parabola {
-    int sample;
-    float value;
-    int feature;
-    float start;
-  };
-  auto store = [&](int e, const Parabola& p) {
-    const long long at = e * scratch.stride;
-    scratch.sample[at] = p.sample;
-    scratch.value[at] = p.value;
-    scratch.feature[at] = p.feature;
-    scratch.start[at] = p.start;
-  };
-  auto load = [&](int e) {
-    const long long at = e * scratch.stride;
-    return Parabola{scratch.sample[at], scratch.value[at], scratch.feature[at], scratch.start[at]};
-  };
-  constexpr float kNone = -3.0e38f, kEnd = 3.0e38f;
+HVC_HD inline int line_envelope(const float* in, const int* feat_in, long long stride, int first,
+                                int count, float spacing, const EnvelopeScratch& scratch) {
+  using Parabola = EnvelopeEntry;
+  auto store = [&](int e, const Parabola& p) { scratch.entries[e * scratch.stride] = p; };
+  auto load = [&](int e) { return scratch.entries[e * scratch.stride]; };
   // Entries 0..k - 2 in the scratch, entry k - 1 in `below` (k >= 1) and entry k in `top`: a pop
   // takes `below` at once and loads the entry under it for the next pop, so the scan does not
   // wait on a load at every pop (on a GPU, a thread per line, those waits were the z pass's time).
@@ -57,34 +71,39 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
   // The line is read kAhead samples ahead of the scan (in registers on a GPU), so a load's
   // latency passes under the scan of the samples before it.
   constexpr int kAhead = 8;
+  const int end = first + count;
   float f_ahead[kAhead];
   int feat_ahead[kAhead];
   HVC_UNROLL
   for (int c = 0; c < kAhead; ++c) {
-    f_ahead[c] = c < n ? in[c * stride] : -1.0f;
-    feat_ahead[c] = c < n ? feat_in[c * stride] : -1;
+    f_ahead[c] = first + c < end ? in[(first + c) * stride] : -1.0f;
+    feat_ahead[c] = first + c < end ? feat_in[(first + c) * stride] : -1;
   }
-  for (int q0 = 0; q0 < n; q0 += kAhead) {
+  for (int q0 = first; q0 < end; q0 += kAhead) {
     HVC_UNROLL
     for (int c = 0; c < kAhead; ++c) {
       const int q = q0 + c;
       const float fq = f_ahead[c];
       const int feat_q = feat_ahead[c];
-      if (q + kAhead < n) {
+      if (q + kAhead < end) {
         f_ahead[c] = in[(q + kAhead) * stride];
         feat_ahead[c] = feat_in[(q + kAhead) * stride];
       }
-      if (q >= n || fq < 0.0f) continue;  // past the end, or no seed reaches this sample
+      if (q >= end || fq < 0.0f) continue;  // past the end, or no seed reaches this sample
       const float xq = static_cast<float>(q) * spacing;
       for (;;) {
         if (k < 0) {
           k = 0;
-          top = Parabola{q, fq, feat_q, kNone};
+          top = Parabola{q, fq, feat_q, kEnvelopeNone};
           break;
         }
+        // Where the new parabola meets the top one, s = rise / run, with run > 0 (q is past the
+        // top's sample): compared as rise <= start * run, so that only a push divides (a pop
+        // would wait on a division at every parabola it removes).
         const float xp = static_cast<float>(top.sample) * spacing;
-        const float s = ((fq + xq * xq) - (top.value + xp * xp)) / (2.0f * (xq - xp));
-        if (s <= top.start) {
+        const float rise = (fq + xq * xq) - (top.value + xp * xp);
+        const float run = 2.0f * (xq - xp);
+        if (rise <= top.start * run) {
           if (--k >= 0) {
             top = below;
             if (k >= 1) below = load(k - 1);
@@ -94,38 +113,120 @@ HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, fl
         if (k >= 1) store(k - 1, below);
         below = top;
         ++k;
-        top = Parabola{q, fq, feat_q, s};
+        top = Parabola{q, fq, feat_q, rise / run};
         break;
       }
     }
   }
-  if (k < 0) {
-    for (int q = 0; q < n; ++q) {
-      out[q * stride] = -1.0f;
-      feat_out[q * stride] = -1;
-    }
-    return;
-  }
+  if (k < 0) return 0;
   if (k >= 1) store(k - 1, below);
   store(k, top);
-  // The parabola lowest at each sample; the two after it are loaded before they are needed.
-  const Parabola end{0, 0.0f, -1, kEnd};
-  int j = 0;
-  Parabola here = load(0);
-  Parabola next = k >= 1 ? load(1) : end;
-  Parabola after = k >= 2 ? load(2) : end;
-  for (int q = 0; q < n; ++q) {
-    const float xq = static_cast<float>(q) * spacing;
-    while (next.start < xq) {
+  return k + 1;
+}
+
+// The envelope of part `part` of a line (line_part), written at the part's place in the line's
+// scratch; returns its entry count.
+HVC_HD inline int line_part_envelope(const float* in, const int* feat_in, long long stride, int n,
+                                     int part, int parts, float spacing,
+                                     const EnvelopeScratch& line_scratch) {
+  const LinePart lp = line_part(n, part, parts);
+  return line_envelope(
+      in, feat_in, stride, lp.first, lp.count, spacing,
+      {line_scratch.entries + lp.first * line_scratch.stride, line_scratch.stride});
+}
+
+// Walks one part's envelope along the line: the parabola lowest at the sample last asked, the
+// two after it loaded before they are needed.
+struct EnvelopeCursor {
+  EnvelopeScratch scratch;
+  int size = 0, j = 0;
+  EnvelopeEntry here{}, next{}, after{};
+
+  HVC_HD EnvelopeEntry entry(int e) const {
+    return e < size ? scratch.entries[e * scratch.stride]
+                    : EnvelopeEntry{0, 0.0f, -1, kEnvelopeEnd};
+  }
+  // Placed at x: the last entry that starts before x (the first starts at kEnvelopeNone), found
+  // by bisection, as the scan of the whole line would hold at x.
+  HVC_HD void start_at(float x) {
+    int lo = 0, hi = size - 1;  // entry lo starts before x; entries past hi do not
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (scratch.entries[mid * scratch.stride].start < x) {
+        lo = mid;
+      } else {
+        hi = mid - 1;
+      }
+    }
+    j = lo;
+    here = entry(j);
+    next = entry(j + 1);
+    after = entry(j + 2);
+  }
+  HVC_HD void advance_to(float x) {
+    while (next.start < x) {
       here = next;
       next = after;
       ++j;
-      after = j + 2 <= k ? load(j + 2) : end;
+      after = entry(j + 2);
     }
-    const float dx = xq - static_cast<float>(here.sample) * spacing;
-    out[q * stride] = here.value + dx * dx;
-    feat_out[q * stride] = here.feature;
   }
+};
+
+// Samples of part `part` of a line of n from the envelopes of all its parts (their entry counts
+// in `sizes`): at each sample the lowest of the parts' lowest parabolas, a tie going to the
+// earlier part (the lower samples, as the scan of the whole line chooses); -1 where no part has
+// a seed.
+HVC_HD inline void fill_line_part(float* out, int* feat_out, long long stride, int n, int part,
+                                  int parts, float spacing, const EnvelopeScratch& line_scratch,
+                                  const int* sizes) {
+  const LinePart mine = line_part(n, part, parts);
+  if (mine.count == 0) return;
+  EnvelopeCursor cursors[kEnvelopeLineParts];
+  const float x0 = static_cast<float>(mine.first) * spacing;
+  HVC_UNROLL
+  for (int p = 0; p < kEnvelopeLineParts; ++p) {
+    if (p >= parts) break;
+    const LinePart lp = line_part(n, p, parts);
+    cursors[p].scratch = {line_scratch.entries + lp.first * line_scratch.stride,
+                          line_scratch.stride};
+    cursors[p].size = sizes[p];
+    if (sizes[p] > 0) cursors[p].start_at(x0);
+  }
+  for (int q = mine.first; q < mine.first + mine.count; ++q) {
+    const float xq = static_cast<float>(q) * spacing;
+    float best = -1.0f;
+    int feature = -1;
+    HVC_UNROLL
+    for (int p = 0; p < kEnvelopeLineParts; ++p) {
+      if (p >= parts || cursors[p].size == 0) continue;
+      cursors[p].advance_to(xq);
+      const float dx = xq - static_cast<float>(cursors[p].here.sample) * spacing;
+      const float e = cursors[p].here.value + dx * dx;
+      if (feature < 0 || e < best) {
+        best = e;
+        feature = cursors[p].here.feature;
+      }
+    }
+    out[q * stride] = best;
+    feat_out[q * stride] = feature;
+  }
+}
+
+// One line of n samples at in[q * stride] (squared distances, negative = no seed yet) with
+// features feat_in[q * stride]: writes out/feat_out at the same offsets, cut into `parts` parts
+// (at most kEnvelopeLineParts) one after another, as the CUDA backend makes them at once. The
+// scratch holds n entries.
+HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, float* out,
+                                         int* feat_out, long long stride, int n, float spacing,
+                                         const EnvelopeScratch& scratch,
+                                         int parts = kEnvelopeLineParts) {
+  parts = parts < 1 ? 1 : (parts > kEnvelopeLineParts ? kEnvelopeLineParts : parts);
+  int sizes[kEnvelopeLineParts] = {};
+  for (int p = 0; p < parts; ++p)
+    sizes[p] = line_part_envelope(in, feat_in, stride, n, p, parts, spacing, scratch);
+  for (int p = 0; p < parts; ++p)
+    fill_line_part(out, feat_out, stride, n, p, parts, spacing, scratch, sizes);
 }
 
 // The same lower envelope at one sample q by a direct minimum over the line's m seeds (value

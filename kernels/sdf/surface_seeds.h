@@ -35,19 +35,23 @@ HVC_HD inline bool voxel_inside(const float* f, std::size_t idx, const SeedParam
 
 // Whether voxel (i, j, k) is a seed: a face neighbour lies on the other side of the isovalue.
 // Writes whether the voxel is inside.
+// The six neighbours are read at the voxel's index plus or minus a row or a slab, each
+// independently of the others (every voxel of the grid makes this test: no index is computed
+// again and no read waits on another's answer).
 HVC_HD inline bool surface_seed(const float* f, GridDims d, const SeedParams& p, int i, int j,
                                 int k, bool& inside) {
-  inside = voxel_inside(f, voxel_index(d, i, j, k), p);
-  const int di[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const std::size_t idx = voxel_index(d, i, j, k);
+  inside = voxel_inside(f, idx, p);
+  const int at[3] = {i, j, k};
+  const int size[3] = {d.nx, d.ny, d.nz};
+  const std::size_t step[3] = {1, static_cast<std::size_t>(d.nx),
+                               static_cast<std::size_t>(d.nx) * static_cast<std::size_t>(d.ny)};
   bool seed = false;
+  HVC_UNROLL
   for (int a = 0; a < 3; ++a) {
-    const int ip = i + di[a][0], jp = j + di[a][1], kp = k + di[a][2];
-    const int im = i - di[a][0], jm = j - di[a][1], km = k - di[a][2];
-    seed = seed ||
-           (voxel_in_bounds(d, ip, jp, kp) &&
-            voxel_inside(f, voxel_index(d, ip, jp, kp), p) != inside) ||
-           (voxel_in_bounds(d, im, jm, km) &&
-            voxel_inside(f, voxel_index(d, im, jm, km), p) != inside);
+    const bool above = at[a] + 1 < size[a] && voxel_inside(f, idx + step[a], p) != inside;
+    const bool below = at[a] > 0 && voxel_inside(f, idx - step[a], p) != inside;
+    seed = seed | above | below;
   }
   return seed;
 }
@@ -192,14 +196,19 @@ struct VolumeNeighbours {
 };
 
 // One correction pass at voxel (i, j, k) over the whole volume: writes its nearest feature.
-// seed_d2: the separable passes' squared distances (for the band).
+// seed_d2: the separable passes' squared distances (for the band); beyond the band a pass that
+// does not correct there (far = false) keeps the voxel's feature.
 HVC_HD inline void correct_feature(const int* feature_in, int* feature_out, const Vec3f* seed_point,
-                                   const float* seed_d2, float band2, GridDims d,
+                                   const float* seed_d2, float band2, bool far, GridDims d,
                                    const GridGeometryT<float>& geom, int i, int j, int k) {
   const std::size_t idx = voxel_index(d, i, j, k);
+  const bool near = within_correction_band(seed_d2[idx], band2);
+  if (!near && !far) {
+    feature_out[idx] = feature_in[idx];
+    return;
+  }
   float d2;
-  feature_out[idx] = corrected_feature(VolumeNeighbours{feature_in, seed_point, d, i, j, k},
-                                       within_correction_band(seed_d2[idx], band2),
+  feature_out[idx] = corrected_feature(VolumeNeighbours{feature_in, seed_point, d, i, j, k}, near,
                                        geom.world_from_index({float(i), float(j), float(k)}), d2);
 }
 

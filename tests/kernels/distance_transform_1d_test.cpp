@@ -38,11 +38,10 @@ TEST(NearestSeedOnLine, EqualsTheLowerEnvelopeScanForSparseDenseAndEmptyLines) {
       const float spacing = 0.137f;
       const Line l = random_line(rng, n, share);
       std::vector<float> out(n);
-      std::vector<int> feat_out(n), samples(n), features(n);
-      std::vector<float> values(n), starts(n);
+      std::vector<int> feat_out(n);
+      std::vector<EnvelopeEntry> entries(n);
       squared_distance_line(l.f.data(), l.feature.data(), out.data(), feat_out.data(), 1, n,
-                            spacing,
-                            {samples.data(), values.data(), features.data(), starts.data()});
+                            spacing, {entries.data()});
       // The seeds, shuffled: the minimum does not depend on their order.
       std::vector<float> f;
       std::vector<int> where;
@@ -89,8 +88,7 @@ TEST(LowerEnvelopeScan, GivesEachSamplesNearestSeedOnInterleavedLinesAndScratch)
   const float spacing = 0.21f;
   std::vector<float> in(kLines * kN), out(kLines * kN);
   std::vector<int> feat_in(kLines * kN), feat_out(kLines * kN);
-  std::vector<int> samples(kLines * kN), features(kLines * kN);
-  std::vector<float> values(kLines * kN), starts(kLines * kN);
+  std::vector<EnvelopeEntry> entries(kLines * kN);
   for (int line = 0; line < kLines; ++line) {
     Line l = random_line(rng, kN, line == 0 ? 0.05 : 0.6);
     l.f[40] = 1.5f;  // at least one seed on every line
@@ -101,29 +99,67 @@ TEST(LowerEnvelopeScan, GivesEachSamplesNearestSeedOnInterleavedLinesAndScratch)
       feat_in[line + q * kLines] = l.feature[q];
     }
   }
-  for (int line = 0; line < kLines; ++line) {
-    squared_distance_line(in.data() + line, feat_in.data() + line, out.data() + line,
-                          feat_out.data() + line, kLines, kN, spacing,
-                          {samples.data() + line, values.data() + line, features.data() + line,
-                           starts.data() + line, kLines});
-  }
-  for (int line = 0; line < kLines; ++line)
-    for (int q = 0; q < kN; ++q) {
-      float best = -1.0f;
-      for (int p = 0; p < kN; ++p) {
-        const float fp = in[line + p * kLines];
-        if (fp < 0.0f) continue;
-        const float dx = float(q - p) * spacing;
-        if (best < 0.0f || fp + dx * dx < best) best = fp + dx * dx;
-      }
-      const float got = out[line + q * kLines];
-      ASSERT_NEAR(got, best, 1e-5f * (1.0f + best)) << "line " << line << " sample " << q;
-      // The feature is that of a seed at this distance.
-      const int p = feat_out[line + q * kLines] - 1000;
-      ASSERT_GE(p, 0);
-      const float dx = float(q - p) * spacing;
-      EXPECT_NEAR(in[line + p * kLines] + dx * dx, got, 1e-5f * (1.0f + got));
+  for (int parts = 1; parts <= kEnvelopeLineParts; ++parts) {
+    for (int line = 0; line < kLines; ++line) {
+      squared_distance_line(in.data() + line, feat_in.data() + line, out.data() + line,
+                            feat_out.data() + line, kLines, kN, spacing,
+                            {entries.data() + line, kLines}, parts);
     }
+    for (int line = 0; line < kLines; ++line)
+      for (int q = 0; q < kN; ++q) {
+        float best = -1.0f;
+        for (int p = 0; p < kN; ++p) {
+          const float fp = in[line + p * kLines];
+          if (fp < 0.0f) continue;
+          const float dx = float(q - p) * spacing;
+          if (best < 0.0f || fp + dx * dx < best) best = fp + dx * dx;
+        }
+        const float got = out[line + q * kLines];
+        ASSERT_NEAR(got, best, 1e-5f * (1.0f + best))
+            << "line " << line << " sample " << q << " parts " << parts;
+        // The feature is that of a seed at this distance.
+        const int p = feat_out[line + q * kLines] - 1000;
+        ASSERT_GE(p, 0);
+        const float dx = float(q - p) * spacing;
+        EXPECT_NEAR(in[line + p * kLines] + dx * dx, got, 1e-5f * (1.0f + got));
+      }
+  }
+}
+
+// A line cut into parts gives what the whole line's scan gives: each part's envelope, then each
+// sample the lowest of the parts' parabolas (a seedless part, a part whose own samples are all
+// nearer a seed in the other, parts of one sample).
+TEST(LowerEnvelopeScan, InPartsGivesWhatTheWholeLineGives) {
+  std::mt19937 rng(23);
+  const float spacing = 0.173f;
+  int lines = 0;
+  for (double share : {0.0, 0.03, 0.3, 1.0})
+    for (int n : {1, 2, 3, 16, 61, 256}) {
+      Line l = random_line(rng, n, share);
+      if (share == 0.03 && n > 2) {  // seeds in the first part only
+        for (int q = n / 2; q < n; ++q) l.f[q] = -1.0f;
+        l.f[0] = 0.0f;
+        l.feature[0] = 1000;
+      }
+      std::vector<float> whole(n), cut(n);
+      std::vector<int> whole_feat(n), cut_feat(n);
+      std::vector<EnvelopeEntry> entries(n);
+      squared_distance_line(l.f.data(), l.feature.data(), whole.data(), whole_feat.data(), 1, n,
+                            spacing, {entries.data()}, 1);
+      squared_distance_line(l.f.data(), l.feature.data(), cut.data(), cut_feat.data(), 1, n,
+                            spacing, {entries.data()}, kEnvelopeLineParts);
+      for (int q = 0; q < n; ++q) {
+        ASSERT_NEAR(cut[q], whole[q], 1e-6f * (1.0f + whole[q])) << "n " << n << " q " << q;
+        if (whole[q] < 0.0f) {
+          EXPECT_EQ(cut_feat[q], -1);
+        } else if (cut_feat[q] != whole_feat[q]) {  // a tie within rounding
+          const float dx = (q - (cut_feat[q] - 1000)) * spacing;
+          EXPECT_NEAR(l.f[cut_feat[q] - 1000] + dx * dx, whole[q], 1e-6f * (1.0f + whole[q]));
+        }
+      }
+      ++lines;
+    }
+  EXPECT_EQ(lines, 24);
 }
 
 }  // namespace

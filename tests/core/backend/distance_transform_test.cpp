@@ -151,6 +151,57 @@ TEST_P(DistanceTransformOnEachBackend,
   EXPECT_LT(over_banded, 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
 }
 
+// One correction pass beyond the band where there are two: the band's voxels as with two, the
+// largest overestimate (what empty-space skipping's margin covers) kept, the far error small.
+TEST_P(DistanceTransformOnEachBackend,
+       CorrectingOnceBeyondTheBandKeepsTheBandAndTheLargestOverestimate) {
+  Backend* b = &backend();
+  const float h = 0.1f;
+  const VolumeLayout l =
+      layout({64, 64, 64}, {-3.2f, -3.2f, -3.2f}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
+  const Vec3f c{0.037f, -0.061f, 0.023f};
+  auto exact = [&](Vec3f p) { return sdf_sphere(p, c, 1.6f); };
+  const auto field = density_from_sdf(l, exact, 1e-3f);
+  DistanceTransformSettings twice = settings(1e-3f), once = twice;
+  ASSERT_EQ(twice.correction_passes, 2);
+  ASSERT_EQ(twice.far_correction_passes, 2);
+  once.far_correction_passes = 1;
+  std::vector<float> a, b1;
+  ASSERT_TRUE(b->signed_distance(l, field, twice, a).ok());
+  ASSERT_TRUE(b->signed_distance(l, field, once, b1).ok());
+  double over_twice = 0, over_once = 0, far_sum_twice = 0, far_sum_once = 0;
+  int near_differ = 0, far_differ = 0, far = 0;
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        const std::size_t idx = voxel_index(l.dims, i, j, k);
+        const float e = exact(l.geometry.world_from_index({float(i), float(j), float(k)}));
+        over_twice = std::max(over_twice, double(a[idx] - e) / h);
+        over_once = std::max(over_once, double(b1[idx] - e) / h);
+        if (std::fabs(e) < 4 * h) {
+          near_differ += a[idx] != b1[idx];
+        } else if (std::fabs(e) > 10 * h) {
+          far_differ += a[idx] != b1[idx];
+          far_sum_twice += std::fabs(a[idx] - e) / h;
+          far_sum_once += std::fabs(b1[idx] - e) / h;
+          ++far;
+        }
+      }
+  std::printf(
+      "[ measure  ] %s: largest overestimate %.4f voxel once beyond the band, %.4f twice; far "
+      "mean error %.4f against %.4f, %d far voxels differ\n",
+      b->describe().c_str(), over_once, over_twice, far_sum_once / far, far_sum_twice / far,
+      far_differ);
+  EXPECT_EQ(near_differ, 0);
+  EXPECT_GT(far_differ, 0);  // the setting is in force
+  EXPECT_LE(over_once, over_twice + 0.02);
+  EXPECT_LT(over_once, 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
+  // Far from the surface, where empty-space skipping reads the distance (the bound above is what
+  // it needs), the mean error grows (0.055 against 0.045 voxel on the CPU) but stays a small
+  // fraction of a voxel.
+  EXPECT_LT(far_sum_once / far, 0.1);
+}
+
 TEST_F(DistanceTransform, SubVoxelSeedsBeatTheBinaryMask) {
   const VolumeLayout l =
       layout({40, 40, 40}, {-4, -4, -4}, {0.2f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.2f});
