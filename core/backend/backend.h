@@ -39,7 +39,11 @@ struct DistanceTransformSettings {
   float correction_band_voxels = 8.0f;
   // How many of the correction passes (the last ones; the last always) also correct beyond the
   // band; in the passes before them a voxel there keeps its feature. Far from the surface the
-  // passes change little and cost the most (most of a grid is there).
+  // passes cost the most (most of a grid is there): one there, on an H100 at cf6d1cd, took 0.91x
+  // the EDT time of two (1.406 against 1.544 ms at 256^3, the same error within the band;
+  // hvcast-bench sdf), but far from the surface the error grows toward the skip margin (tests:
+  // the largest far error 0.35 -> 0.44 voxel on a sphere, a skewed grid's overestimate 0.92 ->
+  // 1.12 voxel), so both passes stay the default.
   int far_correction_passes = 2;
 };
 // Whether correction pass `pass` (0-based, of settings.correction_passes) corrects beyond the
@@ -244,10 +248,10 @@ struct BackendOptions {
   // seeds (coalesced), instead of a seed kernel then the scan's thread per line (which strides by
   // a row); off only to measure it.
   bool cuda_edt_block_lines = true;
-  // The distance transform's separable passes with this many threads per line, each making the
-  // lower envelope of a part of it (kernels/sdf/distance_transform_1d.h; at most
-  // kEnvelopeLineParts, which the CPU backend uses too); 1, a thread per line, only to measure
-  // what the parts gain.
+  // The distance transform's separable passes with this many threads per line (1 to 4), each
+  // making the lower envelope of a part of it (kernels/sdf/distance_transform_1d.h; the default
+  // is kEnvelopeLineParts, which the CPU backend uses too); others only to measure the parts'
+  // gain (hvcast-bench sdf).
   int cuda_edt_line_parts = 2;
   // The CPU renderer's packets (core/backend/packet/): tiles of pixels in SIMD lanes, with the
   // best instruction set the CPU has (AVX-512, else AVX2), else one ray at a time. kAvx2 asks

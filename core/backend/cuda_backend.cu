@@ -591,15 +591,31 @@ class CudaBackend final : public Backend {
                                                 fa.ptr, seeds.ptr);
     }
     // The separable passes: x (a -> b, unless made with the seeds), y (b -> a), z (a -> b).
-    const int line_parts = std::clamp(options_.cuda_edt_line_parts, 1, kEnvelopeLineParts);
+    const int line_parts = std::clamp(options_.cuda_edt_line_parts, 1, kEnvelopeMaxLineParts);
     for (int axis = block_lines ? 1 : 0; axis < 3; ++axis) {
       const int src = axis % 2, dst = 1 - src;
       const long long lines = edt_line_count(axis, d);
       const float spacing = length(layout.geometry.axes.col(axis));
-      cuda::edt_pass_kernel<<<static_cast<unsigned>((lines + cuda::kEdtPassLines - 1) /
-                                                    cuda::kEdtPassLines),
-                              cuda::kEdtPassLines * line_parts, 0, st>>>(
-          axis, d, spacing, line_parts, d2[src], feat[src], d2[dst], feat[dst], scratch);
+      const auto blocks =
+          static_cast<unsigned>((lines + cuda::kEdtPassLines - 1) / cuda::kEdtPassLines);
+      auto pass = [&](auto kernel) {
+        kernel<<<blocks, cuda::kEdtPassLines * line_parts, 0, st>>>(
+            axis, d, spacing, d2[src], feat[src], d2[dst], feat[dst], scratch);
+      };
+      switch (line_parts) {
+        case 1:
+          pass(cuda::edt_pass_kernel<1>);
+          break;
+        case 2:
+          pass(cuda::edt_pass_kernel<2>);
+          break;
+        case 3:
+          pass(cuda::edt_pass_kernel<3>);
+          break;
+        default:
+          pass(cuda::edt_pass_kernel<4>);
+          break;
+      }
     }
     int* current = fb.ptr;
     int* spare = fa.ptr;

@@ -201,9 +201,10 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
           differs);
       print_row("EDT, sub-voxel seeds", tb, extra);
     }
-    if (device && subvoxel) {
-      // The y and z passes with a thread per line instead of a thread per part of one.
-      auto other = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_edt_line_parts = 1});
+    // The separable passes with a thread per line, or more parts a line, than the default.
+    for (int parts = 1; device && subvoxel && parts <= 4; ++parts) {
+      if (parts == hvc::BackendOptions{}.cuda_edt_line_parts) continue;
+      auto other = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_edt_line_parts = parts});
       auto own_field = other.ok() ? (*other)->make_resident(field_volume)
                                   : hvc::StatusOr<hvc::VolumePtr>(other.status());
       if (own_field.ok()) {
@@ -217,9 +218,9 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
           differs = std::max(differs, double(std::fabs(sdf[i] - made->values()[i])));
         char extra[140];
         std::snprintf(extra, sizeof extra,
-                      "separable passes a thread per line (another schedule); largest difference "
-                      "%.3g bohr",
-                      differs);
+                      "separable passes in %d part%s a line (another schedule); largest "
+                      "difference %.3g bohr",
+                      parts, parts == 1 ? "" : "s", differs);
         print_row("EDT, sub-voxel seeds", tw, extra);
       }
     }

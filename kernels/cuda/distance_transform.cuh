@@ -13,18 +13,18 @@ __global__ void seed_kernel(const float* field, GridDims d, GridGeometryT<float>
   if (voxel_of_thread(d, i, j, k)) seed_voxel(field, d, geom, p, i, j, k, d2, feature, seeds);
 }
 
-// Lines per block of the separable passes; each line is made by `parts` threads (at most
-// kEnvelopeLineParts), one per part (kernels/sdf/distance_transform_1d.h), so that the device
-// runs that many times the threads of a thread per line (the scan is sequential along a line).
-// Blocks of kEdtPassLines * parts threads; a warp holds one part of 32 neighbouring lines,
-// which sit side by side in memory. The scratch holds `n` entries per line, interleaved across
-// lines.
+// Lines per block of the separable passes; each line is made by kParts threads, one per part
+// (kernels/sdf/distance_transform_1d.h), so that the device runs that many times the threads of
+// a thread per line (the scan is sequential along a line). Blocks of kEdtPassLines * kParts
+// threads; a warp holds one part of 32 neighbouring lines, which sit side by side in memory.
+// The scratch holds `n` entries per line, interleaved across lines.
 constexpr int kEdtPassLines = 64;
 
-__global__ void edt_pass_kernel(int axis, GridDims d, float spacing, int parts, const float* d2_in,
+template <int kParts>
+__global__ void edt_pass_kernel(int axis, GridDims d, float spacing, const float* d2_in,
                                 const int* feat_in, float* d2_out, int* feat_out,
                                 EnvelopeScratch scratch) {
-  __shared__ int sizes[kEdtPassLines][kEnvelopeLineParts];
+  __shared__ int sizes[kEdtPassLines][kParts];
   const int part = static_cast<int>(threadIdx.x) / kEdtPassLines;
   const int local = static_cast<int>(threadIdx.x) % kEdtPassLines;
   const long long line = static_cast<long long>(blockIdx.x) * kEdtPassLines + local;
@@ -35,12 +35,12 @@ __global__ void edt_pass_kernel(int axis, GridDims d, float spacing, int parts, 
   const EnvelopeScratch line_scratch{scratch.entries + line, lines};
   if (mine) {
     sizes[local][part] = line_part_envelope(d2_in + l.start, feat_in + l.start, l.stride, l.n, part,
-                                            parts, spacing, line_scratch);
+                                            kParts, spacing, line_scratch);
   }
   __syncthreads();  // every part's envelope of the block's lines is made
   if (!mine) return;
-  fill_line_part(d2_out + l.start, feat_out + l.start, l.stride, l.n, part, parts, spacing,
-                 line_scratch, sizes[local]);
+  fill_line_part<kParts>(d2_out + l.start, feat_out + l.start, l.stride, l.n, part, spacing,
+                         line_scratch, sizes[local]);
 }
 
 // The seeds and the x pass in one, a block per x line (voxels of a line are contiguous in
@@ -97,7 +97,7 @@ struct TileNeighbours {
     return (x + di) + kTileX * ((y + dj) + kTileY * (z + dk));
   }
   __device__ int feature(int di, int dj, int dk) const { return features[at(di, dj, dk)]; }
-  __device__ Vec3f seed(int di, int dj, int dk) const {
+  __device__ Vec3f seed(int di, int dj, int dk, int) const {
     const float* p = seeds + 3 * at(di, dj, dk);
     return Vec3f{p[0], p[1], p[2]};
   }

@@ -34,8 +34,10 @@ struct EnvelopeScratch {
 // envelopes are made at once (a GPU thread each, where a thread per line would leave most of
 // the device idle), and each sample then takes the lowest of the parts' lowest parabolas: the
 // lower envelope of a union is the pointwise minimum of the parts' envelopes. The CPU cuts its
-// lines the same way, so both backends make the same choices.
+// lines the same way, so both backends make the same choices. kEnvelopeLineParts by default, at
+// most kEnvelopeMaxLineParts.
 constexpr int kEnvelopeLineParts = 2;
+constexpr int kEnvelopeMaxLineParts = 4;
 
 // Samples [first, first + count) of part `part` of `parts` of a line of n samples. Part p's
 // entries start at entry `first` of the line's scratch (a part's envelope has at most as many
@@ -177,17 +179,17 @@ struct EnvelopeCursor {
 // in `sizes`): at each sample the lowest of the parts' lowest parabolas, a tie going to the
 // earlier part (the lower samples, as the scan of the whole line chooses); -1 where no part has
 // a seed.
+template <int kParts>
 HVC_HD inline void fill_line_part(float* out, int* feat_out, long long stride, int n, int part,
-                                  int parts, float spacing, const EnvelopeScratch& line_scratch,
+                                  float spacing, const EnvelopeScratch& line_scratch,
                                   const int* sizes) {
-  const LinePart mine = line_part(n, part, parts);
+  const LinePart mine = line_part(n, part, kParts);
   if (mine.count == 0) return;
-  EnvelopeCursor cursors[kEnvelopeLineParts];
+  EnvelopeCursor cursors[kParts];
   const float x0 = static_cast<float>(mine.first) * spacing;
   HVC_UNROLL
-  for (int p = 0; p < kEnvelopeLineParts; ++p) {
-    if (p >= parts) break;
-    const LinePart lp = line_part(n, p, parts);
+  for (int p = 0; p < kParts; ++p) {
+    const LinePart lp = line_part(n, p, kParts);
     cursors[p].scratch = {line_scratch.entries + lp.first * line_scratch.stride,
                           line_scratch.stride};
     cursors[p].size = sizes[p];
@@ -198,8 +200,8 @@ HVC_HD inline void fill_line_part(float* out, int* feat_out, long long stride, i
     float best = -1.0f;
     int feature = -1;
     HVC_UNROLL
-    for (int p = 0; p < kEnvelopeLineParts; ++p) {
-      if (p >= parts || cursors[p].size == 0) continue;
+    for (int p = 0; p < kParts; ++p) {
+      if (cursors[p].size == 0) continue;
       cursors[p].advance_to(xq);
       const float dx = xq - static_cast<float>(cursors[p].here.sample) * spacing;
       const float e = cursors[p].here.value + dx * dx;
@@ -214,19 +216,37 @@ HVC_HD inline void fill_line_part(float* out, int* feat_out, long long stride, i
 }
 
 // One line of n samples at in[q * stride] (squared distances, negative = no seed yet) with
-// features feat_in[q * stride]: writes out/feat_out at the same offsets, cut into `parts` parts
-// (at most kEnvelopeLineParts) one after another, as the CUDA backend makes them at once. The
-// scratch holds n entries.
+// features feat_in[q * stride]: writes out/feat_out at the same offsets, cut into kParts parts
+// made one after another, as the CUDA backend makes them at once. The scratch holds n entries.
+template <int kParts>
+HVC_HD inline void squared_distance_line_in_parts(const float* in, const int* feat_in, float* out,
+                                                  int* feat_out, long long stride, int n,
+                                                  float spacing, const EnvelopeScratch& scratch) {
+  int sizes[kParts];
+  for (int p = 0; p < kParts; ++p)
+    sizes[p] = line_part_envelope(in, feat_in, stride, n, p, kParts, spacing, scratch);
+  for (int p = 0; p < kParts; ++p)
+    fill_line_part<kParts>(out, feat_out, stride, n, p, spacing, scratch, sizes);
+}
+// The same for `parts` parts, 1 to kEnvelopeMaxLineParts (clamped).
 HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, float* out,
                                          int* feat_out, long long stride, int n, float spacing,
                                          const EnvelopeScratch& scratch,
                                          int parts = kEnvelopeLineParts) {
-  parts = parts < 1 ? 1 : (parts > kEnvelopeLineParts ? kEnvelopeLineParts : parts);
-  int sizes[kEnvelopeLineParts] = {};
-  for (int p = 0; p < parts; ++p)
-    sizes[p] = line_part_envelope(in, feat_in, stride, n, p, parts, spacing, scratch);
-  for (int p = 0; p < parts; ++p)
-    fill_line_part(out, feat_out, stride, n, p, parts, spacing, scratch, sizes);
+  switch (parts <= 1 ? 1 : (parts >= kEnvelopeMaxLineParts ? kEnvelopeMaxLineParts : parts)) {
+    case 1:
+      return squared_distance_line_in_parts<1>(in, feat_in, out, feat_out, stride, n, spacing,
+                                               scratch);
+    case 2:
+      return squared_distance_line_in_parts<2>(in, feat_in, out, feat_out, stride, n, spacing,
+                                               scratch);
+    case 3:
+      return squared_distance_line_in_parts<3>(in, feat_in, out, feat_out, stride, n, spacing,
+                                               scratch);
+    default:
+      return squared_distance_line_in_parts<4>(in, feat_in, out, feat_out, stride, n, spacing,
+                                               scratch);
+  }
 }
 
 // The same lower envelope at one sample q by a direct minimum over the line's m seeds (value

@@ -110,9 +110,9 @@ HVC_HD inline bool seed_voxel(const float* f, GridDims d, const GridGeometryT<fl
 // The nearest seed point among voxel (i, j, k)'s own feature and its neighbours' (the correction
 // pass of a feature transform: the seed voxel nearest a voxel's centre need not hold the nearest
 // seed point). nb.feature(di, dj, dk) gives a neighbour's feature (-1 outside the grid or for
-// none) and nb.seed(di, dj, dk) that feature's seed point: the CPU reads the volumes, the GPU a
-// block's tile of both in shared memory. d2 is the squared distance to the chosen seed point
-// (3e38 for none).
+// none) and nb.seed(di, dj, dk, feature) that feature's seed point: the CPU reads the volumes,
+// the GPU a block's tile of both in shared memory. d2 is the squared distance to the chosen seed
+// point (3e38 for none).
 template <typename Neighbours>
 struct NearestFeature {
   const Neighbours& nb;
@@ -123,7 +123,7 @@ struct NearestFeature {
   HVC_HD NearestFeature(const Neighbours& n, Vec3f at) : nb(n), x(at), best(n.feature(0, 0, 0)) {
     tried = best;
     if (best >= 0) {
-      const Vec3f r = x - nb.seed(0, 0, 0);
+      const Vec3f r = x - nb.seed(0, 0, 0, best);
       d2 = dot(r, r);
     }
   }
@@ -131,7 +131,7 @@ struct NearestFeature {
     const int f = nb.feature(di, dj, dk);
     if (f < 0 || f == best || f == tried) return;
     tried = f;
-    const Vec3f r = x - nb.seed(di, dj, dk);
+    const Vec3f r = x - nb.seed(di, dj, dk, f);
     const float r2 = dot(r, r);
     if (r2 < d2) {
       d2 = r2;
@@ -181,18 +181,28 @@ HVC_HD inline int corrected_feature(const Neighbours& nb, bool near, Vec3f x, fl
   return near ? nearest_feature(nb, x, best_d2) : nearest_face_feature(nb, x, best_d2);
 }
 
-// Voxel (i, j, k)'s neighbours read from the whole volumes.
+// Voxel (i, j, k)'s neighbours read from the whole volumes: at the voxel's index plus a
+// neighbour's offset, a seed point by the feature already read.
 struct VolumeNeighbours {
   const int* features;
   const Vec3f* seed_points;
   GridDims d;
   int i, j, k;
+  long long idx;
+  HVC_HD VolumeNeighbours(const int* f, const Vec3f* s, GridDims dims, int vi, int vj, int vk)
+      : features(f),
+        seed_points(s),
+        d(dims),
+        i(vi),
+        j(vj),
+        k(vk),
+        idx(static_cast<long long>(voxel_index(dims, vi, vj, vk))) {}
   HVC_HD int feature(int di, int dj, int dk) const {
-    return voxel_in_bounds(d, i + di, j + dj, k + dk)
-               ? features[voxel_index(d, i + di, j + dj, k + dk)]
-               : -1;
+    if (!voxel_in_bounds(d, i + di, j + dj, k + dk)) return -1;
+    return features[idx + di +
+                    static_cast<long long>(d.nx) * (dj + static_cast<long long>(d.ny) * dk)];
   }
-  HVC_HD Vec3f seed(int di, int dj, int dk) const { return seed_points[feature(di, dj, dk)]; }
+  HVC_HD Vec3f seed(int, int, int, int feature) const { return seed_points[feature]; }
 };
 
 // One correction pass at voxel (i, j, k) over the whole volume: writes its nearest feature.

@@ -99,7 +99,7 @@ TEST(LowerEnvelopeScan, GivesEachSamplesNearestSeedOnInterleavedLinesAndScratch)
       feat_in[line + q * kLines] = l.feature[q];
     }
   }
-  for (int parts = 1; parts <= kEnvelopeLineParts; ++parts) {
+  for (int parts = 1; parts <= kEnvelopeMaxLineParts; ++parts) {
     for (int line = 0; line < kLines; ++line) {
       squared_distance_line(in.data() + line, feat_in.data() + line, out.data() + line,
                             feat_out.data() + line, kLines, kN, spacing,
@@ -146,15 +146,18 @@ TEST(LowerEnvelopeScan, InPartsGivesWhatTheWholeLineGives) {
       std::vector<EnvelopeEntry> entries(n);
       squared_distance_line(l.f.data(), l.feature.data(), whole.data(), whole_feat.data(), 1, n,
                             spacing, {entries.data()}, 1);
-      squared_distance_line(l.f.data(), l.feature.data(), cut.data(), cut_feat.data(), 1, n,
-                            spacing, {entries.data()}, kEnvelopeLineParts);
-      for (int q = 0; q < n; ++q) {
-        ASSERT_NEAR(cut[q], whole[q], 1e-6f * (1.0f + whole[q])) << "n " << n << " q " << q;
-        if (whole[q] < 0.0f) {
-          EXPECT_EQ(cut_feat[q], -1);
-        } else if (cut_feat[q] != whole_feat[q]) {  // a tie within rounding
-          const float dx = (q - (cut_feat[q] - 1000)) * spacing;
-          EXPECT_NEAR(l.f[cut_feat[q] - 1000] + dx * dx, whole[q], 1e-6f * (1.0f + whole[q]));
+      for (int parts = 2; parts <= kEnvelopeMaxLineParts; ++parts) {
+        squared_distance_line(l.f.data(), l.feature.data(), cut.data(), cut_feat.data(), 1, n,
+                              spacing, {entries.data()}, parts);
+        for (int q = 0; q < n; ++q) {
+          ASSERT_NEAR(cut[q], whole[q], 1e-6f * (1.0f + whole[q]))
+              << "n " << n << " q " << q << " parts " << parts;
+          if (whole[q] < 0.0f) {
+            EXPECT_EQ(cut_feat[q], -1);
+          } else if (cut_feat[q] != whole_feat[q]) {  // a tie within rounding
+            const float dx = (q - (cut_feat[q] - 1000)) * spacing;
+            EXPECT_NEAR(l.f[cut_feat[q] - 1000] + dx * dx, whole[q], 1e-6f * (1.0f + whole[q]));
+          }
         }
       }
       ++lines;

@@ -39,6 +39,7 @@ std::vector<float> density_from_sdf(const VolumeLayout& l, const std::function<f
 
 struct ErrorStats {
   double near_mean = 0, near_max = 0, far_mean = 0, far_max = 0;
+  double over = 0;  // the largest overestimate anywhere (what empty-space skipping must cover)
 };
 
 // Errors in voxels (of the smallest spacing); "near" is within two voxels of the surface.
@@ -53,7 +54,9 @@ ErrorStats measure(const VolumeLayout& l, const std::vector<float>& sdf,
       for (int i = 0; i < l.dims.nx; ++i) {
         const float e = exact(l.geometry.world_from_index({float(i), float(j), float(k)}));
         if (outside_only && e < 0) continue;
-        const double err = std::fabs(sdf[voxel_index(l.dims, i, j, k)] - e) / h;
+        const double signed_err = (sdf[voxel_index(l.dims, i, j, k)] - e) / h;
+        const double err = std::fabs(signed_err);
+        s.over = std::max(s.over, signed_err);
         if (std::fabs(e) < 2 * h) {
           s.near_mean += err;
           s.near_max = std::max(s.near_max, err);
@@ -151,8 +154,9 @@ TEST_P(DistanceTransformOnEachBackend,
   EXPECT_LT(over_banded, 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
 }
 
-// One correction pass beyond the band where there are two: the band's voxels as with two, the
-// largest overestimate (what empty-space skipping's margin covers) kept, the far error small.
+// One correction pass beyond the band where the default makes two: the band's voxels as with
+// two, the largest overestimate (what empty-space skipping's margin covers) kept, the far error
+// a small fraction of a voxel.
 TEST_P(DistanceTransformOnEachBackend,
        CorrectingOnceBeyondTheBandKeepsTheBandAndTheLargestOverestimate) {
   Backend* b = &backend();
@@ -261,8 +265,12 @@ TEST_P(DistanceTransformOnEachBackend, StaysCloseOnANonOrthogonalGrid) {
   std::vector<float> sdf;
   ASSERT_TRUE(b->signed_distance(l, field, settings(1e-3f), sdf).ok());
   const ErrorStats e = measure(l, sdf, exact);
-  std::printf("[ measure  ] %s skewed sphere: near mean %.4f max %.4f voxel, far max %.4f\n",
-              b->describe().c_str(), e.near_mean, e.near_max, e.far_max);
+  // The separable passes are exact on orthogonal axes only; the corrections bring a skewed grid
+  // this close, its largest error an overestimate far from the surface.
+  std::printf(
+      "[ measure  ] %s skewed sphere: near mean %.4f max %.4f voxel, far max %.4f, largest "
+      "overestimate %.4f\n",
+      b->describe().c_str(), e.near_mean, e.near_max, e.far_max, e.over);
   EXPECT_LT(e.near_mean, 0.1);
   EXPECT_LT(e.far_max, 1.0);
 }
