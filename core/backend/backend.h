@@ -249,10 +249,11 @@ struct BackendOptions {
   // a row); off only to measure it.
   bool cuda_edt_block_lines = true;
   // The distance transform's separable passes with this many threads per line (1 to 4), each
-  // making the lower envelope of a part of it (kernels/sdf/distance_transform_1d.h; the default
-  // is kEnvelopeLineParts, which the CPU backend uses too); others only to measure the parts'
-  // gain (hvcast-bench sdf).
-  int cuda_edt_line_parts = 2;
+  // making the lower envelope of a part of it (kernels/sdf/distance_transform_1d.h); the same
+  // distances whatever the count. 4: on an H100 at cd7418f the EDT of 256^3 took 1.500 ms
+  // kernel time with 4 parts, 1.540 with 3, 1.528 with 2 and 1.656 with a thread per line
+  // (hvcast-bench sdf prints each beside the default).
+  int cuda_edt_line_parts = 4;
   // The CPU renderer's packets (core/backend/packet/): tiles of pixels in SIMD lanes, with the
   // best instruction set the CPU has (AVX-512, else AVX2), else one ray at a time. kAvx2 asks
   // for AVX2 even where AVX-512 exists, and kOff for one ray at a time: both only to measure

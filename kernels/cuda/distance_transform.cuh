@@ -49,9 +49,11 @@ __global__ void edt_pass_kernel(int axis, GridDims d, float spacing, const float
 // seed's squared distance is 0 and its feature its own index, so neither goes through global
 // memory, as a seed kernel then an x pass would write and read them; and a thread per line would
 // stride by a row at every step. Dynamic shared memory: nx floats and nx ints.
-__global__ void edt_seed_x_pass_kernel(const float* field, GridDims d, GridGeometryT<float> geom,
-                                       SeedParams p, float spacing, float* d2_out, int* feat_out,
-                                       Vec3f* seeds) {
+// Registers for 8 blocks of 256 an SM (32; 56 on its own, 4 blocks): the kernel waits on its
+// loads and its block's barriers, so more resident blocks hide more of them.
+__global__ void __launch_bounds__(256, 8)
+    edt_seed_x_pass_kernel(const float* field, GridDims d, GridGeometryT<float> geom, SeedParams p,
+                           float spacing, float* d2_out, int* feat_out, Vec3f* seeds) {
   extern __shared__ float line_seeds[];
   const int n = d.nx;
   float* f = line_seeds;
@@ -147,9 +149,10 @@ __device__ inline BandVote vote_band(GridDims d, const float* seed_d2, float ban
 
 // A correction pass (blocks of kCorrectBlock*): each voxel's nearest feature; beyond the band
 // only where `far` (else a voxel there keeps its feature).
-__global__ void correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds,
-                               const float* seed_d2, float band2, bool far, GridDims d,
-                               GridGeometryT<float> geom) {
+// Registers for 6 blocks an SM (40; 48 on its own, 5 blocks), as many as the last pass holds.
+__global__ void __launch_bounds__(kCorrectBlockX* kCorrectBlockY* kCorrectBlockZ, 6)
+    correct_kernel(const int* feat_in, int* feat_out, const Vec3f* seeds, const float* seed_d2,
+                   float band2, bool far, GridDims d, GridGeometryT<float> geom) {
   __shared__ int tile_features[kTileCells];
   __shared__ float tile_seeds[3 * kTileCells];
   int i, j, k;

@@ -30,13 +30,13 @@ struct EnvelopeScratch {
   long long stride = 1;
 };
 
-// A line's parts: the scan is sequential along a line, so a line is cut into parts whose
+// A line's parts: the scan is sequential along a line, so a line may be cut into parts whose
 // envelopes are made at once (a GPU thread each, where a thread per line would leave most of
 // the device idle), and each sample then takes the lowest of the parts' lowest parabolas: the
-// lower envelope of a union is the pointwise minimum of the parts' envelopes. The CPU cuts its
-// lines the same way, so both backends make the same choices. kEnvelopeLineParts by default, at
-// most kEnvelopeMaxLineParts.
-constexpr int kEnvelopeLineParts = 2;
+// lower envelope of a union is the pointwise minimum of the parts' envelopes, so the distances
+// are those of the whole line's scan (a tie within rounding may pick another, equally near
+// seed). The CUDA backend cuts its lines into 4 (BackendOptions::cuda_edt_line_parts), the CPU
+// backend, one thread per line anyway, not at all.
 constexpr int kEnvelopeMaxLineParts = 4;
 
 // Samples [first, first + count) of part `part` of `parts` of a line of n samples. Part p's
@@ -231,8 +231,7 @@ HVC_HD inline void squared_distance_line_in_parts(const float* in, const int* fe
 // The same for `parts` parts, 1 to kEnvelopeMaxLineParts (clamped).
 HVC_HD inline void squared_distance_line(const float* in, const int* feat_in, float* out,
                                          int* feat_out, long long stride, int n, float spacing,
-                                         const EnvelopeScratch& scratch,
-                                         int parts = kEnvelopeLineParts) {
+                                         const EnvelopeScratch& scratch, int parts = 1) {
   switch (parts <= 1 ? 1 : (parts >= kEnvelopeMaxLineParts ? kEnvelopeMaxLineParts : parts)) {
     case 1:
       return squared_distance_line_in_parts<1>(in, feat_in, out, feat_out, stride, n, spacing,
