@@ -110,100 +110,93 @@ TEST_P(DistanceTransformOnEachBackend,
   EXPECT_LT(e.far_max, 0.5);
 }
 
+// Two settings' distances on the correction tests' case, a sphere of 1.6 bohr a little off the
+// centre of a 64^3 grid of 0.1 bohr, with many voxels far beyond the correction band: their
+// largest overestimates (voxels), how many voxels differ within 4 voxels of the surface and
+// beyond, and their mean errors beyond 10 voxels.
+struct SettingsCompared {
+  double over[2] = {0, 0}, far_mean[2] = {0, 0};
+  int near_differ = 0, far_differ = 0;
+};
+SettingsCompared compare_on_band_case(Backend& b, const DistanceTransformSettings& first,
+                                      const DistanceTransformSettings& second) {
+  constexpr float h = 0.1f;
+  const VolumeLayout l =
+      layout({64, 64, 64}, {-3.2f, -3.2f, -3.2f}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
+  const Vec3f c{0.037f, -0.061f, 0.023f};
+  auto exact = [&](Vec3f p) { return sdf_sphere(p, c, 1.6f); };
+  const auto field = density_from_sdf(l, exact, 1e-3f);
+  std::vector<float> sdf[2];
+  SettingsCompared r;
+  if (!b.signed_distance(l, field, first, sdf[0]).ok() ||
+      !b.signed_distance(l, field, second, sdf[1]).ok()) {
+    ADD_FAILURE() << "signed_distance failed on " << b.describe();
+    return r;
+  }
+  int far = 0;
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        const std::size_t idx = voxel_index(l.dims, i, j, k);
+        const float e = exact(l.geometry.world_from_index({float(i), float(j), float(k)}));
+        for (int s = 0; s < 2; ++s) r.over[s] = std::max(r.over[s], double(sdf[s][idx] - e) / h);
+        const bool differ = sdf[0][idx] != sdf[1][idx];
+        // Within the band less the two passes' reach and the seed voxels' offset: the same.
+        if (std::fabs(e) < 4 * h) {
+          r.near_differ += differ;
+          continue;
+        }
+        r.far_differ += differ;
+        if (std::fabs(e) > 10 * h) {
+          for (int s = 0; s < 2; ++s) r.far_mean[s] += std::fabs(sdf[s][idx] - e) / h;
+          ++far;
+        }
+      }
+  for (double& m : r.far_mean) m /= std::max(far, 1);
+  return r;
+}
+
 // The correction band: within it the 26 neighbours, as when they are taken everywhere; beyond
 // it the 6 face neighbours, which must keep the largest overestimate (what empty-space skipping's
 // margin covers) of taking the 26 everywhere.
 TEST_P(DistanceTransformOnEachBackend,
        CorrectsNearTheSurfaceAsEverywhereAndKeepsTheLargestOverestimateFarFromIt) {
-  Backend* b = &backend();
-  const float h = 0.1f;
-  const VolumeLayout l =
-      layout({64, 64, 64}, {-3.2f, -3.2f, -3.2f}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
-  const Vec3f c{0.037f, -0.061f, 0.023f};
-  auto exact = [&](Vec3f p) { return sdf_sphere(p, c, 1.6f); };
-  const auto field = density_from_sdf(l, exact, 1e-3f);
   DistanceTransformSettings banded = settings(1e-3f), everywhere = banded;
   ASSERT_EQ(banded.correction_band_voxels, 8.0f);  // the default
   everywhere.correction_band_voxels = 0.0f;
-  std::vector<float> in_band, all;
-  ASSERT_TRUE(b->signed_distance(l, field, banded, in_band).ok());
-  ASSERT_TRUE(b->signed_distance(l, field, everywhere, all).ok());
-  double over_banded = 0, over_all = 0;
-  int near_differ = 0, far_differ = 0;
-  for (int k = 0; k < 64; ++k)
-    for (int j = 0; j < 64; ++j)
-      for (int i = 0; i < 64; ++i) {
-        const std::size_t idx = voxel_index(l.dims, i, j, k);
-        const float e = exact(l.geometry.world_from_index({float(i), float(j), float(k)}));
-        over_banded = std::max(over_banded, double(in_band[idx] - e) / h);
-        over_all = std::max(over_all, double(all[idx] - e) / h);
-        // Within the band less the two passes' reach and the seed voxels' offset: the same.
-        if (std::fabs(e) < 4 * h) {
-          near_differ += in_band[idx] != all[idx];
-        } else {
-          far_differ += in_band[idx] != all[idx];
-        }
-      }
+  const SettingsCompared r = compare_on_band_case(backend(), banded, everywhere);
   std::printf(
       "[ measure  ] %s: largest overestimate %.4f voxel in the band, %.4f everywhere; %d far "
       "voxels differ\n",
-      b->describe().c_str(), over_banded, over_all, far_differ);
-  EXPECT_EQ(near_differ, 0);
-  EXPECT_GT(far_differ, 0);  // the band is in force
-  EXPECT_LE(over_banded, over_all + 0.02);
-  EXPECT_LT(over_banded, 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
+      backend().describe().c_str(), r.over[0], r.over[1], r.far_differ);
+  EXPECT_EQ(r.near_differ, 0);
+  EXPECT_GT(r.far_differ, 0);  // the band is in force
+  EXPECT_LE(r.over[0], r.over[1] + 0.02);
+  EXPECT_LT(r.over[0], 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
 }
 
 // One correction pass beyond the band where the default makes two: the band's voxels as with
-// two, the largest overestimate (what empty-space skipping's margin covers) kept, the far error
-// a small fraction of a voxel.
+// two, the largest overestimate kept, the far error a small fraction of a voxel.
 TEST_P(DistanceTransformOnEachBackend,
        CorrectingOnceBeyondTheBandKeepsTheBandAndTheLargestOverestimate) {
-  Backend* b = &backend();
-  const float h = 0.1f;
-  const VolumeLayout l =
-      layout({64, 64, 64}, {-3.2f, -3.2f, -3.2f}, {h, 0, 0}, {0, h, 0}, {0, 0, h});
-  const Vec3f c{0.037f, -0.061f, 0.023f};
-  auto exact = [&](Vec3f p) { return sdf_sphere(p, c, 1.6f); };
-  const auto field = density_from_sdf(l, exact, 1e-3f);
   DistanceTransformSettings twice = settings(1e-3f), once = twice;
   ASSERT_EQ(twice.correction_passes, 2);
   ASSERT_EQ(twice.far_correction_passes, 2);
   once.far_correction_passes = 1;
-  std::vector<float> a, b1;
-  ASSERT_TRUE(b->signed_distance(l, field, twice, a).ok());
-  ASSERT_TRUE(b->signed_distance(l, field, once, b1).ok());
-  double over_twice = 0, over_once = 0, far_sum_twice = 0, far_sum_once = 0;
-  int near_differ = 0, far_differ = 0, far = 0;
-  for (int k = 0; k < 64; ++k)
-    for (int j = 0; j < 64; ++j)
-      for (int i = 0; i < 64; ++i) {
-        const std::size_t idx = voxel_index(l.dims, i, j, k);
-        const float e = exact(l.geometry.world_from_index({float(i), float(j), float(k)}));
-        over_twice = std::max(over_twice, double(a[idx] - e) / h);
-        over_once = std::max(over_once, double(b1[idx] - e) / h);
-        if (std::fabs(e) < 4 * h) {
-          near_differ += a[idx] != b1[idx];
-        } else if (std::fabs(e) > 10 * h) {
-          far_differ += a[idx] != b1[idx];
-          far_sum_twice += std::fabs(a[idx] - e) / h;
-          far_sum_once += std::fabs(b1[idx] - e) / h;
-          ++far;
-        }
-      }
+  const SettingsCompared r = compare_on_band_case(backend(), once, twice);
   std::printf(
       "[ measure  ] %s: largest overestimate %.4f voxel once beyond the band, %.4f twice; far "
       "mean error %.4f against %.4f, %d far voxels differ\n",
-      b->describe().c_str(), over_once, over_twice, far_sum_once / far, far_sum_twice / far,
-      far_differ);
-  EXPECT_EQ(near_differ, 0);
-  EXPECT_GT(far_differ, 0);  // the setting is in force
-  EXPECT_LE(over_once, over_twice + 0.02);
-  EXPECT_LT(over_once, 0.45);  // within the skip margin (QualitySettings::skip_margin_voxels)
+      backend().describe().c_str(), r.over[0], r.over[1], r.far_mean[0], r.far_mean[1],
+      r.far_differ);
+  EXPECT_EQ(r.near_differ, 0);
+  EXPECT_GT(r.far_differ, 0);  // the setting is in force
+  EXPECT_LE(r.over[0], r.over[1] + 0.02);
+  EXPECT_LT(r.over[0], 0.45);
   // Far from the surface, where empty-space skipping reads the distance (the bound above is what
   // it needs), the mean error grows (0.055 against 0.045 voxel on the CPU) but stays a small
   // fraction of a voxel.
-  EXPECT_LT(far_sum_once / far, 0.1);
+  EXPECT_LT(r.far_mean[0], 0.1);
 }
 
 TEST_F(DistanceTransform, SubVoxelSeedsBeatTheBinaryMask) {
