@@ -63,7 +63,7 @@ void print_row(const char* what, const std::pair<Timing, Timing>& t, const std::
 }
 
 // The baselines of a CUDA run, measured in the same run (null elsewhere): `loop`, the light sweep
-// launched slice by slice and the distance transform's x pass as a thread per line;
+// launched slice by slice and the distance transform's x pass by the envelope scan;
 // `slice_graph`, the light sweep as one CUDA graph of a launch per slice (before the tiles).
 struct Baselines {
   hvc::Backend* loop = nullptr;
@@ -197,7 +197,7 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
       char extra[120];
       std::snprintf(
           extra, sizeof extra,
-          "x pass a thread per line, host copies (baseline); largest difference %.3g bohr",
+          "x pass by the envelope scan, host copies (baseline); largest difference %.3g bohr",
           differs);
       print_row("EDT, sub-voxel seeds", tb, extra);
     }
