@@ -62,6 +62,14 @@ void print_row(const char* what, const std::pair<Timing, Timing>& t, const std::
   std::printf("  %s\n", extra.c_str());
 }
 
+// The largest absolute difference between two volumes' values (a schedule against the default).
+double largest_difference(const std::vector<float>& a, const std::vector<float>& b) {
+  double most = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    most = std::max(most, double(std::fabs(a[i] - b[i])));
+  return most;
+}
+
 // The baselines of a CUDA run, measured in the same run (null elsewhere): `loop`, the light sweep
 // launched slice by slice and the distance transform's x pass by the envelope scan;
 // `slice_graph`, the light sweep as one CUDA graph of a launch per slice (before the tiles).
@@ -191,14 +199,11 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
       const auto tb = time_runs(repeat, *loop, [&] {
         return run_op([&] { return loop->make_signed_distance(*field_volume, s); }, true, baseline);
       });
-      double differs = 0;
-      for (std::size_t i = 0; i < sdf.size(); ++i)
-        differs = std::max(differs, double(std::fabs(sdf[i] - baseline->values()[i])));
       char extra[120];
       std::snprintf(
           extra, sizeof extra,
           "x pass by the envelope scan, host copies (baseline); largest difference %.3g bohr",
-          differs);
+          largest_difference(sdf, baseline->values()));
       print_row("EDT, sub-voxel seeds", tb, extra);
     }
     // The separable passes with a thread per line, or more parts a line, than the default.
@@ -213,14 +218,11 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
           return run_op([&] { return (*other)->make_signed_distance(**own_field, s); }, false,
                         made);
         });
-        double differs = 0;
-        for (std::size_t i = 0; i < sdf.size(); ++i)
-          differs = std::max(differs, double(std::fabs(sdf[i] - made->values()[i])));
         char extra[140];
         std::snprintf(extra, sizeof extra,
                       "separable passes in %d part%s a line (another schedule); largest "
                       "difference %.3g bohr",
-                      parts, parts == 1 ? "" : "s", differs);
+                      parts, parts == 1 ? "" : "s", largest_difference(sdf, made->values()));
         print_row("EDT, sub-voxel seeds", tw, extra);
       }
     }
@@ -253,11 +255,9 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
     print_row(name, sweep(backend, true), "tiles, one CUDA graph, host copies (baseline)");
     // The same values whatever the schedule: each voxel reads only the slice before it.
     auto differs = [&] {
-      double most = 0;
-      for (std::size_t i = 0; i < tiled.size(); ++i)
-        most = std::max(most, double(std::fabs(tiled[i] - made->values()[i])));
       char text[120];
-      std::snprintf(text, sizeof text, "; largest difference from the tiles %.3g", most);
+      std::snprintf(text, sizeof text, "; largest difference from the tiles %.3g",
+                    largest_difference(tiled, made->values()));
       return std::string(text);
     };
     // The tile launches overlapping the one before (a programmatic dependent launch) or not,

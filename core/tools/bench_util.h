@@ -49,9 +49,6 @@ inline void exit_on_error(const Status& s, const char* what) {
   std::exit(1);
 }
 
-// The CUDA backend reading node volumes through the software trilinear filter (float weights)
-// over global memory: measured beside the default hardware-filtered textures by the render and
-// accuracy benchmarks.
 // The CUDA backend with `options` (a variant measured beside the default), or the benchmark ends
 // saying which (`what`) could not be made.
 inline std::unique_ptr<Backend> make_cuda_variant(const BackendOptions& options, const char* what) {
@@ -60,6 +57,9 @@ inline std::unique_ptr<Backend> make_cuda_variant(const BackendOptions& options,
   return std::move(backend).value();
 }
 
+// The CUDA backend reading node volumes through the software trilinear filter (float weights)
+// over global memory: measured beside the default hardware-filtered textures by the render and
+// accuracy benchmarks.
 inline std::unique_ptr<Backend> make_software_filter_cuda_backend() {
   BackendOptions software;
   software.cuda_textures = false;

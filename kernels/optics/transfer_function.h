@@ -53,7 +53,7 @@ struct TransferFunctionTerms {
   float weighted_square = NAN;  // E (1 / R + 1 / T) / 2
   float weighted_cube = NAN;    // E / (3 R T)
   float weighted_reach = NAN;   // min(R, T)
-  float flat_segment = NAN;     // below this difference of d a segment is flat (tf_flat_segment)
+  float flat_segment = NAN;     // 1e-3 min(R, T): below this difference of d a segment is flat
   float faint_matter = NAN;     // 1e-4 E T: below this a segment's matter is noise
 
   TransferFunctionTerms() = default;

@@ -53,13 +53,15 @@ HVC_HD inline float combine_sdf(SdfCombine op, float a, float b, float smoothnes
 // Extinction at voxel (i, j, k) of a lighting grid whose index steps are `ratio` steps of the
 // shape's grid (same origin): the shape SDF sampled there, through the transfer function, with
 // the highlight's bands where the transfer function has any (the caller sets band_count to 0
-// where the view does not draw them).
+// where the view does not draw them). The terms and the highlight's shape are made once per
+// volume, not per voxel.
 HVC_HD inline float extinction_voxel(const float* shape, GridDims shape_dims, Vec3f ratio,
-                                     const TransferFunctionParams& tf, int i, int j, int k) {
+                                     const TransferFunctionTerms& tf,
+                                     const HighlightShape& highlight, int i, int j, int k) {
   const float d = sample_trilinear(shape, shape_dims, Vec3f{i * ratio.x, j * ratio.y, k * ratio.z});
   const float sigma = tf_extinction(tf, d);
-  if (tf.band_count <= 0.0f) return sigma;
-  return highlighted_extinction(tf, sigma, d, highlight_coefficient(tf, d));
+  if (highlight.band_count <= 0.0f) return sigma;
+  return highlighted_extinction(tf, sigma, d, highlight_coefficient(highlight, d));
 }
 
 // The bodies, holding what they read (host or device pointers, as the backend has them).
@@ -89,9 +91,12 @@ struct ExtinctionVoxel {
   const float* shape;
   GridDims shape_dims;
   Vec3f ratio;
-  TransferFunctionParams tf;
+  TransferFunctionTerms terms;
+  HighlightShape highlight;
+  ExtinctionVoxel(const float* s, GridDims dims, Vec3f r, const TransferFunctionParams& tf)
+      : shape(s), shape_dims(dims), ratio(r), terms(tf), highlight(highlight_shape(tf)) {}
   HVC_HD float operator()(int i, int j, int k) const {
-    return extinction_voxel(shape, shape_dims, ratio, tf, i, j, k);
+    return extinction_voxel(shape, shape_dims, ratio, terms, highlight, i, j, k);
   }
 };
 
