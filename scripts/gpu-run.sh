@@ -173,7 +173,7 @@ if has quick; then
       --viewers 500 --encode-threads 14 --share-frames $share
   done
   timeout 120 compute-sanitizer --tool memcheck "$bin/hvcast_core_tests" --gtest_brief=1 \
-    --gtest_filter='LightSweep*:*RenderOutputs*:*Warp*:*Primitive*:*Resident*:*DistanceTransform*' \
+    --gtest_filter='LightSweep*:*RenderOutputs*:*Warp*:*Primitive*:*Resident*:*DistanceTransform*:*NodeBatch*' \
     > "$out/memcheck.log" 2>&1 || status=1
   grep -E 'ERROR SUMMARY|API error|PASSED|FAILED' "$out/memcheck.log" | sort | uniq -c | head
   grep -E '^=====|^(EDT|sweep|re-eval)|speed-up|waiting for|one client|sessions sustained|viewers fed|not sustained' \

@@ -22,6 +22,7 @@ add_executable(hvcast_core_tests
   core/backend/render_outputs_test.cpp
   core/backend/nvjpeg_library_test.cpp
   core/backend/node_ops_test.cpp
+  core/backend/node_batch_test.cpp
   core/backend/resident_volumes_test.cpp
   core/backend/warp_blend_test.cpp
   core/backend/packet/packet_render_test.cpp

@@ -27,6 +27,25 @@ StatusOr<BackendKind> parse_backend_kind(std::string_view text) {
   return invalid_argument("backend must be cpu, cuda or auto, not '" + std::string(text) + "'");
 }
 
+namespace {
+// Operations run as they are called; nothing is left to submit, once.
+class ImmediateBatch final : public Backend::NodeBatch {
+ public:
+  Status submit() override {
+    if (submitted_) return failed_precondition("this node batch was already submitted");
+    submitted_ = true;
+    return ok_status();
+  }
+
+ private:
+  bool submitted_ = false;
+};
+}  // namespace
+
+StatusOr<std::unique_ptr<Backend::NodeBatch>> Backend::begin_node_batch() {
+  return std::unique_ptr<NodeBatch>(std::make_unique<ImmediateBatch>());
+}
+
 Status check_volume(const NodeVolume& volume, const char* what) {
   const VolumeLayout& layout = volume.layout;
   if (layout.dims.count() == 0) return invalid_argument(std::string(what) + ": empty grid");

@@ -113,6 +113,28 @@ class Backend {
   // CPU (or where it is already resident here).
   virtual StatusOr<VolumePtr> make_resident(const VolumePtr& volume) { return volume; }
 
+  // The node operations of one evaluation (a time change's dirty chain) queued as one unit of
+  // device work: those this thread calls between begin_node_batch() and the batch's submit().
+  // On CUDA (BackendOptions::cuda_node_graph) their kernels are captured into one CUDA graph,
+  // updated in place where the chain has the shape of one launched before, and launched at
+  // submit(); the CPU runs each operation as it comes. On a device a batch holds the backend's
+  // node operations for its thread (submit or drop it there): another thread's wait until it is
+  // submitted or dropped. Its volumes may be read once submit() has returned (before, reading
+  // one is an error); a batch dropped without submit() discards its work, and its volumes
+  // report that they were never made (wait_ready, values).
+  class NodeBatch {
+   public:
+    virtual ~NodeBatch() = default;
+    virtual Status submit() = 0;
+  };
+  virtual StatusOr<std::unique_ptr<NodeBatch>> begin_node_batch();
+  // How the batches' graphs were made: instantiated afresh, or updated from the last of their
+  // shape (all zero where batches are not graphs).
+  struct NodeGraphCounters {
+    std::uint64_t launched = 0, instantiated = 0, updated = 0;
+  };
+  virtual NodeGraphCounters node_graph_counters() const { return {}; }
+
   // The device's memory, where the backend has a device (an error saying why not, otherwise).
   struct DeviceMemory {
     std::uint64_t used_bytes = 0, total_bytes = 0;
@@ -121,8 +143,9 @@ class Backend {
     return unavailable("the " + std::string(backend_kind_name(kind())) + " backend has no device");
   }
 
-  // Device time of the kernels of the last node operation, ms (transfers excluded; waits for
-  // that operation); negative where the backend does not measure it (CPU).
+  // Device time of the kernels of the last node operation, or of the last batch's graph, ms
+  // (transfers excluded; waits for that work); negative where the backend does not measure it
+  // (CPU).
   virtual double last_kernel_ms() const { return -1.0; }
 
   // The same operations from and to host vectors (tests, tools): each result is brought back.
@@ -208,6 +231,15 @@ enum class CpuPackets { kBest, kAvx2, kOff };
 inline constexpr int kCudaRenderMinBlocksChoices[] = {0, 4, 6, 8};
 
 struct BackendOptions {
+  // A node batch's operations (Backend::begin_node_batch: the evaluator's chain after a time
+  // change) captured as one CUDA graph and launched at submit, the executable updated in place
+  // for a chain of a shape seen before; off, each operation's kernels are launched as it is
+  // called, as outside a batch. Off by default because it is slower: the device cannot start
+  // the chain until the host has captured all of it, where op by op the kernels run while the
+  // host queues the next ones. An H100 run at <graph commit> measured the built-in scene's
+  // re-evaluation at 0.632 ms wall with the graph (queued in 0.348 ms, then 0.30 ms of device
+  // time) against 0.372-0.386 ms op by op (hvcast-bench sdf prints both).
+  bool cuda_node_graph = false;
   // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
   // instead of a launch per slice; off only to measure what the graph saves.
   bool cuda_graphs = true;

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <iterator>
@@ -103,29 +104,73 @@ class PinnedUploads {
   std::list<Chunk> chunks_;
 };
 
+class CudaVolume;
+
+// What an open node batch (Backend::begin_node_batch) defers until its graph is launched: the
+// frees of device memory (a free on the capturing stream would be captured too), and the ready
+// events of the volumes it made (recorded after the launch, or the volumes failed).
+struct NodeCapture {
+  std::vector<void*> frees;
+  std::vector<CudaVolume*> made;
+};
+
 // The stream every node operation runs on, in order, with the lock that keeps one thread's
 // enqueues (and the light sweep's graph capture) from interleaving with another's, and the
 // events that time the last operation. Node volumes made on it hold it, so it outlives them.
+//
+// While a node batch is open the stream is capturing: its kernels become the batch's graph, and
+// what is not a kernel goes elsewhere, so that the graph holds kernels alone (which an update
+// can change) and no memory node. Allocations and uploads run at once on the setup stream, which
+// the graph's launch waits for; frees wait for the launch (capture).
 struct NodeStream {
   int device = 0;  // the CUDA device ordinal the backend owns
   cudaStream_t stream = nullptr;
+  cudaStream_t setup = nullptr;  // an open batch's allocations and uploads
   cudaEvent_t begin = nullptr, end = nullptr;
-  bool timed = false;     // begin and end were recorded around an operation
-  PinnedUploads uploads;  // small host arrays for the stream
+  cudaEvent_t setup_done = nullptr;  // recorded on setup before a batch's graph is launched
+  bool timed = false;                // begin and end were recorded around an operation or a batch
+  PinnedUploads uploads;             // small host arrays for the stream
+  NodeCapture* capture = nullptr;    // the open batch's, null where none is open
   // Recursive: a volume dropped while an operation holds the lock frees its memory on the
   // stream from the same thread.
   std::recursive_mutex mutex;
   ~NodeStream() {
-    if (begin) cudaEventDestroy(begin);
-    if (end) cudaEventDestroy(end);
-    if (stream) cudaStreamDestroy(stream);
+    for (cudaEvent_t e : {begin, end, setup_done})
+      if (e) cudaEventDestroy(e);
+    for (cudaStream_t s : {stream, setup})
+      if (s) cudaStreamDestroy(s);
   }
   // Non-blocking: a capturing stream that synchronised implicitly with the legacy default
   // stream would make other threads' work on that stream fail during the capture.
   Status create() {
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamCreateWithFlags(&setup, cudaStreamNonBlocking));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&begin));
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreate(&end));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventCreateWithFlags(&setup_done, cudaEventDisableTiming));
+    return ok_status();
+  }
+  // The operations' pieces, with the lock held.
+  bool capturing() const { return capture != nullptr; }
+  // Where copies to the device are queued: the setup stream while a batch captures.
+  cudaStream_t copy_stream() const { return capturing() ? setup : stream; }
+  // Device memory from the pool, in stream order.
+  Status allocate(void** p, std::size_t bytes) {
+    HVC_CUDA_RETURN_IF_ERROR(cudaMallocAsync(p, std::max<std::size_t>(bytes, 1), copy_stream()));
+    return ok_status();
+  }
+  void release(void* p) {
+    if (p == nullptr) return;
+    if (capturing()) {
+      capture->frees.push_back(p);
+    } else {
+      cudaFreeAsync(p, stream);
+    }
+  }
+  // Work queued on `stream` waits for what the setup stream holds.
+  Status wait_for_setup() {
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(setup_done, setup));
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamWaitEvent(stream, setup_done, 0));
     return ok_status();
   }
 };
@@ -140,19 +185,30 @@ class NodeLock {
 };
 
 // Device memory of one operation, allocated and freed in the stream's order (the memory pool
-// reuses it; nothing waits): freed once the work queued before the free is done.
+// reuses it; nothing waits): freed once the work queued before the free is done. On the node
+// stream (NodeStream's allocate and release, so a batch defers the free), or on another stream.
 template <typename T>
 struct StreamBuffer {
+  explicit StreamBuffer(NodeStream& n) : node(&n) {}
   explicit StreamBuffer(cudaStream_t s) : stream(s) {}
   StreamBuffer(const StreamBuffer&) = delete;
   StreamBuffer& operator=(const StreamBuffer&) = delete;
   ~StreamBuffer() {
-    if (ptr != nullptr) cudaFreeAsync(ptr, stream);
+    if (ptr == nullptr) return;
+    if (node != nullptr) {
+      node->release(ptr);
+    } else {
+      cudaFreeAsync(ptr, stream);
+    }
   }
   Status allocate(std::size_t count) {
     void* p = nullptr;
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMallocAsync(&p, std::max<std::size_t>(count, 1) * sizeof(T), stream));
+    const std::size_t bytes = std::max<std::size_t>(count, 1) * sizeof(T);
+    if (node != nullptr) {
+      HVC_RETURN_IF_ERROR(node->allocate(&p, bytes));
+    } else {
+      HVC_CUDA_RETURN_IF_ERROR(cudaMallocAsync(&p, bytes, stream));
+    }
     ptr = static_cast<T*>(p);
     return ok_status();
   }
@@ -161,17 +217,19 @@ struct StreamBuffer {
     HVC_RETURN_IF_ERROR(allocate(count));
     if (count > 0) {
       HVC_CUDA_RETURN_IF_ERROR(
-          cudaMemcpyAsync(ptr, host, count * sizeof(T), cudaMemcpyHostToDevice, stream));
+          cudaMemcpyAsync(ptr, host, count * sizeof(T), cudaMemcpyHostToDevice, copy_stream()));
     }
     return ok_status();
   }
   // A small array through pinned memory, without waiting for the stream.
   Status upload(const T* host, std::size_t count, PinnedUploads& via) {
     HVC_RETURN_IF_ERROR(allocate(count));
-    return via.upload(ptr, host, count * sizeof(T), stream);
+    return via.upload(ptr, host, count * sizeof(T), copy_stream());
   }
+  cudaStream_t copy_stream() const { return node != nullptr ? node->copy_stream() : stream; }
   T* ptr = nullptr;
-  cudaStream_t stream;
+  NodeStream* node = nullptr;
+  cudaStream_t stream = nullptr;
 };
 
 // A node volume resident on the device: made on the node stream and read there by later
@@ -181,11 +239,21 @@ class CudaVolume final : public VolumeStorage {
   CudaVolume(std::shared_ptr<NodeStream> node, float* data) : node_(std::move(node)), data_(data) {}
   ~CudaVolume() override {
     NodeLock lock(*node_);
+    if (node_->capturing()) {  // dropped inside the batch that made it (an intermediate result)
+      auto& made = node_->capture->made;
+      made.erase(std::remove(made.begin(), made.end(), this), made.end());
+    }
     if (ready_) cudaEventDestroy(ready_);
-    cudaFreeAsync(data_, node_->stream);
+    node_->release(data_);
   }
   Status download(float* host, std::size_t count) const override {
     NodeLock lock(*node_);
+    if (pending_.load()) return not_made_yet();
+    HVC_RETURN_IF_ERROR(failure_);
+    if (node_->capturing()) {
+      return failed_precondition(
+          "a resident volume was read inside an open node batch; submit the batch first");
+    }
     // To pageable memory: returns once the copy (and the stream's work before it) is done.
     HVC_CUDA_RETURN_IF_ERROR(
         cudaMemcpyAsync(host, data_, count * sizeof(float), cudaMemcpyDeviceToHost, node_->stream));
@@ -193,14 +261,31 @@ class CudaVolume final : public VolumeStorage {
     return ok_status();
   }
   Status wait() const override {
+    if (pending_.load()) return not_made_yet();
+    HVC_RETURN_IF_ERROR(failure_);
     HVC_CUDA_RETURN_IF_ERROR(cudaEventSynchronize(ready_));
     return ok_status();
   }
-  // After the kernels that fill it were queued.
+  // After the kernels that fill it were queued; in an open batch, its event is recorded when the
+  // batch's graph is launched (record_ready) or the volume fails.
   Status mark_ready() {
     HVC_CUDA_RETURN_IF_ERROR(cudaEventCreateWithFlags(&ready_, cudaEventDisableTiming));
+    if (node_->capturing()) {
+      node_->capture->made.push_back(this);
+      pending_ = true;
+      return ok_status();
+    }
+    return record_ready();
+  }
+  Status record_ready() {
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(ready_, node_->stream));
+    pending_ = false;
     return ok_status();
+  }
+  // Never made (its batch failed or was dropped): what reads it gets `why`.
+  void fail(Status why) {
+    static_cast<void>(failure_ = std::move(why));
+    pending_ = false;
   }
   float* data() const { return data_; }
   const NodeStream* node() const { return node_.get(); }
@@ -209,6 +294,14 @@ class CudaVolume final : public VolumeStorage {
   std::shared_ptr<NodeStream> node_;
   float* data_;
   cudaEvent_t ready_ = nullptr;
+  // Made in a batch not yet submitted: nothing is queued that makes it, so a wait now would
+  // return at once (a recorded event has not been recorded yet).
+  std::atomic<bool> pending_{false};
+  Status failure_;  // set before pending_ is cleared, read after it is seen clear
+  static Status not_made_yet() {
+    return failed_precondition(
+        "a resident volume was read before the node batch that makes it was submitted");
+  }
 };
 
 // The device copy of `v` where it is resident on `node`'s backend, else null.
@@ -343,11 +436,54 @@ class DeviceVolumeCache {
   std::map<const NodeVolume*, Entry> entries_;
 };
 
+// Executable graphs by shape: a graph of a shape seen before updates that shape's executable in
+// place (new kernel arguments: buffers, a light direction, a time's atoms), and one of a new
+// shape is instantiated. An update across shapes is refused by CUDA (a topology change), so an
+// executable is kept per shape rather than one that every new shape would throw away.
+template <typename Shape>
+class GraphExecutables {
+ public:
+  explicit GraphExecutables(const char* what) : what_(what) {}
+  GraphExecutables(const GraphExecutables&) = delete;
+  GraphExecutables& operator=(const GraphExecutables&) = delete;
+  ~GraphExecutables() { clear(); }
+  // The executable of `shape`, made to run `graph`.
+  StatusOr<cudaGraphExec_t> executable(const Shape& shape, cudaGraph_t graph) {
+    auto it = execs_.find(shape);
+    if (it != execs_.end()) {
+      cudaGraphExecUpdateResultInfo info{};
+      if (cudaGraphExecUpdate(it->second, graph, &info) == cudaSuccess) {
+        ++updated;
+        return it->second;
+      }
+      // Same shape yet refused (not expected): say so, and instantiate afresh.
+      cudaGetLastError();
+      log_backend_warning(std::string(what_) + "'s graph update was refused (result " +
+                          std::to_string(static_cast<int>(info.result)) + "); instantiating");
+      cudaGraphExecDestroy(it->second);
+      execs_.erase(it);
+    }
+    if (execs_.size() >= kMaxShapes) clear();
+    cudaGraphExec_t exec = nullptr;
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphInstantiate(&exec, graph, 0));
+    execs_[shape] = exec;
+    ++instantiated;
+    return exec;
+  }
+  std::uint64_t instantiated = 0, updated = 0;
+
+ private:
+  static constexpr std::size_t kMaxShapes = 8;  // shapes a server runs; beyond, start over
+  void clear() {
+    for (auto& [s, exec] : execs_) cudaGraphExecDestroy(exec);
+    execs_.clear();
+  }
+  const char* what_;
+  std::map<Shape, cudaGraphExec_t> execs_;
+};
+
 // The light sweep as one CUDA graph: captured per call (the light direction and buffers are
-// kernel arguments) and applied by an update to a cached executable graph of the same shape (the
-// slice count and the launch grid), instantiated only for a shape not seen yet. An update across
-// shapes is refused by CUDA (a topology change), so executables are kept per shape rather than
-// one that every new grid would throw away.
+// kernel arguments); its shape is the slice count and the launch grid.
 struct SweepShape {
   int slices;
   unsigned grid_x, grid_y;
@@ -360,9 +496,6 @@ struct SweepShape {
 
 class SweepGraph {
  public:
-  ~SweepGraph() {
-    for (auto& [shape, exec] : execs_) cudaGraphExecDestroy(exec);
-  }
   // Records `launches` on `stream` (the node stream, under its lock: nothing else may enqueue
   // there during the capture) and makes the executable graph of `shape` current; launch() runs
   // it there.
@@ -372,9 +505,11 @@ class SweepGraph {
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
     launches(stream);
     HVC_CUDA_RETURN_IF_ERROR(cudaStreamEndCapture(stream, &graph));
-    const Status made = make_current(shape, graph);
+    StatusOr<cudaGraphExec_t> exec = execs_.executable(shape, graph);
     cudaGraphDestroy(graph);
-    return made;
+    HVC_RETURN_IF_ERROR(exec.status());
+    current_ = *exec;
+    return ok_status();
   }
   Status launch(cudaStream_t stream) {
     HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(current_, stream));
@@ -382,36 +517,123 @@ class SweepGraph {
   }
 
  private:
-  static constexpr std::size_t kMaxShapes = 8;  // grids a server sweeps; beyond, start over
+  GraphExecutables<SweepShape> execs_{"the light sweep"};
+  cudaGraphExec_t current_ = nullptr;
+};
 
-  Status make_current(SweepShape shape, cudaGraph_t graph) {
-    auto it = execs_.find(shape);
-    if (it != execs_.end()) {
-      cudaGraphExecUpdateResultInfo info{};
-      if (cudaGraphExecUpdate(it->second, graph, &info) == cudaSuccess) {
-        current_ = it->second;
-        return ok_status();
+// A node batch's graph's shape: each node's type and, for a kernel, its function and launch
+// dimensions, in the graph's order. Batches of one scene's chain at different times share it.
+using BatchShape = std::vector<std::uintptr_t>;
+
+StatusOr<BatchShape> batch_shape(cudaGraph_t graph) {
+  std::size_t count = 0;
+  HVC_CUDA_RETURN_IF_ERROR(cudaGraphGetNodes(graph, nullptr, &count));
+  std::vector<cudaGraphNode_t> nodes(count);
+  HVC_CUDA_RETURN_IF_ERROR(cudaGraphGetNodes(graph, nodes.data(), &count));
+  BatchShape shape{count};
+  for (cudaGraphNode_t n : nodes) {
+    cudaGraphNodeType type{};
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphNodeGetType(n, &type));
+    shape.push_back(static_cast<std::uintptr_t>(type));
+    if (type != cudaGraphNodeTypeKernel) continue;
+    cudaKernelNodeParams k{};
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphKernelNodeGetParams(n, &k));
+    shape.insert(shape.end(),
+                 {reinterpret_cast<std::uintptr_t>(k.func), k.gridDim.x, k.gridDim.y, k.gridDim.z,
+                  k.blockDim.x, k.blockDim.y, k.blockDim.z, k.sharedMemBytes});
+  }
+  return shape;
+}
+
+// The graphs of the backend's node batches, with the lock that guards them (the node stream's).
+struct BatchGraphs {
+  GraphExecutables<BatchShape> execs{"a node batch"};
+  std::uint64_t launched = 0;
+};
+
+// A node batch on the CUDA backend (Backend::begin_node_batch): the node stream captures from
+// begin to submit, with the node lock held, and submit launches the captured kernels as one
+// graph after the setup stream's allocations and uploads; then the batch's frees and ready
+// events follow the launch on the node stream.
+class GraphNodeBatch final : public Backend::NodeBatch {
+ public:
+  static StatusOr<std::unique_ptr<Backend::NodeBatch>> begin(std::shared_ptr<NodeStream> node,
+                                                             BatchGraphs& graphs) {
+    std::unique_lock<std::recursive_mutex> lock(node->mutex);
+    if (node->capturing()) {
+      return failed_precondition("a node batch is already open on this thread");
+    }
+    HVC_CUDA_RETURN_IF_ERROR(cudaSetDevice(node->device));
+    // Relaxed: allocations and copies on the setup stream are allowed while the node stream
+    // captures (the thread-local mode refuses them).
+    HVC_CUDA_RETURN_IF_ERROR(cudaStreamBeginCapture(node->stream, cudaStreamCaptureModeRelaxed));
+    return std::unique_ptr<Backend::NodeBatch>(
+        new GraphNodeBatch(std::move(node), graphs, std::move(lock)));
+  }
+  ~GraphNodeBatch() override {
+    if (open_) {
+      (void)close(failed_precondition("its node batch was dropped before it was submitted"), false);
+    }
+  }
+  Status submit() override {
+    if (!open_) return failed_precondition("this node batch was already submitted");
+    return close(ok_status(), true);
+  }
+
+ private:
+  GraphNodeBatch(std::shared_ptr<NodeStream> node, BatchGraphs& graphs,
+                 std::unique_lock<std::recursive_mutex> lock)
+      : node_(std::move(node)), graphs_(graphs), lock_(std::move(lock)) {
+    node_->capture = &capture_;
+  }
+  // Ends the capture and launches the graph where `launch` and nothing failed; the batch's
+  // volumes are then ready or fail with what went wrong. The frees follow either way.
+  Status close(Status why_not, bool launch) {
+    open_ = false;
+    node_->capture = nullptr;
+    cudaGraph_t graph = nullptr;
+    const cudaError_t ended = cudaStreamEndCapture(node_->stream, &graph);
+    if (ended != cudaSuccess) cudaGetLastError();
+    const Status captured = why_not.ok() && ended != cudaSuccess
+                                ? internal_error(std::string("a node batch's capture failed: ") +
+                                                 cudaGetErrorString(ended))
+                                : why_not;
+    const Status waited = node_->wait_for_setup();
+    const Status s = !captured.ok() ? captured
+                     : !waited.ok() ? waited
+                     : launch       ? run(graph)
+                                    : ok_status();
+    if (graph != nullptr) cudaGraphDestroy(graph);
+    for (CudaVolume* v : capture_.made) {
+      if (s.ok()) {
+        const Status recorded = v->record_ready();
+        if (!recorded.ok()) v->fail(recorded);
+      } else {
+        v->fail(s);
       }
-      // Same shape yet refused (not expected): say so, and instantiate afresh.
-      cudaGetLastError();
-      log_backend_warning("the light sweep's graph update was refused (result " +
-                          std::to_string(static_cast<int>(info.result)) + "); instantiating");
-      cudaGraphExecDestroy(it->second);
-      execs_.erase(it);
     }
-    if (execs_.size() >= kMaxShapes) {
-      for (auto& [s, exec] : execs_) cudaGraphExecDestroy(exec);
-      execs_.clear();
-    }
-    cudaGraphExec_t exec = nullptr;
-    HVC_CUDA_RETURN_IF_ERROR(cudaGraphInstantiate(&exec, graph, 0));
-    execs_[shape] = exec;
-    current_ = exec;
+    for (void* p : capture_.frees) cudaFreeAsync(p, node_->stream);
+    capture_ = {};
+    lock_.unlock();
+    return s;
+  }
+  Status run(cudaGraph_t graph) {
+    HVC_ASSIGN_OR_RETURN(const BatchShape shape, batch_shape(graph));
+    if (shape.front() == 0) return ok_status();  // nothing queued (host volumes only)
+    HVC_ASSIGN_OR_RETURN(const cudaGraphExec_t exec, graphs_.execs.executable(shape, graph));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(node_->begin, node_->stream));
+    HVC_CUDA_RETURN_IF_ERROR(cudaGraphLaunch(exec, node_->stream));
+    HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(node_->end, node_->stream));
+    node_->timed = true;
+    ++graphs_.launched;
     return ok_status();
   }
 
-  std::map<SweepShape, cudaGraphExec_t> execs_;
-  cudaGraphExec_t current_ = nullptr;
+  std::shared_ptr<NodeStream> node_;
+  BatchGraphs& graphs_;  // guarded by the node lock
+  std::unique_lock<std::recursive_mutex> lock_;
+  NodeCapture capture_;
+  bool open_ = true;
 };
 
 // A buffer that grows and is reused across calls: device memory (frame outputs), or page-locked
@@ -510,9 +732,10 @@ class CudaBackend final : public Backend {
     out.resize(points.size());
     if (points.empty()) return ok_status();
     NodeLock lock(*node_);
+    HVC_RETURN_IF_ERROR(outside_batch("sample_points"));
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> d_volume(st), d_out(st);
-    StreamBuffer<Vec3f> d_points(st);
+    StreamBuffer<float> d_volume(*node_), d_out(*node_);
+    StreamBuffer<Vec3f> d_points(*node_);
     HVC_RETURN_IF_ERROR(d_volume.upload(volume.data(), volume.size()));
     HVC_RETURN_IF_ERROR(d_points.upload(points.data(), points.size()));
     HVC_RETURN_IF_ERROR(d_out.allocate(points.size()));
@@ -532,9 +755,10 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(check_brick_grid(volume, grid));
     ranges.resize(grid.bricks.count());
     NodeLock lock(*node_);
+    HVC_RETURN_IF_ERROR(outside_batch("summarise_bricks"));
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> uploaded(st);
-    StreamBuffer<ValueRange> d_ranges(st);
+    StreamBuffer<float> uploaded(*node_);
+    StreamBuffer<ValueRange> d_ranges(*node_);
     HVC_ASSIGN_OR_RETURN(const float* values, device_input(volume, uploaded));
     HVC_RETURN_IF_ERROR(d_ranges.allocate(ranges.size()));
     HVC_RETURN_IF_ERROR(
@@ -554,10 +778,10 @@ class CudaBackend final : public Backend {
     const std::size_t n = d.count();
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> uploaded(st), d2a(st), d2b(st);
-    StreamBuffer<int> fa(st), fb(st);
-    StreamBuffer<EnvelopeEntry> envelope_scratch(st);
-    StreamBuffer<Vec3f> seeds(st);
+    StreamBuffer<float> uploaded(*node_), d2a(*node_), d2b(*node_);
+    StreamBuffer<int> fa(*node_), fb(*node_);
+    StreamBuffer<EnvelopeEntry> envelope_scratch(*node_);
+    StreamBuffer<Vec3f> seeds(*node_);
     HVC_ASSIGN_OR_RETURN(const float* field, device_input(input, uploaded));
     HVC_RETURN_IF_ERROR(d2a.allocate(n));
     HVC_RETURN_IF_ERROR(d2b.allocate(n));
@@ -650,7 +874,7 @@ class CudaBackend final : public Backend {
     const GridDims d = input.layout.dims;
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> uploaded(st);
+    StreamBuffer<float> uploaded(*node_);
     HVC_ASSIGN_OR_RETURN(const float* sigma, device_input(input, uploaded));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
     float* t = out->data();
@@ -689,14 +913,16 @@ class CudaBackend final : public Backend {
         cuda::light_slice_kernel<<<grid, block, 0, stream>>>(sigma, t, d, sweep, slice, na, nb);
       }
     };
-    if (options_.cuda_graphs) {
+    // In a batch the launches join the batch's graph.
+    const bool own_graph = options_.cuda_graphs && !node_->capturing();
+    if (own_graph) {
       // Captured outside the timed span: the kernels alone are timed, as for the slice loop.
       HVC_RETURN_IF_ERROR(sweep_graph_.capture(
           st, SweepShape{d[sweep.axis], grid.x, grid.y, per_launch > 0 ? plan.slices : 0},
           launches));
     }
     HVC_RETURN_IF_ERROR(timer_start());
-    if (options_.cuda_graphs) {
+    if (own_graph) {
       HVC_RETURN_IF_ERROR(sweep_graph_.launch(st));
     } else {
       launches(st);
@@ -713,8 +939,8 @@ class CudaBackend final : public Backend {
     const std::size_t atoms = static_cast<std::size_t>(std::max(0, blend.atom_count));
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<double> lo_copy(st), hi_copy(st);
-    StreamBuffer<Vec3d> d_interpolated(st), d_lo_atoms(st), d_hi_atoms(st);
+    StreamBuffer<double> lo_copy(*node_), hi_copy(*node_);
+    StreamBuffer<Vec3d> d_interpolated(*node_), d_lo_atoms(*node_), d_hi_atoms(*node_);
     WarpBlend on_device = blend;
     HVC_ASSIGN_OR_RETURN(on_device.lo.values, frame_on_device(blend.lo, frames_owner, lo_copy));
     HVC_ASSIGN_OR_RETURN(on_device.hi.values, frame_on_device(blend.hi, frames_owner, hi_copy));
@@ -743,7 +969,7 @@ class CudaBackend final : public Backend {
     const GridDims d = layout.dims;
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<SdfPrimitive> d_prims(st);
+    StreamBuffer<SdfPrimitive> d_prims(*node_);
     HVC_RETURN_IF_ERROR(d_prims.upload(primitives.data(), primitives.size(), node_->uploads));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(d.count()));
     HVC_RETURN_IF_ERROR(for_each_voxel(
@@ -759,7 +985,7 @@ class CudaBackend final : public Backend {
     const long long n = static_cast<long long>(a.size());
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> a_copy(st), b_copy(st);
+    StreamBuffer<float> a_copy(*node_), b_copy(*node_);
     HVC_ASSIGN_OR_RETURN(const float* d_a, device_input(a, a_copy));
     HVC_ASSIGN_OR_RETURN(const float* d_b, device_input(b, b_copy));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(a.size()));
@@ -773,7 +999,7 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(check_extinction_volume(shape, lit, ratio));
     NodeLock lock(*node_);
     cudaStream_t st = node_->stream;
-    StreamBuffer<float> shape_copy(st);
+    StreamBuffer<float> shape_copy(*node_);
     HVC_ASSIGN_OR_RETURN(const float* d_shape, device_input(shape, shape_copy));
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(lit.dims.count()));
     HVC_RETURN_IF_ERROR(for_each_voxel(
@@ -790,7 +1016,7 @@ class CudaBackend final : public Backend {
     HVC_ASSIGN_OR_RETURN(std::unique_ptr<CudaVolume> out, new_volume(values.size()));
     HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(out->data(), values.data(),
                                              values.size() * sizeof(float), cudaMemcpyHostToDevice,
-                                             node_->stream));
+                                             node_->copy_stream()));
     return finish(volume->layout, std::move(out));
   }
 
@@ -821,6 +1047,15 @@ class CudaBackend final : public Backend {
     return DeviceMemory{total - free, total};
   }
 
+  StatusOr<std::unique_ptr<NodeBatch>> begin_node_batch() override {
+    if (!options_.cuda_node_graph) return Backend::begin_node_batch();
+    return GraphNodeBatch::begin(node_, batch_graphs_);
+  }
+  NodeGraphCounters node_graph_counters() const override {
+    NodeLock lock(*node_);
+    return {batch_graphs_.launched, batch_graphs_.execs.instantiated, batch_graphs_.execs.updated};
+  }
+
   double last_kernel_ms() const override {
     NodeLock lock(*node_);
     float ms = 0;
@@ -843,9 +1078,15 @@ class CudaBackend final : public Backend {
   }
   StatusOr<std::unique_ptr<CudaVolume>> new_volume(std::size_t count) {
     void* p = nullptr;
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMallocAsync(&p, std::max<std::size_t>(count, 1) * sizeof(float), node_->stream));
+    HVC_RETURN_IF_ERROR(node_->allocate(&p, count * sizeof(float)));
     return std::make_unique<CudaVolume>(node_, static_cast<float*>(p));
+  }
+  // An operation that brings values back to the host cannot run while a batch captures.
+  Status outside_batch(const char* what) const {
+    if (!node_->capturing()) return ok_status();
+    return failed_precondition(std::string(what) +
+                               " waits for its result, which it cannot inside an open node "
+                               "batch; submit the batch first");
   }
   StatusOr<VolumePtr> finish(const VolumeLayout& layout, std::unique_ptr<CudaVolume> out) {
     HVC_RETURN_IF_ERROR(out->mark_ready());
@@ -863,7 +1104,7 @@ class CudaBackend final : public Backend {
     }
     for (auto it = frames_.begin(); it != frames_.end();) {
       if (it->second.owner.expired()) {
-        cudaFreeAsync(it->second.data, node_->stream);
+        node_->release(it->second.data);
         it = frames_.erase(it);
       } else {
         ++it;
@@ -873,19 +1114,21 @@ class CudaBackend final : public Backend {
     if (it != frames_.end() && it->second.count == count)
       return static_cast<const double*>(it->second.data);
     void* p = nullptr;
-    HVC_CUDA_RETURN_IF_ERROR(
-        cudaMallocAsync(&p, std::max<std::size_t>(count, 1) * sizeof(double), node_->stream));
+    HVC_RETURN_IF_ERROR(node_->allocate(&p, count * sizeof(double)));
     HVC_CUDA_RETURN_IF_ERROR(cudaMemcpyAsync(p, frame.values, count * sizeof(double),
-                                             cudaMemcpyHostToDevice, node_->stream));
-    if (it != frames_.end()) cudaFreeAsync(it->second.data, node_->stream);
+                                             cudaMemcpyHostToDevice, node_->copy_stream()));
+    if (it != frames_.end()) node_->release(it->second.data);
     frames_[frame.values] = {owner, static_cast<double*>(p), count};
     return static_cast<const double*>(p);
   }
+  // The span of one operation's kernels; in a batch the graph's launch is timed instead.
   Status timer_start() {
+    if (node_->capturing()) return ok_status();
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(node_->begin, node_->stream));
     return ok_status();
   }
   Status timer_stop() {
+    if (node_->capturing()) return ok_status();
     HVC_CUDA_RETURN_IF_ERROR(cudaEventRecord(node_->end, node_->stream));
     node_->timed = true;
     return ok_status();
@@ -1061,8 +1304,9 @@ class CudaBackend final : public Backend {
   BackendOptions options_;
   std::shared_ptr<NvjpegLibrary> nvjpeg_;  // null: JPEG on the CPU
   std::shared_ptr<NodeStream> node_;
-  bool sweep_overlap_;      // options_.cuda_sweep_overlap where the device has it
-  SweepGraph sweep_graph_;  // guarded by node_->mutex
+  bool sweep_overlap_;        // options_.cuda_sweep_overlap where the device has it
+  SweepGraph sweep_graph_;    // guarded by node_->mutex
+  BatchGraphs batch_graphs_;  // guarded by node_->mutex
   // Series frames on the device, by their host values; guarded by node_->mutex.
   struct DeviceFrame {
     std::weak_ptr<const void> owner;

@@ -160,7 +160,10 @@ StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
   }
   evict_for(missing, keys);
 
-  std::vector<std::string> evaluated;
+  // The nodes to compute, queued as one batch (on a device, one graph per time change) and kept
+  // once it is submitted: a chain that fails leaves nothing behind.
+  std::vector<std::pair<Key, int>> made;
+  std::unique_ptr<Backend::NodeBatch> batch;  // opened at the first node to compute
   for (int n : out.planned) {
     const SceneTreeNode& node = scene_->nodes[static_cast<std::size_t>(n)];
     if (node.kind == NodeKind::kTransferFunction) continue;
@@ -172,13 +175,24 @@ StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
       out.volumes[n] = it->second.volume;
       continue;
     }
-    HVC_ASSIGN_OR_RETURN(auto volume, compute(n, request, light, out.volumes, out.atoms));
+    if (!batch) {
+      HVC_ASSIGN_OR_RETURN(batch, backend_.begin_node_batch());
+    }
+    HVC_ASSIGN_OR_RETURN(out.volumes[n], compute(n, request, light, out.volumes, out.atoms));
+    made.emplace_back(key, n);
+  }
+  if (batch) {
+    HVC_RETURN_IF_ERROR(batch->submit().with_context("scene '" + scene_->name + "'"));
+  }
+  std::vector<std::string> evaluated;
+  for (const auto& [key, n] : made) {
+    const std::shared_ptr<const NodeVolume>& volume = out.volumes.at(n);
+    const std::string& id = scene_->nodes[static_cast<std::size_t>(n)].id;
     ++counters_.evaluations;
-    ++counters_.evaluations_by_node[node.id];
+    ++counters_.evaluations_by_node[id];
     counters_.bytes_resident += volume->bytes();
     cache_[key] = {volume, ++clock_};
-    out.volumes[n] = volume;
-    evaluated.push_back(node.id);
+    evaluated.push_back(id);
   }
   if (!evaluated.empty()) {
     std::string list;

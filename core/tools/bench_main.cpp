@@ -72,10 +72,12 @@ double largest_difference(const std::vector<float>& a, const std::vector<float>&
 
 // The baselines of a CUDA run, measured in the same run (null elsewhere): `loop`, the light sweep
 // launched slice by slice and the distance transform's x pass by the envelope scan;
-// `slice_graph`, the light sweep as one CUDA graph of a launch per slice (before the tiles).
+// `slice_graph`, the light sweep as one CUDA graph of a launch per slice (before the tiles);
+// and `node_graph`, another schedule: a time change's node operations captured as one CUDA graph.
 struct Baselines {
   hvc::Backend* loop = nullptr;
   hvc::Backend* slice_graph = nullptr;
+  hvc::Backend* node_graph = nullptr;
 };
 
 int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
@@ -298,26 +300,54 @@ int bench_sdf(hvc::Backend& backend, Baselines baselines, int n, int repeat) {
     return 1;
   }
   auto shared = std::make_shared<const hvc::Scene>(std::move(scene).value());
-  hvc::SceneEvaluator ev(shared, backend);
   const hvc::GridDims d = shared->series->grid().dims;
-  std::vector<double> times;
-  for (int r = 0; r <= repeat; ++r) {
-    hvc::EvalRequest req;
-    req.time = 0.05 + 0.9 * r / (repeat + 1.0);
-    req.effects = hvc::bench::all_effects();
-    const double t0 = now_ms();
-    auto evaluated = ev.evaluate(req);
-    if (!evaluated.ok()) return 1;
-    // Until the work is done, not only queued.
-    for (const auto& [node, volume] : evaluated->volumes)
-      if (!volume->wait_ready().ok()) return 1;
-    if (r > 0) times.push_back(now_ms() - t0);  // the first run loads nothing new but warms up
-  }
-  const Timing t = summarise(times);
   std::printf("== built-in scene hcn-hnc (%dx%dx%d), all effects, after a time change\n", d.nx,
               d.ny, d.nz);
-  std::printf("%-34s wall %9.3f ms (%.3f..%.3f)  %zu node evaluations per change\n",
-              "re-evaluation", t.median, t.min, t.max, ev.counters().evaluations / (repeat + 1));
+  // Each change evaluated, then waited for (the work done, not only queued); the kernel time is
+  // the batch's graph's, where it is one. At least 20 changes: each takes about a millisecond.
+  const int changes = std::max(repeat, 20);
+  auto reevaluate = [&](hvc::Backend& b, const char* what) {
+    hvc::SceneEvaluator ev(shared, b);
+    std::vector<double> wall, kernel, queued;
+    for (int r = 0; r <= changes; ++r) {
+      hvc::EvalRequest req;
+      req.time = 0.05 + 0.9 * r / (changes + 1.0);
+      req.effects = hvc::bench::all_effects();
+      const double t0 = now_ms();
+      auto evaluated = ev.evaluate(req);
+      const double returned = now_ms() - t0;
+      if (!evaluated.ok()) {
+        std::fprintf(stderr, "hvcast-bench: %s\n", evaluated.status().to_string().c_str());
+        return false;
+      }
+      for (const auto& [node, volume] : evaluated->volumes)
+        if (!volume->wait_ready().ok()) return false;
+      if (r == 0) continue;  // the first loads the frames and instantiates the graph
+      wall.push_back(now_ms() - t0);
+      queued.push_back(returned);
+      kernel.push_back(b.node_graph_counters().launched > 0 ? b.last_kernel_ms() : -1.0);
+    }
+    const hvc::Backend::NodeGraphCounters graphs = b.node_graph_counters();
+    char text[160];
+    std::snprintf(text, sizeof text, "%zu node evaluations per change, queued in %.3f ms",
+                  static_cast<std::size_t>(ev.counters().evaluations / (changes + 1)),
+                  summarise(queued).median);
+    std::string extra = text;
+    if (graphs.launched > 0) {
+      std::snprintf(text, sizeof text, "; %llu graphs: %llu instantiated, %llu updated",
+                    static_cast<unsigned long long>(graphs.launched),
+                    static_cast<unsigned long long>(graphs.instantiated),
+                    static_cast<unsigned long long>(graphs.updated));
+      extra += text;
+    }
+    print_row(what, {summarise(wall), summarise(kernel)}, extra);
+    return true;
+  };
+  if (!reevaluate(backend, "re-evaluation")) return 1;
+  if (baselines.node_graph != nullptr &&
+      !reevaluate(*baselines.node_graph, "re-evaluation, one CUDA graph")) {
+    return 1;
+  }
   return 0;
 }
 
@@ -373,7 +403,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hvcast-bench: %s\n", backend.status().message().c_str());
     return 1;
   }
-  std::unique_ptr<hvc::Backend> loop, slice_graph;
+  std::unique_ptr<hvc::Backend> loop, slice_graph, node_graph;
   if ((*backend)->kind() == hvc::BackendKind::kCuda) {
     auto b = hvc::make_backend(
         hvc::BackendKind::kCuda,
@@ -381,6 +411,8 @@ int main(int argc, char** argv) {
     if (b.ok()) loop = std::move(b).value();
     auto g = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_sweep_slices_per_launch = 0});
     if (g.ok()) slice_graph = std::move(g).value();
+    auto o = hvc::make_backend(hvc::BackendKind::kCuda, {.cuda_node_graph = true});
+    if (o.ok()) node_graph = std::move(o).value();
   }
-  return bench_sdf(**backend, {loop.get(), slice_graph.get()}, size, repeat);
+  return bench_sdf(**backend, {loop.get(), slice_graph.get(), node_graph.get()}, size, repeat);
 }

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/backend/backends.h"
+#include "core/backend/node_volumes.h"
 #include "core/field/grid.h"
 #include "core/field/volume_layout.h"
 #include "core/render/render_support.h"
@@ -19,23 +20,8 @@
 namespace hvc {
 namespace {
 
-VolumeLayout small_layout() {
-  return volume_layout(*Grid::create({24, 20, 18}, {-2.3, -1.9, -1.7}, {0.2, 0.0, 0.0},
-                                     {0.02, 0.2, 0.0}, {0.0, 0.01, 0.2}));
-}
-
-// A density-like field: exponential decay from two centres.
-std::vector<float> two_centre_density(const VolumeLayout& l) {
-  std::vector<float> f(l.dims.count());
-  for (int k = 0; k < l.dims.nz; ++k)
-    for (int j = 0; j < l.dims.ny; ++j)
-      for (int i = 0; i < l.dims.nx; ++i) {
-        const Vec3f p = l.geometry.world_from_index({float(i), float(j), float(k)});
-        f[voxel_index(l.dims, i, j, k)] = std::exp(-2.0f * length(p - Vec3f{-0.6f, 0, 0})) +
-                                          std::exp(-2.0f * length(p - Vec3f{0.7f, 0.2f, 0}));
-      }
-  return f;
-}
+using testing::small_layout;
+using testing::two_centre_density;
 
 class ResidentVolumes : public testing::OnEveryRenderPath {
  protected:
