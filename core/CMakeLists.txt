@@ -39,7 +39,6 @@ add_library(hvcast_core STATIC
   render/camera.cpp
   render/quality.cpp
   render/renderer.cpp
-  render/gradient_volume.cpp
   render/value_bricks.cpp
   image/image_io.cpp
   audio/probe.cpp

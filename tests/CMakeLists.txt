@@ -34,7 +34,6 @@ add_executable(hvcast_core_tests
   core/render/renderer_test.cpp
   core/render/hard_cases_test.cpp
   core/render/optics_test.cpp
-  core/render/gradient_volume_test.cpp
   core/render/value_bricks_test.cpp
   core/image/image_io_test.cpp
   core/audio/probe_test.cpp

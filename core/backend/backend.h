@@ -3,6 +3,7 @@
 // interface only; the data it takes and returns is core/backend/render_data.h.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -105,6 +106,10 @@ class Backend {
   // are `ratio` shape steps.
   virtual StatusOr<VolumePtr> make_extinction(const NodeVolume& shape, const VolumeLayout& lit,
                                               Vec3f ratio, const TransferFunctionParams& tf) = 0;
+  // The stored gradient of the SDF `sdf` for the precomputed normal method
+  // (kernels/render/stored_gradient.h): three volumes on its grid, the world gradient's x, y
+  // and z, made where the SDF lies (resident on a device: no host copy).
+  virtual StatusOr<std::array<VolumePtr, 3>> make_gradient(const NodeVolume& sdf) = 0;
   // The value range of each brick of `grid` over `volume` (kernels/render/value_bricks.h), x
   // fastest, into `ranges`: read where the volume is, so a resident volume is not brought back.
   virtual Status summarise_bricks(const NodeVolume& volume, const BrickGrid& grid,
@@ -236,9 +241,10 @@ struct BackendOptions {
   // for a chain of a shape seen before; off, each operation's kernels are launched as it is
   // called, as outside a batch. Off by default because it is slower: the device cannot start
   // the chain until the host has captured all of it, where op by op the kernels run while the
-  // host queues the next ones. An H100 run at <graph commit> measured the built-in scene's
-  // re-evaluation at 0.632 ms wall with the graph (queued in 0.348 ms, then 0.30 ms of device
-  // time) against 0.372-0.386 ms op by op (hvcast-bench sdf prints both).
+  // host queues the next ones. H100 runs at 20cb73e measured the built-in scene's re-evaluation
+  // at 0.478-0.507 ms wall with the graph (0.30 ms of it the graph's device time) against
+  // 0.371-0.372 ms op by op (docs/gpu-results/2026-12-22-h100-20cb73e/; hvcast-bench sdf prints
+  // both).
   bool cuda_node_graph = false;
   // The light sweep's slice kernels (one per slice, each waiting on the last) as one CUDA graph
   // instead of a launch per slice; off only to measure what the graph saves.

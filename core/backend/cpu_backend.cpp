@@ -9,6 +9,7 @@
 #include "kernels/field/sample_points.h"
 #include "kernels/image/yuv420.h"
 #include "kernels/lighting/light_sweep.h"
+#include "kernels/render/stored_gradient.h"
 #include "kernels/sdf/distance_transform_1d.h"
 
 namespace hvc {
@@ -197,6 +198,16 @@ class CpuBackend final : public Backend {
                                       const TransferFunctionParams& tf) override {
     HVC_RETURN_IF_ERROR(check_extinction_volume(shape, lit, ratio));
     return volume_of(lit, ExtinctionVoxel{shape.values().data(), shape.layout.dims, ratio, tf});
+  }
+
+  StatusOr<std::array<VolumePtr, 3>> make_gradient(const NodeVolume& sdf) override {
+    HVC_RETURN_IF_ERROR(check_volume(sdf, "stored gradient input"));
+    std::array<VolumePtr, 3> g;
+    for (int a = 0; a < 3; ++a) {
+      g[static_cast<std::size_t>(a)] = volume_of(
+          sdf.layout, GradientVoxel{sdf.values().data(), sdf.layout.dims, sdf.layout.geometry, a});
+    }
+    return g;
   }
 
   Status render(const RenderFrame& frame, const OutputFormats& formats,

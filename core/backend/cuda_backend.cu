@@ -20,6 +20,7 @@
 #include "kernels/cuda/sample_points.cuh"
 #include "kernels/cuda/voxel_thread.cuh"
 #include "kernels/cuda/yuv420.cuh"
+#include "kernels/render/stored_gradient.h"
 #include "kernels/sdf/node_ops.h"
 
 namespace hvc {
@@ -1005,6 +1006,30 @@ class CudaBackend final : public Backend {
     HVC_RETURN_IF_ERROR(for_each_voxel(
         st, lit.dims, ExtinctionVoxel{d_shape, shape.layout.dims, ratio, tf}, out->data()));
     return finish(lit, std::move(out));
+  }
+
+  StatusOr<std::array<VolumePtr, 3>> make_gradient(const NodeVolume& sdf) override {
+    HVC_RETURN_IF_ERROR(check_volume(sdf, "stored gradient input"));
+    const GridDims d = sdf.layout.dims;
+    NodeLock lock(*node_);
+    cudaStream_t st = node_->stream;
+    StreamBuffer<float> sdf_copy(*node_);
+    HVC_ASSIGN_OR_RETURN(const float* d_sdf, device_input(sdf, sdf_copy));
+    std::array<std::unique_ptr<CudaVolume>, 3> made;
+    for (auto& v : made) {
+      HVC_ASSIGN_OR_RETURN(v, new_volume(d.count()));
+    }
+    HVC_RETURN_IF_ERROR(timer_start());
+    for (int a = 0; a < 3; ++a) {
+      HVC_RETURN_IF_ERROR(for_each_voxel(st, d, GradientVoxel{d_sdf, d, sdf.layout.geometry, a},
+                                         made[static_cast<std::size_t>(a)]->data()));
+    }
+    HVC_RETURN_IF_ERROR(timer_stop());
+    std::array<VolumePtr, 3> g;
+    for (std::size_t a = 0; a < 3; ++a) {
+      HVC_ASSIGN_OR_RETURN(g[a], finish(sdf.layout, std::move(made[a])));
+    }
+    return g;
   }
 
   StatusOr<VolumePtr> make_resident(const VolumePtr& volume) override {

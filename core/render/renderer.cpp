@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "core/chem/elements.h"
-#include "core/render/gradient_volume.h"
 
 namespace hvc {
 namespace {
@@ -81,7 +80,10 @@ StatusOr<RenderFrame> SceneRenderer::prepare(const RenderRequest& request, doubl
     frame.lighting = evaluated.volumes.at(scene.lighting);
   }
   if (q.gradient == GradientMethod::kPrecomputed && p.effects.shading) {  // normals are for shading
-    const StoredGradient g = gradients_.get(frame.geometry, precompute_gradient);
+    HVC_ASSIGN_OR_RETURN(const StoredGradient g,
+                         gradients_.try_get(frame.geometry, [&](const NodeVolume& sdf) {
+                           return backend_.make_gradient(sdf);
+                         }));
     for (int a = 0; a < 3; ++a) frame.gradient[a] = g[static_cast<std::size_t>(a)];
   }
   const VolumeLayout& layout = frame.geometry->layout;

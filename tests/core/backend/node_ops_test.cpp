@@ -1,6 +1,8 @@
 // The scene tree's geometric nodes on every backend: voxelised primitives are the analytic
 // distance at each voxel, set operations combine voxel by voxel, the extinction resample is the
-// transfer function of the sampled shape, and CUDA gives the CPU's values.
+// transfer function of the sampled shape, the stored gradient is the world gradient (exact for a
+// linear field, skewed grids included; zero, not NaN, for a constant one), and CUDA gives the
+// CPU's values.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +87,58 @@ TEST_P(NodeOps, ExtinctionIsTheTransferFunctionOfTheResampledShapeOnEveryBackend
     for (std::size_t i = 0; i < results[0].size(); ++i)
       EXPECT_NEAR(results[0][i], results[1][i], 1e-6f);
   }
+}
+
+// A linear field on a skewed grid: its world gradient is `slope` at every voxel.
+NodeVolume linear_field(Vec3f slope) {
+  const VolumeLayout l = volume_layout(*Grid::create({9, 7, 6}, {-1.0, -0.5, 0.25}, {0.3, 0.0, 0.0},
+                                                     {0.08, 0.25, 0.0}, {0.05, -0.04, 0.35}));
+  std::vector<float> values(l.dims.count());
+  for (int k = 0; k < l.dims.nz; ++k)
+    for (int j = 0; j < l.dims.ny; ++j)
+      for (int i = 0; i < l.dims.nx; ++i) {
+        const Vec3f p = l.geometry.world_from_index(Vec3f{float(i), float(j), float(k)});
+        values[voxel_index(l.dims, i, j, k)] = dot(slope, p) - 0.2f;
+      }
+  return NodeVolume(l, std::move(values));
+}
+
+TEST_P(NodeOps, TheStoredGradientIsTheExactWorldGradientOfALinearFieldOnASkewedGrid) {
+  const Vec3f slope{0.6f, -0.3f, 0.74f};
+  const NodeVolume sdf = linear_field(slope);
+  const GridDims d = sdf.layout.dims;
+  auto g = backend().make_gradient(sdf);
+  ASSERT_TRUE(g.ok()) << g.status().to_string();
+  for (const auto& v : *g) {
+    ASSERT_EQ(v->size(), d.count());
+    EXPECT_TRUE(same_layout(v->layout, sdf.layout));
+  }
+  // Inside (the border's differences are one-sided, halved by the clamp).
+  for (int k = 1; k + 1 < d.nz; ++k)
+    for (int j = 1; j + 1 < d.ny; ++j)
+      for (int i = 1; i + 1 < d.nx; ++i)
+        for (std::size_t a = 0; a < 3; ++a) {
+          EXPECT_NEAR((*g)[a]->values()[voxel_index(d, i, j, k)], slope[static_cast<int>(a)], 1e-4f)
+              << "voxel " << i << "," << j << "," << k << " axis " << a;
+        }
+  if (GetParam() == "cuda") {  // the CPU's values, border included
+    auto cpu = make_cpu_backend()->make_gradient(sdf);
+    ASSERT_TRUE(cpu.ok());
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t n = 0; n < d.count(); ++n)
+        ASSERT_NEAR((*g)[a]->values()[n], (*cpu)[a]->values()[n], 1e-6f) << "axis " << a;
+  }
+}
+
+TEST_P(NodeOps, TheStoredGradientOfAConstantFieldIsZeroNotNaN) {
+  const VolumeLayout l =
+      volume_layout(*Grid::create({4, 4, 4}, {0, 0, 0}, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0, 0.5}));
+  auto g = backend().make_gradient(NodeVolume(l, std::vector<float>(l.dims.count(), 1.5f)));
+  ASSERT_TRUE(g.ok());
+  for (const auto& v : *g)
+    for (float x : v->values()) EXPECT_EQ(x, 0.0f);
+  EXPECT_FALSE(backend().make_gradient(NodeVolume(l, std::vector<float>(3, 1.0f))).ok())
+      << "values that do not fill the grid";
 }
 
 }  // namespace

@@ -128,6 +128,47 @@ TEST_P(HardCasesOnEachBackend, SurfaceOnTheBorderAndNonOrthogonalGridsRenderSane
   expect_near_reference(*b, frame_of(sheared, esp_sheared), "non-orthogonal grid");
 }
 
+TEST_P(HardCasesOnEachBackend, AnEdtOnASkewedGridSkipsEmptySpaceWithoutLosingTheSurface) {
+  Backend* b = &backend();
+  // Guards: on a skewed grid the distance transform overestimates far from the surface by up to
+  // 0.92 voxel (DistanceTransform...StaysCloseOnANonOrthogonalGrid), more than skipping's
+  // half-voxel margin; a skip that lands past the band's edge would lose shell where rays enter.
+  // The SDF here is the backend's EDT of a density, as in a scene.
+  const Vec3f shear{0.3f, 0.15f, 0.2f};
+  const Vec3f centre{0.3f, 0.2f, 0.1f};
+  auto density = volume(
+      40, 0.2f, [&](Vec3f p) { return 1e-3f * std::exp(-2.0f * (length(p - centre) - 2.0f)); },
+      shear);
+  DistanceTransformSettings settings;
+  settings.seeds.isovalue = 1e-3f;
+  settings.seeds.log_space = true;
+  auto sdf = b->make_signed_distance(*density, settings);
+  ASSERT_TRUE(sdf.ok()) << sdf.status().to_string();
+  auto esp = volume(
+      40, 0.2f, [](Vec3f p) { return 0.02f * p.y; }, shear);
+  RenderFrame skipping =
+      testing::bare_integral(frame_of(std::make_shared<NodeVolume>(**sdf), esp, 64, 48));
+  RenderFrame plain = skipping;
+  plain.params.march.skip_empty = false;
+  const std::vector<float> reference = testing::reference_image(skipping);
+  std::vector<testing::ImageDifference> errors;
+  std::vector<std::uint64_t> samples;
+  for (const RenderFrame* f : {&plain, &skipping}) {
+    RenderOutput out;
+    ASSERT_TRUE(b->render(*f, {.rgb8 = false, .rgb_float = true}, out).ok());
+    errors.push_back(testing::compare_float(out.rgb, reference, 0.1));
+    samples.push_back(out.samples);
+  }
+  std::printf(
+      "[ measure  ] %s skewed EDT: against the reference, plain RMSE %.5f max %.4f, "
+      "skipping RMSE %.5f max %.4f from %.2fx the samples\n",
+      b->describe().c_str(), errors[0].rmse, errors[0].max, errors[1].rmse, errors[1].max,
+      double(samples[1]) / double(samples[0]));
+  EXPECT_LE(errors[1].rmse, errors[0].rmse * 1.1 + 1e-4) << "skipping lost part of the surface";
+  EXPECT_LE(errors[1].max, errors[0].max + 0.02) << "skipping lost part of the surface";
+  EXPECT_LT(samples[1], samples[0]) << "and it skipped";
+}
+
 TEST_P(HardCasesOnEachBackend, SdfBetweenTimeFramesStaysOneLipschitz) {
   Backend* b = &backend();
   // Guards: sphere tracing on an SDF interpolated in time: the evaluator transforms the

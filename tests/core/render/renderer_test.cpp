@@ -1,9 +1,11 @@
 // The visual renderer on the built-in scene: golden images, convergence as the step shrinks,
-// CPU/CUDA agreement, and what moving the camera costs (nothing but the ray cast).
+// CPU/CUDA agreement, precomputed normals drawing the central-difference image from fewer
+// samples, and what moving the camera costs (nothing but the ray cast).
 #include "core/render/renderer.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -97,6 +99,32 @@ TEST_P(RendererOnEachBackend, GoldenImagesOfTheBuiltInSceneMatchOnEveryBackend) 
                                   << backend->describe();
     }
   }
+}
+
+TEST_P(RendererOnEachBackend, PrecomputedNormalsDrawTheCentralDifferenceImageFromFewerSamples) {
+  Backend* backend = &this->backend();
+  SceneRenderer renderer(testing::builtin_scene(), *backend);
+  RenderRequest r = testing::framed_request(*testing::builtin_scene(), 80, 60, 35, 15);
+  r.time = 0.4;
+  QualitySettings q = quality_settings(QualityPreset::kFinal);
+  q.gradient = GradientMethod::kCentralDifference;
+  r.settings = q;
+  auto central = renderer.render(r);
+  q.gradient = GradientMethod::kPrecomputed;
+  r.settings = q;
+  auto stored = renderer.render(r);
+  ASSERT_TRUE(central.ok() && stored.ok()) << backend->describe();
+  testing::expect_finite_in_range(stored->pixels, "precomputed normals");
+  // Trilinear interpolation commutes with a shift of one voxel, so interpolated stored
+  // differences equal differences of the interpolant away from the border: the same image up
+  // to float rounding, from half the samples.
+  const auto d = testing::compare_float(stored->pixels.rgb, central->pixels.rgb, 1.0 / 255.0);
+  std::printf("[ measure  ] %s: precomputed vs central rmse %.2g max %.2g, samples x%.3f\n",
+              backend->describe().c_str(), d.rmse, d.max,
+              double(stored->pixels.samples) / double(central->pixels.samples));
+  EXPECT_EQ(d.share_over, 0.0) << backend->describe() << ": max " << d.max;
+  EXPECT_LT(d.rmse, 1e-4) << backend->describe();
+  EXPECT_LT(stored->pixels.samples, central->pixels.samples) << backend->describe();
 }
 
 TEST(Renderer, ImageConvergesAsTheStepShrinks) {
