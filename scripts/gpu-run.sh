@@ -81,6 +81,10 @@ if has stream; then
   for from in gpu yuv rgb; do
     run "$s" single --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12 --jpeg-from $from
   done
+  for graph in off on; do  # scrubbing time: the chain op by op, then as one CUDA graph
+    run "$s" single --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12 \
+      --jpeg-from gpu --moves time --node-graph $graph
+  done
   if has pool; then
     HVCAST_BENCH_POOL_OFF=1 run "$s" pool --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12
     run "$s" pool --backend cuda --size 1920x1080 --seconds "$secs" --encode-threads 12
@@ -162,6 +166,12 @@ if has quick; then
   run "$bin/hvcast-bench" render --backend cuda --size 1920x1080 --repeat 20
   run "$bin/hvcast-bench-stream" single --backend cuda --size 1920x1080 --seconds 2 \
     --encode-threads 12 --jpeg-from gpu
+  # One client scrubbing time (every frame a re-evaluation): the chain op by op (the default),
+  # then as one CUDA graph.
+  for graph in off on; do
+    run "$bin/hvcast-bench-stream" single --backend cuda --size 1920x1080 --seconds 2 \
+      --encode-threads 12 --jpeg-from gpu --moves time --node-graph $graph
+  done
   # The default, then 16-bit texels (half the texture memory; off by default).
   for variant in "--texels float" "--texels half"; do
     # shellcheck disable=SC2086  # the variant is two words

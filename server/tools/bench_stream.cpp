@@ -1,8 +1,10 @@
 // hvcast-bench-stream: the streaming service under load, over real gRPC on loopback, with the
 // server in this process and clients on threads (they receive JPEGs; decoding is the client's
 // business and is not counted). Prints the card or CPU it renders on.
-//   single   one interactive client sending camera updates at --update-rate: fps received and
-//            latency from update to the frame that reflects it (p50, p99)
+//   single   one interactive client sending camera updates (or, with --moves time, time
+//            updates, each a re-evaluation) at --update-rate: fps received and latency from
+//            update to the frame that reflects it (p50, p99); --node-graph on evaluates a time
+//            change as one CUDA graph (BackendOptions::cuda_node_graph)
 //   many     N independent sessions (--clients 10,25,50,...) each updating at --fps: the
 //            largest N whose sessions all receive at least 90% of --fps with p99 under
 //            --p99-ms
@@ -37,6 +39,7 @@
 namespace {
 
 namespace v1 = hvcast::v1;
+using hvc::streamtest::ClientMoves;
 using hvc::streamtest::ClientResult;
 using hvc::streamtest::now_us;
 using hvc::streamtest::orbit_camera;
@@ -76,9 +79,10 @@ int main(int argc, char** argv) {
   std::vector<int> clients = {10, 25, 50, 100}, viewers = {10, 50, 100, 200};
   int encode_threads = 0, render_workers = 0;
   bool planar = true;
-  bool share_frames = true;             // ServerConfig::share_frame_bytes
-  hvc::BackendOptions backend_options;  // nvJPEG where the CUDA backend finds it
-  std::string devices = "all";          // the CUDA devices (server/device_pool.h)
+  bool share_frames = true;                  // ServerConfig::share_frame_bytes
+  hvc::BackendOptions backend_options;       // nvJPEG where the CUDA backend finds it
+  std::string devices = "all";               // the CUDA devices (server/device_pool.h)
+  ClientMoves moves = ClientMoves::kCamera;  // what single mode's client updates
   hvc::ArgCursor args(argc, argv, 2);
   while (!args.done()) {
     const std::string flag(args.flag());
@@ -141,6 +145,14 @@ int main(int argc, char** argv) {
         planar = *c != 2;
         backend_options.cuda_jpeg = *c == 0;
       }
+    } else if (flag == "--moves") {
+      auto c = hvc::parse_choice_arg(flag, *v, {"camera", "time"});
+      s = c.status();
+      if (c.ok()) moves = *c == 0 ? ClientMoves::kCamera : ClientMoves::kTime;
+    } else if (flag == "--node-graph") {
+      auto c = hvc::parse_choice_arg(flag, *v, {"off", "on"});
+      s = c.status();
+      if (c.ok()) backend_options.cuda_node_graph = *c == 1;
     } else if (flag == "--texels") {
       auto c = hvc::parse_choice_arg(flag, *v, {"float", "half"});
       s = c.status();
@@ -159,7 +171,8 @@ int main(int argc, char** argv) {
                  "       [--seconds S] [--update-rate HZ] [--fps F] [--p99-ms MS]\n"
                  "       [--clients 10,25,...] [--viewers 10,50,...] [--encode-threads N]\n"
                  "       [--render-workers N] [--jpeg-from gpu|yuv|rgb] [--devices all|0,1,...]\n"
-                 "       [--share-frames on|off] [--texels float|half]\n");
+                 "       [--share-frames on|off] [--texels float|half] [--moves camera|time]\n"
+                 "       [--node-graph off|on]\n");
     return 2;
   }
   const bool pool_off = mode == "pool" && std::getenv("HVCAST_BENCH_POOL_OFF") != nullptr;
@@ -213,13 +226,13 @@ int main(int argc, char** argv) {
     if (size.width == 0) size = gpu ? hvc::ImageSize{1920, 1080} : hvc::ImageSize{640, 480};
     if (rate == 0) rate = 1000;
     const ClientResult r =
-        run_client(channel(), attach_private(size.width, size.height), rate, seconds);
+        run_client(channel(), attach_private(size.width, size.height), rate, seconds, moves);
     if (!r.ok) std::printf("client error: %s\n", r.error.c_str());
     std::printf(
-        "one client %dx%d, updates at %.0f Hz: %.1f fps, latency p50 %.2f ms p99 %.2f ms "
+        "one client %dx%d, %s updates at %.0f Hz: %.1f fps, latency p50 %.2f ms p99 %.2f ms "
         "(%zu updates answered), %llu frames skipped\n",
-        size.width, size.height, rate, r.fps(), percentile(r.latency_ms, 0.5),
-        percentile(r.latency_ms, 0.99), r.latency_ms.size(),
+        size.width, size.height, moves == ClientMoves::kTime ? "time" : "camera", rate, r.fps(),
+        percentile(r.latency_ms, 0.5), percentile(r.latency_ms, 0.99), r.latency_ms.size(),
         static_cast<unsigned long long>(r.skipped));
     if (mode == "pool") {
       hvcast::v1::ServerStats st;

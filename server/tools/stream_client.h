@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,10 +51,15 @@ struct ClientResult {
   double fps() const { return seconds > 0 ? frames / seconds : 0; }
 };
 
-// One Interact stream: attaches, sends camera updates at `rate` Hz (0: none) for `seconds`, and
-// counts what arrives.
+// What the client's updates move: the camera (orbiting), or the scene's time (a sweep along the
+// path, every update a new time, so every frame follows a re-evaluation).
+enum class ClientMoves { kCamera, kTime };
+
+// One Interact stream: attaches, sends updates at `rate` Hz (0: none) for `seconds`, and counts
+// what arrives.
 inline ClientResult run_client(std::shared_ptr<grpc::Channel> channel, const v1::Attach& attach,
-                               double rate, double seconds) {
+                               double rate, double seconds,
+                               ClientMoves moves = ClientMoves::kCamera) {
   ClientResult r;
   auto stub = v1::HvcastService::NewStub(channel);
   grpc::ClientContext ctx;
@@ -77,8 +83,12 @@ inline ClientResult run_client(std::shared_ptr<grpc::Channel> channel, const v1:
         v1::ClientUpdate u;
         u.set_client_sequence(++seq);
         u.set_client_time_us(now_us());
-        *u.mutable_camera() =
-            orbit_camera(20.0 + 30.0 * std::chrono::duration<double>(Clock::now() - start).count());
+        const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+        if (moves == ClientMoves::kTime) {
+          u.set_time(0.05 + 0.9 * std::fmod(static_cast<double>(seq) * 0.00137, 1.0));
+        } else {
+          *u.mutable_camera() = orbit_camera(20.0 + 30.0 * elapsed);
+        }
         if (!stream->Write(u)) break;
         next += period;
         std::this_thread::sleep_until(next);
