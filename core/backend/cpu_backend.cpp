@@ -202,12 +202,22 @@ class CpuBackend final : public Backend {
 
   StatusOr<std::array<VolumePtr, 3>> make_gradient(const NodeVolume& sdf) override {
     HVC_RETURN_IF_ERROR(check_volume(sdf, "stored gradient input"));
-    std::array<VolumePtr, 3> g;
-    for (int a = 0; a < 3; ++a) {
-      g[static_cast<std::size_t>(a)] = volume_of(
-          sdf.layout, GradientVoxel{sdf.values().data(), sdf.layout.dims, sdf.layout.geometry, a});
+    const GridDims d = sdf.layout.dims;
+    const GradientVoxel body{sdf.values().data(), d, sdf.layout.geometry};
+    std::array<std::vector<float>, 3> g;
+    for (auto& v : g) v.resize(d.count());
+    for_each_voxel(d, [&](int i, int j, int k) {  // one pass: the gradient once per voxel
+      const Vec3f w = body(i, j, k);
+      const std::size_t n = voxel_index(d, i, j, k);
+      g[0][n] = w.x;
+      g[1][n] = w.y;
+      g[2][n] = w.z;
+    });
+    std::array<VolumePtr, 3> out;
+    for (std::size_t a = 0; a < 3; ++a) {
+      out[a] = std::make_shared<NodeVolume>(sdf.layout, std::move(g[a]));
     }
-    return g;
+    return out;
   }
 
   Status render(const RenderFrame& frame, const OutputFormats& formats,

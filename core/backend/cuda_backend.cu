@@ -317,12 +317,13 @@ dim3 voxel_blocks(GridDims d, dim3 block) {
 }
 
 // Runs a node's voxel body over the grid on `stream`, a thread per voxel, into out (the CPU
-// backend's for_each_voxel does the same on its threads).
-template <typename Body, typename T>
-Status for_each_voxel(cudaStream_t stream, GridDims d, const Body& body, T* out) {
+// backend's for_each_voxel does the same on its threads); a vector-valued body goes into three
+// outputs, its x, y and z.
+template <typename Body, typename... T>
+Status for_each_voxel(cudaStream_t stream, GridDims d, const Body& body, T*... out) {
   if (d.count() == 0) return ok_status();
   const dim3 block(8, 8, 4);
-  cuda::for_each_voxel_kernel<<<voxel_blocks(d, block), block, 0, stream>>>(d, body, out);
+  cuda::for_each_voxel_kernel<<<voxel_blocks(d, block), block, 0, stream>>>(d, body, out...);
   HVC_CUDA_RETURN_IF_ERROR(cudaGetLastError());
   return ok_status();
 }
@@ -546,7 +547,8 @@ StatusOr<BatchShape> batch_shape(cudaGraph_t graph) {
   return shape;
 }
 
-// The graphs of the backend's node batches, with the lock that guards them (the node stream's).
+// The graphs of the backend's node batches and how many were launched (guarded by the node
+// stream's lock).
 struct BatchGraphs {
   GraphExecutables<BatchShape> execs{"a node batch"};
   std::uint64_t launched = 0;
@@ -1020,10 +1022,8 @@ class CudaBackend final : public Backend {
       HVC_ASSIGN_OR_RETURN(v, new_volume(d.count()));
     }
     HVC_RETURN_IF_ERROR(timer_start());
-    for (int a = 0; a < 3; ++a) {
-      HVC_RETURN_IF_ERROR(for_each_voxel(st, d, GradientVoxel{d_sdf, d, sdf.layout.geometry, a},
-                                         made[static_cast<std::size_t>(a)]->data()));
-    }
+    HVC_RETURN_IF_ERROR(for_each_voxel(st, d, GradientVoxel{d_sdf, d, sdf.layout.geometry},
+                                       made[0]->data(), made[1]->data(), made[2]->data()));
     HVC_RETURN_IF_ERROR(timer_stop());
     std::array<VolumePtr, 3> g;
     for (std::size_t a = 0; a < 3; ++a) {

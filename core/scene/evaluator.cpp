@@ -184,7 +184,7 @@ StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
   if (batch) {
     HVC_RETURN_IF_ERROR(batch->submit().with_context("scene '" + scene_->name + "'"));
   }
-  std::vector<std::string> evaluated;
+  std::string list;  // the nodes evaluated, for the log
   for (const auto& [key, n] : made) {
     const std::shared_ptr<const NodeVolume>& volume = out.volumes.at(n);
     const std::string& id = scene_->nodes[static_cast<std::size_t>(n)].id;
@@ -192,11 +192,9 @@ StatusOr<EvaluatedScene> SceneEvaluator::evaluate(const EvalRequest& request) {
     ++counters_.evaluations_by_node[id];
     counters_.bytes_resident += volume->bytes();
     cache_[key] = {volume, ++clock_};
-    evaluated.push_back(id);
+    list += (list.empty() ? "" : ", ") + id;
   }
-  if (!evaluated.empty()) {
-    std::string list;
-    for (const auto& id : evaluated) list += (list.empty() ? "" : ", ") + id;
+  if (!list.empty()) {
     log::get("scene")->debug(
         "{} t={:.4f}: evaluated [{}]; {} evaluations, {} hits, {} bytes resident", scene_->name,
         request.time, list, counters_.evaluations, counters_.cache_hits, counters_.bytes_resident);

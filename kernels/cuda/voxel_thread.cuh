@@ -21,4 +21,17 @@ __global__ void for_each_voxel_kernel(GridDims d, Body body, T* out) {
   if (voxel_of_thread(d, i, j, k)) out[voxel_index(d, i, j, k)] = body(i, j, k);
 }
 
+// The same for a body whose value is a vector: its x, y and z into three volumes (one pass, where
+// three scalar bodies would compute it three times).
+template <typename Body, typename T>
+__global__ void for_each_voxel_kernel(GridDims d, Body body, T* x, T* y, T* z) {
+  int i, j, k;
+  if (!voxel_of_thread(d, i, j, k)) return;
+  const auto v = body(i, j, k);
+  const std::size_t n = voxel_index(d, i, j, k);
+  x[n] = v.x;
+  y[n] = v.y;
+  z[n] = v.z;
+}
+
 }  // namespace hvc::cuda

@@ -1,8 +1,9 @@
-// The "precomputed" normal method's stored gradient (GradientMethod::kPrecomputed): component
-// `axis` of an SDF's world-space gradient at voxel (i, j, k), by the renderer's own central
-// difference (VolumeView), evaluated at voxel centres, where trilinear sampling returns the voxel
-// values and clamps at the border exactly as it does per sample. A body for the backends'
-// for_each_voxel (Backend::make_gradient), so the three volumes are made where the SDF lies.
+// The "precomputed" normal method's stored gradient (GradientMethod::kPrecomputed): an SDF's
+// world-space gradient at voxel (i, j, k), by the renderer's own central difference
+// (VolumeView), evaluated at voxel centres, where trilinear sampling returns the voxel values and
+// clamps at the border exactly as it does per sample. A body for the backends' three-output
+// for_each_voxel (Backend::make_gradient): its x, y and z go to three volumes, made in one pass
+// where the SDF lies.
 #pragma once
 
 #include "kernels/field/grid_geometry.h"
@@ -16,12 +17,10 @@ struct GradientVoxel {
   const float* sdf;
   GridDims dims;
   GridGeometryT<float> geometry;
-  int axis;  // 0, 1, 2: x, y, z
-  HVC_HD float operator()(int i, int j, int k) const {
+  HVC_HD Vec3f operator()(int i, int j, int k) const {
     const VolumeView view{sdf, dims, geometry};
-    const Vec3f g = view.gradient_at_index(Vec3f{float(i), float(j), float(k)},
-                                           GradientMethod::kCentralDifference);
-    return axis == 0 ? g.x : (axis == 1 ? g.y : g.z);
+    return view.gradient_at_index(Vec3f{float(i), float(j), float(k)},
+                                  GradientMethod::kCentralDifference);
   }
 };
 
