@@ -69,16 +69,40 @@ void OpenChannel::prepare(grpc::ClientContext& ctx, int deadline_seconds) const 
   }
 }
 
+std::shared_ptr<grpc::Channel> OpenChannel::own_connection() const {
+  grpc::ChannelArguments args = arguments;
+  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  return grpc::CreateCustomChannel(address, credentials, args);
+}
+
+Status check_metadata_value(std::string_view field, std::string_view value) {
+  if (value.size() > kMaxMetadataValueBytes) {
+    return invalid_argument(std::string(field) + ": " + std::to_string(value.size()) +
+                            " bytes, more than the " + std::to_string(kMaxMetadataValueBytes) +
+                            " a value sent as gRPC metadata may have");
+  }
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const auto c = static_cast<unsigned char>(value[i]);
+    if (c < 0x20 || c > 0x7e) {
+      constexpr const char* kHex = "0123456789abcdef";
+      return invalid_argument(std::string(field) + ": byte " + std::to_string(i) + " (0x" +
+                              kHex[c >> 4] + kHex[c & 15] +
+                              ") is not printable ASCII, which gRPC metadata must be");
+    }
+  }
+  return ok_status();
+}
+
 StatusOr<OpenChannel> open_channel(const ServerConnection& c) {
   if (c.address.empty()) return invalid_argument("--server: give HOST:PORT");
   OpenChannel out;
   HVC_ASSIGN_OR_RETURN(out.api_token, resolve_api_token(c.api_token, c.api_token_file));
-  HVC_ASSIGN_OR_RETURN(auto creds, credentials(c));
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(64 << 20);
-  args.SetMaxSendMessageSize(16 << 20);
-  if (!c.tls_server_name.empty()) args.SetSslTargetNameOverride(c.tls_server_name);
-  out.channel = grpc::CreateCustomChannel(c.address, creds, args);
+  HVC_ASSIGN_OR_RETURN(out.credentials, credentials(c));
+  out.address = c.address;
+  out.arguments.SetMaxReceiveMessageSize(64 << 20);
+  out.arguments.SetMaxSendMessageSize(16 << 20);
+  if (!c.tls_server_name.empty()) out.arguments.SetSslTargetNameOverride(c.tls_server_name);
+  out.channel = grpc::CreateCustomChannel(c.address, out.credentials, out.arguments);
   return out;
 }
 

@@ -4,8 +4,10 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <cstddef>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "core/util/status.h"
 
@@ -31,7 +33,24 @@ struct OpenChannel {
 
   // Adds the token, and a deadline when seconds > 0.
   void prepare(grpc::ClientContext& ctx, int deadline_seconds = 0) const;
+
+  // Another channel to the same server over a connection of its own (gRPC otherwise shares one
+  // connection between channels of equal settings): what fails on it, such as a call the server
+  // or a proxy resets the connection for, ends no call of another channel.
+  std::shared_ptr<grpc::Channel> own_connection() const;
+
+  std::string address;
+  std::shared_ptr<grpc::ChannelCredentials> credentials;
+  grpc::ChannelArguments arguments;
 };
+
+// The longest metadata value a client sends (a session id is under 80 bytes; gRPC's own bound on
+// all of a call's metadata is 8 KiB, past which the whole connection's calls fail).
+inline constexpr std::size_t kMaxMetadataValueBytes = 256;
+
+// A value that goes into gRPC metadata (`hvcast-session`, ...) must be printable ASCII and at most
+// kMaxMetadataValueBytes: gRPC aborts the process on any other byte. The error names `field`.
+Status check_metadata_value(std::string_view field, std::string_view value);
 
 // Reads the token and certificate files and makes the channel (connecting lazily). Errors name
 // the flag and the file.

@@ -437,6 +437,10 @@ int cmd_create(Client& c, const Args& a) {
 
 int cmd_join(Client& c, const Args& a, bool present) {
   if (!a.has("session") || !a.has("token")) die("needs --session ID and --token TOKEN");
+  // gRPC aborts on metadata it cannot send, and the id travels as metadata: checked first.
+  if (auto s = hvc::client::check_metadata_value("--session", a.get("session")); !s.ok()) {
+    die(s.message());
+  }
   v1::Attach attach;
   attach.set_session_id(a.get("session"));
   attach.set_token(a.get("token"));

@@ -6,6 +6,7 @@ add_library(hvcast_server STATIC
   frame_pipeline.cpp
   session.cpp
   service.cpp
+  malformed_request_status.cpp
   interact_stream.cpp
   frame_bytes.cpp
   reflection_v1.cpp

@@ -40,12 +40,14 @@ struct ServerConfig {
   std::string devices = "all";
   std::string scenes_dir;  // empty: built-in scenes only; scene files load from here alone
   int max_side = 3840;     // pixels per image side
-  long long max_pixels = 3840LL * 2160;   // pixels per image
-  int max_sessions = 256;                 // live sessions, private and shared
-  int max_viewers = 512;                  // streams joined to one shared session
-  int unattached_session_ms = 10000;      // a shared session nobody joins ends after this
-  int shared_idle_ms = 60000;             // one whose streams all left ends after this
-  int max_unattached_per_client = 4;      // shared sessions of one client not joined yet
+  long long max_pixels = 3840LL * 2160;  // pixels per image
+  int max_sessions = 256;                // live sessions, private and shared
+  int max_viewers = 512;                 // streams joined to one shared session
+  int unattached_session_ms = 10000;     // a shared session nobody joins ends after this
+  int shared_idle_ms = 60000;            // one whose streams all left ends after this
+  int max_unattached_per_client = 4;     // shared sessions of one client not joined yet
+  // ... and of one host, for all the browsers a gateway there calls for (session.h's Creator)
+  int max_unattached_per_host = 64;
   int max_message_bytes = 64 << 20;       // gRPC send/receive limit (frames need > 4 MiB)
   double max_updates_per_second = 2000;   // per stream; more is RESOURCE_EXHAUSTED
   std::size_t max_scene_bytes = 1 << 20;  // scene JSON sent by clients

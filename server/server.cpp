@@ -8,8 +8,8 @@
 #include <cstdlib>
 
 #include "core/image/image_io.h"
-
 #include "core/util/log.h"
+#include "server/malformed_request_status.h"
 
 namespace hvc::server {
 
@@ -76,6 +76,7 @@ StatusOr<std::unique_ptr<RunningServer>> RunningServer::start_on(
       "grpc.reflection.v1alpha.ServerReflection", "grpc.reflection.v1.ServerReflection"});
   builder.RegisterService(r->reflection_v1_.get());
   // Frames above gRPC's 4 MiB default need explicit limits.
+  builder.experimental().SetInterceptorCreators(malformed_request_interceptors());
   builder.SetMaxReceiveMessageSize(config.max_message_bytes);
   builder.SetMaxSendMessageSize(config.max_message_bytes);
   // Keepalive: ping idle connections so dead clients are found and reclaimed within a minute.

@@ -319,7 +319,14 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::CreateSession(
   if (!served.ok()) return finish(ctx, to_grpc(served.status().with_context("scene")));
   auto view = session_view_from_proto(*request, *(*served)->scene, config_, devices_.kind());
   if (!view.ok()) return finish(ctx, to_grpc(view.status()));
-  auto tokens = sessions_->create_shared(*served, *view, client_host(ctx->peer()));
+  const auto& md = ctx->client_metadata();
+  const auto for_whom = md.find("hvcast-on-behalf-of");
+  auto creator = creator_of(
+      ctx->peer(), for_whom == md.end()
+                       ? std::string_view()
+                       : std::string_view(for_whom->second.data(), for_whom->second.size()));
+  if (!creator.ok()) return finish(ctx, to_grpc(creator.status()));
+  auto tokens = sessions_->create_shared(*served, *view, *creator);
   if (!tokens.ok()) return finish(ctx, to_grpc(tokens.status()));
   *response = *tokens;
   return finish(ctx, grpc::Status::OK);

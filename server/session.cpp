@@ -322,13 +322,38 @@ std::string client_host(const std::string& peer) {
   return colon != std::string::npos && colon != scheme ? peer.substr(0, colon) : peer;
 }
 
+StatusOr<Creator> creator_of(const std::string& peer, std::string_view on_behalf_of) {
+  Creator c;
+  c.host = client_host(peer);
+  c.key = c.host;
+  if (on_behalf_of.empty()) return c;
+  bool printable = on_behalf_of.size() <= 64;
+  for (char ch : on_behalf_of) printable = printable && ch >= 0x20 && ch <= 0x7e;
+  if (!printable) {
+    return invalid_argument(
+        "hvcast-on-behalf-of metadata: at most 64 printable ASCII characters (a browser's "
+        "address)");
+  }
+  c.key += " for " + std::string(on_behalf_of);
+  return c;
+}
+
 StatusOr<hvcast::v1::SessionTokens> SessionManager::create_shared(
-    std::shared_ptr<ServedScene> scene, SessionView view, const std::string& creator) {
+    std::shared_ptr<ServedScene> scene, SessionView view, const Creator& creator) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stopping_) return unavailable("server shutting down");
   HVC_RETURN_IF_ERROR(check_capacity());
-  int unjoined = 0;
-  for (const auto& [id, s] : shared_) unjoined += !s.joined && s.creator == creator;
+  int unjoined = 0, unjoined_of_host = 0;
+  for (const auto& [id, s] : shared_) {
+    unjoined += !s.joined && s.creator.key == creator.key;
+    unjoined_of_host += !s.joined && s.creator.host == creator.host;
+  }
+  if (unjoined_of_host >= config_.max_unattached_per_host) {
+    return resource_exhausted("CreateSession: " + std::to_string(unjoined_of_host) +
+                              " shared sessions made from " + creator.host +
+                              " have not been joined yet (the most for one host is " +
+                              std::to_string(config_.max_unattached_per_host) + ")");
+  }
   if (unjoined >= config_.max_unattached_per_client) {
     return resource_exhausted("CreateSession: " + std::to_string(unjoined) +
                               " shared sessions of yours have not been joined yet (the most is " +

@@ -142,6 +142,18 @@ struct SessionRole {
 // whoever made them.
 std::string client_host(const std::string& peer);
 
+// Who a CreateSession is for: the peer's host, and the browser a gateway calls for when the call
+// names one (`hvcast-on-behalf-of` metadata: the browser's address, hvcast-web sends it), so that
+// every user behind one gateway has a quota of their own. A host's calls for others are bounded
+// together too (ServerConfig::max_unattached_per_host), so naming made-up browsers gains little.
+struct Creator {
+  std::string host;
+  std::string key;  // host, or "host for BROWSER"
+};
+// `on_behalf_of`: the metadata's value, empty where absent. Refused (naming the metadata) when it
+// is longer than 64 bytes or not printable ASCII.
+StatusOr<Creator> creator_of(const std::string& peer, std::string_view on_behalf_of);
+
 class SessionManager {
  public:
   SessionManager(FramePipeline& pipeline, Metrics& metrics, const ServerConfig& config,
@@ -150,11 +162,11 @@ class SessionManager {
 
   StatusOr<std::shared_ptr<Session>> create_private(std::shared_ptr<ServedScene> scene,
                                                     SessionView view);
-  // A shared session for `creator` (client_host): refused past
-  // ServerConfig::max_unattached_per_client sessions of theirs that nobody has joined yet; one
-  // nobody joins within unattached_session_ms ends.
+  // A shared session for `creator`: refused past ServerConfig::max_unattached_per_client
+  // sessions of theirs that nobody has joined yet (and max_unattached_per_host of their host's);
+  // one nobody joins within unattached_session_ms ends.
   StatusOr<hvcast::v1::SessionTokens> create_shared(std::shared_ptr<ServedScene> scene,
-                                                    SessionView view, const std::string& creator);
+                                                    SessionView view, const Creator& creator);
   // Joins a shared session: the presenter token drives, the viewer token watches. One stream
   // presents at a time: a second presenter is refused unless it takes over, and then the one it
   // replaces is demoted to a viewer and told.
@@ -173,7 +185,7 @@ class SessionManager {
   struct Shared {
     std::shared_ptr<Session> session;
     std::string presenter_token, viewer_token;
-    std::string creator;
+    Creator creator;
     Session::Clock::time_point created;
     bool joined = false;             // any stream attached since it was made
     FrameSink* presenter = nullptr;  // the presenting stream, while one is attached

@@ -17,6 +17,7 @@ add_custom_command(
 
 add_library(hvcast_web STATIC
   wire.cpp
+  input_checks.cpp
   gateway_stats.cpp
   grpc_calls_in_flight.cpp
   page_assets.cpp

@@ -3,11 +3,13 @@
 // gRPC API, like hvcast-client: it renders nothing and holds no session state of its own.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "client/connection.h"
+#include "client/web/input_checks.h"
 #include "core/util/status.h"
 
 namespace hvc::web {
@@ -17,10 +19,20 @@ struct GatewayConfig {
   client::ServerConnection server;
   std::string web_root;  // serve the page from this folder (development); empty: the built-in page
   int threads = 0;       // 0: one per core, at least 2
-  int max_tabs = 256;    // WebSocket tabs at once; more are refused with 503
-  // Origins (scheme://host[:port]) whose pages may open tabs, besides the gateway's own: a page
-  // from anywhere else would otherwise use the gateway's API token.
+  // WebSocket tabs at once; more are refused with 503. Each tab has a connection of its own to
+  // the server (so that one tab's failed call ends no other's): this bounds those too.
+  int max_tabs = 256;
+  // Origins (scheme://host[:port]) whose pages may open tabs and create sessions, besides the
+  // gateway's own: a page from anywhere else would otherwise use the gateway's API token.
   std::vector<std::string> allowed_origins;
+  // Host names (besides IP addresses and localhost) that requests may name: the names the
+  // gateway is served under. Any other name is refused (DNS rebinding).
+  std::vector<std::string> allowed_hosts;
+  TabLimits tab_limits;  // what one tab may ask for
+  // Messages waiting for one tab (frames replace each other; audio drops its oldest past 50):
+  // notices, errors and audio together beyond either bound close the tab, which is not reading.
+  std::size_t max_waiting_messages = 256;
+  std::size_t max_waiting_bytes = std::size_t(8) << 20;
 };
 
 class Gateway {

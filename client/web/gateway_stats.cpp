@@ -58,6 +58,9 @@ std::string GatewayStats::json(int grpc_calls_in_flight) const {
   w.key("tabs_open").value(tabs_open.load());
   w.key("tabs_total").value(static_cast<long long>(tabs_total.load()));
   w.key("tabs_refused").value(static_cast<long long>(tabs_refused.load()));
+  w.key("tabs_closed_unread").value(static_cast<long long>(tabs_closed_unread.load()));
+  w.key("requests_refused").value(static_cast<long long>(requests_refused.load()));
+  w.key("server_connections").value(server_connections.load());
   w.key("frames_forwarded").value(static_cast<long long>(frames));
   w.key("frames_dropped").value(static_cast<long long>(frames_dropped.load()));
   w.key("audio_forwarded").value(static_cast<long long>(audio_forwarded.load()));

@@ -15,6 +15,12 @@ class GatewayStats {
  public:
   std::atomic<int> tabs_open{0};
   std::atomic<std::uint64_t> tabs_total{0}, tabs_refused{0};
+  // Tabs closed because their messages waited beyond the bound (they stopped reading).
+  std::atomic<std::uint64_t> tabs_closed_unread{0};
+  // HTTP requests refused for their Host or Origin.
+  std::atomic<std::uint64_t> requests_refused{0};
+  // Connections to the server (one a tab with a stream, one for the HTTP API).
+  std::atomic<int> server_connections{1};
   std::atomic<std::uint64_t> frames_forwarded{0}, frames_dropped{0};
   std::atomic<std::uint64_t> audio_forwarded{0}, audio_dropped{0};
   std::atomic<std::uint64_t> updates_forwarded{0}, updates_refused{0};

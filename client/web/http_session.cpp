@@ -8,6 +8,7 @@
 #include <boost/beast/websocket/rfc6455.hpp>
 #include <chrono>
 
+#include "client/web/input_checks.h"
 #include "client/web/page_assets.h"
 #include "client/web/tab_bridge.h"
 #include "client/web/url_path.h"
@@ -83,20 +84,12 @@ int http_status_for(int grpc_code) {
   }
 }
 
-bool origin_allowed(std::string_view origin, std::string_view host,
-                    const std::vector<std::string>& allowed) {
-  if (origin.empty()) return true;
-  if (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)) {
-    return true;
-  }
-  for (const auto& a : allowed) {
-    if (origin == a) return true;
-  }
-  return false;
-}
-
 HttpSession::HttpSession(asio::ip::tcp::socket socket, std::shared_ptr<GatewayContext> gateway)
-    : stream_(std::move(socket)), gateway_(std::move(gateway)) {}
+    : stream_(std::move(socket)), gateway_(std::move(gateway)) {
+  beast::error_code ec;
+  const auto endpoint = stream_.socket().remote_endpoint(ec);
+  if (!ec) peer_address_ = endpoint.address().to_string();
+}
 
 void HttpSession::run() {
   asio::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read_request(); });
@@ -128,6 +121,16 @@ void HttpSession::on_read(beast::error_code ec) {
     return;
   }
   HttpRequest request = parser_->release();
+  const auto host = request[http::field::host];
+  if (!host_allowed(std::string_view(host.data(), host.size()), gateway_->config.allowed_hosts)) {
+    ++gateway_->stats.requests_refused;
+    // 421 Misdirected Request: a name this gateway does not serve (a DNS rebinding page's).
+    send(error_response(421, 7, request,
+                        "this gateway does not serve the host " +
+                            quote_input(std::string_view(host.data(), host.size())) +
+                            " (hvcast-web --allow-host NAME)"));
+    return;
+  }
   if (beast::websocket::is_upgrade(request)) {
     upgrade(std::move(request));
     return;
@@ -140,15 +143,8 @@ void HttpSession::upgrade(HttpRequest request) {
     send(error_response(404, 5, request, "WebSocket tabs open at /ws"));
     return;
   }
-  const auto origin = request[http::field::origin];
-  const auto host = request[http::field::host];
-  if (!origin_allowed(std::string_view(origin.data(), origin.size()),
-                      std::string_view(host.data(), host.size()),
-                      gateway_->config.allowed_origins)) {
+  if (!from_allowed_origin(request, "open tabs")) {
     ++gateway_->stats.tabs_refused;
-    send(error_response(403, 7, request,
-                        "a page from " + std::string(origin) +
-                            " may not open tabs here (hvcast-web --allow-origin)"));
     return;
   }
   if (gateway_->stats.tabs_open.load() >= gateway_->config.max_tabs) {
@@ -159,6 +155,21 @@ void HttpSession::upgrade(HttpRequest request) {
     return;
   }
   std::make_shared<TabBridge>(std::move(stream_), gateway_)->start(std::move(request));
+}
+
+bool HttpSession::from_allowed_origin(const HttpRequest& request, const std::string& what) {
+  const auto origin = request[http::field::origin];
+  const auto host = request[http::field::host];
+  if (origin_allowed(std::string_view(origin.data(), origin.size()),
+                     std::string_view(host.data(), host.size()),
+                     gateway_->config.allowed_origins)) {
+    return true;
+  }
+  ++gateway_->stats.requests_refused;
+  send(error_response(403, 7, request,
+                      "a page from " + quote_input(std::string_view(origin.data(), origin.size())) +
+                          " may not " + what + " here (hvcast-web --allow-origin)"));
+  return false;
 }
 
 template <typename Request, typename Response, typename Start>
@@ -178,6 +189,7 @@ void HttpSession::unary(const HttpRequest& http_request, Request request, Start 
     return;
   }
   gateway.channel.prepare(call->context, kUnaryDeadlineSeconds);
+  if (!peer_address_.empty()) call->context.AddMetadata(kOnBehalfOfMetadata, peer_address_);
   // The callback runs on a gRPC thread. It hands the connection to the io_context and lets go
   // of everything before it ends the call: once the last call has ended, the gateway may
   // destroy the io_context, which the connection's socket lives on.
@@ -207,6 +219,7 @@ void HttpSession::route(HttpRequest request) {
       send(error_response(405, 12, request, "POST a CreateSessionRequest to /api/sessions"));
       return;
     }
+    if (!from_allowed_origin(request, "create sessions")) return;
     v1::CreateSessionRequest create;
     if (auto s = parse_json_message(request.body(), create, "CreateSessionRequest"); !s.ok()) {
       send(error_response(400, 3, request, s.message()));

@@ -10,6 +10,8 @@
 //   GET  /healthz                               200 "ok"
 //   GET  /ws                                    WebSocket: one tab (tab_bridge.h)
 // Errors are JSON {"error": MESSAGE, "code": GRPC_CODE} with the matching HTTP status.
+// Every request's Host must be this gateway's (input_checks.h: 421 otherwise), and a POST or a
+// WebSocket upgrade from a browser must come from an allowed Origin (403 otherwise).
 #pragma once
 
 #include <boost/beast/core/flat_buffer.hpp>
@@ -37,21 +39,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void on_read(boost::beast::error_code ec);
   void route(HttpRequest request);
   void upgrade(HttpRequest request);
+  // True when the request's Origin may do `what` here; else answers 403 and returns false.
+  bool from_allowed_origin(const HttpRequest& request, const std::string& what);
   template <typename Request, typename Response, typename Start>
   void unary(const HttpRequest& http, Request request, Start start);
   void send(HttpResponse response);
 
   boost::beast::tcp_stream stream_;
   std::shared_ptr<GatewayContext> gateway_;
+  std::string peer_address_;  // the browser's IP address
   boost::beast::flat_buffer buffer_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
 };
 
 // The gRPC status's HTTP counterpart (NOT_FOUND 404, INVALID_ARGUMENT 400, ...).
 int http_status_for(int grpc_code);
-// Whether a page from `origin` may open a tab on a gateway reached as `host` (the Host header):
-// the gateway's own origin, one of `allowed`, or no Origin header (not a browser).
-bool origin_allowed(std::string_view origin, std::string_view host,
-                    const std::vector<std::string>& allowed);
+
+// The metadata key under which the gateway names the browser's address to the server, which
+// counts a client's unjoined shared sessions by it (server/client_identity.h).
+inline constexpr const char* kOnBehalfOfMetadata = "hvcast-on-behalf-of";
 
 }  // namespace hvc::web

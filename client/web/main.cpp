@@ -16,13 +16,18 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: hvcast-web [--listen HOST:PORT] [--web-root DIR] [--threads N] [--max-tabs N]\n"
-    "                  [--allow-origin ORIGIN]... [--log-level L] [CONNECTION FLAGS]\n"
+    "                  [--allow-origin ORIGIN]... [--allow-host NAME]... [--max-tab-pixels N]\n"
+    "                  [--log-level L] [CONNECTION FLAGS]\n"
     "  --listen HOST:PORT   where browsers connect (127.0.0.1:8080; port 0 picks one)\n"
     "  --web-root DIR       serve the page from DIR instead of the built-in copy\n"
     "  --threads N          I/O threads (0: one per core)\n"
     "  --max-tabs N         browser tabs at once (256)\n"
     "  --allow-origin O     a page origin (scheme://host:port) that may open tabs, besides the\n"
-    "                       gateway's own\n"
+    "                       gateway's own, and create shared sessions\n"
+    "  --allow-host NAME    a host name the gateway is reached by (IP addresses and localhost\n"
+    "                       always are); requests naming any other host are refused (DNS\n"
+    "                       rebinding)\n"
+    "  --max-tab-pixels N   the most pixels one tab's frames may have (1920x1080 = 2073600)\n"
     "  --log-level L        trace, debug, info (the default), warn, error\n"
     "Open http://HOST:PORT/?scene=hcn-hnc for a private session.\n"
     "connection flags (to the hvcast server):\n";
@@ -45,6 +50,15 @@ int main(int argc, char** argv) {
         config.web_root = v;
       } else if (flag == "--allow-origin") {
         config.allowed_origins.push_back(v);
+      } else if (flag == "--allow-host") {
+        if (hvc::web::host_name_of(v).empty()) {
+          return hvc::invalid_argument("--allow-host: expected a host name, got " +
+                                       hvc::quote_input(v));
+        }
+        config.allowed_hosts.push_back(v);
+      } else if (flag == "--max-tab-pixels") {
+        HVC_ASSIGN_OR_RETURN(config.tab_limits.max_pixels,
+                             hvc::parse_integer_arg(flag, v, 1, 3840LL * 2160));
       } else if (flag == "--log-level") {
         log_level = v;
       } else if (flag == "--threads" || flag == "--max-tabs") {

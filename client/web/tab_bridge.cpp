@@ -7,6 +7,9 @@
 #include <boost/beast/websocket.hpp>
 #include <deque>
 
+#include "client/web/http_session.h"
+#include "client/web/input_checks.h"
+
 namespace hvc::web {
 
 namespace asio = boost::asio;
@@ -28,8 +31,12 @@ class TabBridge::Call : public grpc::ClientBidiReactor<v1::ClientUpdate, v1::Ser
   // front of several servers routes the stream to the one holding it.
   Call(std::shared_ptr<TabBridge> tab, const std::string& session_id) : tab_(std::move(tab)) {
     tab_->gateway_->channel.prepare(ctx_);
+    // Both values were checked (check_tab_update; an IP address): gRPC aborts on bad metadata.
     if (!session_id.empty()) ctx_.AddMetadata("hvcast-session", session_id);
-    tab_->gateway_->stub->async()->Interact(&ctx_, this);
+    if (!tab_->peer_address_.empty()) {
+      ctx_.AddMetadata(kOnBehalfOfMetadata, tab_->peer_address_);
+    }
+    tab_->stub_->async()->Interact(&ctx_, this);
     StartRead(&event_);
     AddHold();
     StartCall();
@@ -104,14 +111,18 @@ class TabBridge::Call : public grpc::ClientBidiReactor<v1::ClientUpdate, v1::Ser
 };
 
 TabBridge::TabBridge(beast::tcp_stream stream, std::shared_ptr<GatewayContext> gateway)
-    : ws_(std::move(stream)), gateway_(std::move(gateway)) {
+    : ws_(std::move(stream)),
+      gateway_(std::move(gateway)),
+      outbox_(50, gateway_->config.max_waiting_messages, gateway_->config.max_waiting_bytes) {
   beast::error_code ec;
   const auto endpoint = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
-  peer_ = ec ? "?" : endpoint.address().to_string() + ":" + std::to_string(endpoint.port());
+  if (!ec) peer_address_ = endpoint.address().to_string();
+  peer_ = ec ? "?" : peer_address_ + ":" + std::to_string(endpoint.port());
 }
 
 TabBridge::~TabBridge() {
   if (counted_) --gateway_->stats.tabs_open;
+  if (channel_) --gateway_->stats.server_connections;
   std::lock_guard lock(gateway_->tabs_mutex);
   gateway_->tabs.erase(this);
 }
@@ -188,9 +199,11 @@ void TabBridge::on_read(beast::error_code ec) {
 
 void TabBridge::forward_update(const std::string& json) {
   auto update = decode_update(json);
-  if (!update.ok()) {
+  Status checked = update.status();
+  if (checked.ok()) checked = check_tab_update(*update, gateway_->config.tab_limits);
+  if (!checked.ok()) {
     ++gateway_->stats.updates_refused;
-    deliver(text_message(gateway_error_message(update.status().message())));
+    deliver(text_message(gateway_error_message(checked.message())));
     return;
   }
   bool accepted = true, stopping = false;
@@ -199,6 +212,11 @@ void TabBridge::forward_update(const std::string& json) {
     if (call_ == nullptr && !call_ended_) {
       if (gateway_->calls.begin()) {  // the Call ends it
         const std::string session = update->has_attach() ? update->attach().session_id() : "";
+        if (!channel_) {
+          channel_ = gateway_->channel.own_connection();
+          stub_ = v1::HvcastService::NewStub(channel_);
+          ++gateway_->stats.server_connections;
+        }
         call_ = new Call(shared_from_this(), session);
       } else {
         stopping = call_ended_ = true;
@@ -224,7 +242,10 @@ void TabBridge::forward_update(const std::string& json) {
 void TabBridge::deliver(TabMessage message) {
   if (gone_) return;
   const auto frames_dropped = outbox_.frames_dropped(), audio_dropped = outbox_.audio_dropped();
-  outbox_.push(std::move(message));
+  if (!outbox_.push(std::move(message))) {
+    close_unread();
+    return;
+  }
   gateway_->stats.frames_dropped += outbox_.frames_dropped() - frames_dropped;
   gateway_->stats.audio_dropped += outbox_.audio_dropped() - audio_dropped;
   if (!writing_) write_next();
@@ -275,8 +296,24 @@ void TabBridge::on_call_done(int grpc_code, const std::string& message) {
 }
 
 void TabBridge::tab_gone() {
+  if (!gone_) spdlog::info("tab {}: closed", peer_);
   gone_ = true;
-  spdlog::info("tab {}: closed", peer_);
+  std::lock_guard lock(call_mutex_);
+  if (call_ != nullptr) call_->cancel();
+}
+
+// The tab has stopped reading while its messages pile up: it cannot be told (it reads nothing),
+// so it is closed outright, its waiting messages freed and its stream cancelled.
+void TabBridge::close_unread() {
+  ++gateway_->stats.tabs_closed_unread;
+  spdlog::warn(
+      "tab {}: closed: {} messages ({} bytes) wait for it, over the gateway's bound "
+      "(it is not reading)",
+      peer_, outbox_.size(), outbox_.bytes());
+  outbox_.clear();
+  gone_ = true;
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().close(ignored);
   std::lock_guard lock(call_mutex_);
   if (call_ != nullptr) call_->cancel();
 }

@@ -2,6 +2,9 @@
 // page (JSON ClientUpdates) go to the stream in order; events from the stream go to the page
 // through a latest-frame-wins outbox. When the server ends the stream the page is told why
 // ({"closed": ...}) before its socket closes; when the page goes, the stream is cancelled.
+// Each tab's stream has a connection to the server of its own, so nothing one tab sends can end
+// another tab's stream; each update is checked first (input_checks.h), and a tab whose waiting
+// messages pass the outbox's bounds (it has stopped reading) is closed.
 #pragma once
 
 #include <boost/asio/ip/tcp.hpp>
@@ -42,10 +45,12 @@ class TabBridge : public std::enable_shared_from_this<TabBridge> {
   void on_write(boost::beast::error_code ec, std::size_t bytes);
   void on_call_done(int grpc_code, const std::string& message);
   void tab_gone();
+  void close_unread();
 
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   std::shared_ptr<GatewayContext> gateway_;
   std::string peer_;
+  std::string peer_address_;  // the browser's IP address, named to the server
   boost::beast::flat_buffer read_buffer_;
   TabOutbox outbox_;
   std::optional<TabMessage> writing_;
@@ -54,6 +59,9 @@ class TabBridge : public std::enable_shared_from_this<TabBridge> {
   bool counted_ = false;  // in stats.tabs_open
 
   std::mutex call_mutex_;
+  // The tab's own connection to the server, made with its stream.
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<hvcast::v1::HvcastService::Stub> stub_;
   Call* call_ = nullptr;     // null before the tab's first update and after the stream's OnDone
   bool call_ended_ = false;  // the stream ran and ended: later updates go nowhere
 };

@@ -102,5 +102,19 @@ TEST(ClientCli, ReportsAnUnreachableServerAndBadArguments) {
   EXPECT_NE(r.err.find("--frames"), std::string::npos) << r.err;
 }
 
+TEST(ClientCli, ASessionIdThatMetadataCannotCarryIsAnErrorNotAnAbort) {
+  testing::TestServer server;
+  const std::string at = "--server " + server.address() + " ";
+  // gRPC aborts the process (exit 134) on such metadata; the client must refuse it first.
+  // As a shell passes them: a tab, a non-ASCII letter (e acute in UTF-8), 300 bytes.
+  for (const std::string& id : {std::string("\"$(printf 'a\\tb')\""),
+                                std::string("\"$(printf '\\303\\251')\""), std::string(300, 'x')}) {
+    auto r = run_tool("hvcast-client", at + "join --session " + id + " --token t --seconds 1");
+    EXPECT_EQ(r.exit_code, 2) << id << ": " << r.err;
+    EXPECT_NE(r.err.find("--session"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("metadata"), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace hvc

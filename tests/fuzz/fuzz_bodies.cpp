@@ -1,8 +1,15 @@
 #include "fuzz/fuzz_bodies.h"
 
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/http/parser.hpp>
+#include <boost/beast/http/string_body.hpp>
 #include <memory>
 #include <string>
 
+#include "client/web/input_checks.h"
+#include "client/web/page_assets.h"
+#include "client/web/url_path.h"
+#include "client/web/wire.h"
 #include "core/audio/probe_sonifier.h"
 #include "core/field/cube_io.h"
 #include "core/scene/scene.h"
@@ -138,6 +145,62 @@ void request(const std::uint8_t* data, std::size_t size) {
       if (parse(data, size, r)) (void)quote_input(r.scene());
       break;
     }
+  }
+}
+
+namespace {
+
+void gateway_http(std::string_view bytes) {
+  namespace http = boost::beast::http;
+  http::request_parser<http::string_body> parser;
+  parser.body_limit(64 * 1024);  // as the gateway's HttpSession
+  boost::beast::error_code ec;
+  std::size_t used = 0;
+  while (!ec && used < bytes.size() && !parser.is_done()) {
+    const std::size_t n =
+        parser.put(boost::asio::buffer(bytes.data() + used, bytes.size() - used), ec);
+    if (n == 0) break;
+    used += n;
+  }
+  if (!ec && !parser.is_done()) parser.put_eof(ec);
+  if (ec || !parser.is_done()) return;
+  const auto& request = parser.get();
+  const auto host = request[http::field::host];
+  const auto origin = request[http::field::origin];
+  const std::string_view host_text(host.data(), host.size());
+  const std::vector<std::string> names = {"class.example", "[::1]:8080"};
+  if (!web::host_allowed(host_text, names)) return;
+  (void)web::origin_allowed(std::string_view(origin.data(), origin.size()), host_text,
+                            {"https://class.example"});
+  const std::string target(request.target().data(), request.target().size());
+  const std::string path = target.substr(0, target.find('?'));
+  const std::string scenes = "/api/scenes/";
+  if (path.rfind(scenes, 0) == 0) {
+    (void)web::decode_path_segment(path.substr(scenes.size()));
+  } else {
+    (void)web::find_page_file(path, "");
+  }
+}
+
+}  // namespace
+
+void gateway(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  const std::uint8_t which = data[0] % 3;
+  const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
+  switch (which) {
+    case 0: {
+      auto update = web::decode_update(bytes);
+      web::TabLimits limits;
+      if (update.ok()) (void)web::check_tab_update(*update, limits);
+      break;
+    }
+    case 1:
+      gateway_http(bytes);
+      break;
+    default:
+      (void)web::host_allowed(bytes, {"class.example"});
+      break;
   }
 }
 

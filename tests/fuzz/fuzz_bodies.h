@@ -20,6 +20,12 @@ void scene_json(const std::uint8_t* data, std::size_t size);
 // built-in scene (and a session's update path for ClientUpdate).
 void request(const std::uint8_t* data, std::size_t size);
 
+// What a browser sends the gateway: the first byte picks a WebSocket text message (a tab update's
+// JSON through the gateway's decoding and its checks: metadata values, the tab's cost bound), an
+// HTTP request (Beast's parser, then the gateway's Host and Origin checks, the scene name's
+// percent-decoding and the page lookup), or a Host header's value alone.
+void gateway(const std::uint8_t* data, std::size_t size);
+
 // Loads what the bodies share (the built-in scene, aligned and resampled: seconds under the
 // sanitizers) before libFuzzer starts timing inputs.
 void prepare();

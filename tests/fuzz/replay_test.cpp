@@ -44,6 +44,7 @@ TEST(FuzzReplay, TheSceneJsonSeedsAndFoundInputsRunClean) {
   replay_target("scene_json", fuzz::scene_json);
 }
 TEST(FuzzReplay, TheRequestSeedsAndFoundInputsRunClean) { replay_target("request", fuzz::request); }
+TEST(FuzzReplay, TheGatewaySeedsAndFoundInputsRunClean) { replay_target("gateway", fuzz::gateway); }
 
 }  // namespace
 }  // namespace hvc

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 
 #include "core/data/builtin.h"
 #include "server/server_support.h"
@@ -221,31 +222,61 @@ TEST(BadInput, ABadUpdateAfterAttachGetsAnErrorEventAndTheStreamGoesOn) {
   expect_update_error(*stub, again, grpc::StatusCode::INVALID_ARGUMENT, "attached already");
 }
 
-TEST(BadInput, MalformedBytesOnInteractEndItWithInvalidArgumentNotACleanEnd) {
-  TestServer server;
+// One raw message on a streaming method, then the call's status.
+grpc::Status raw_stream_call(TestServer& server, const std::string& method,
+                             const std::string& message) {
   grpc::GenericStub generic(server.channel());
   grpc::ClientContext ctx;
   testing::set_deadline(ctx, 20);
   grpc::CompletionQueue cq;
-  auto call = generic.PrepareCall(&ctx, "/hvcast.v1.HvcastService/Interact", &cq);
+  auto call = generic.PrepareCall(&ctx, "/hvcast.v1.HvcastService/" + method, &cq);
   void* tag = nullptr;
   bool ok = false;
   call->StartCall(reinterpret_cast<void*>(1));
-  ASSERT_TRUE(cq.Next(&tag, &ok) && ok);
-  const std::string garbage = "\xff\xff\xff\xff\x0f not a protobuf";
-  grpc::Slice slice(garbage);
+  EXPECT_TRUE(cq.Next(&tag, &ok) && ok);
+  grpc::Slice slice(message);
   grpc::ByteBuffer bytes(&slice, 1);
   call->Write(bytes, reinterpret_cast<void*>(2));
-  ASSERT_TRUE(cq.Next(&tag, &ok));
+  EXPECT_TRUE(cq.Next(&tag, &ok));
   grpc::Status status;
   call->Finish(&status, reinterpret_cast<void*>(3));
   while (cq.Next(&tag, &ok) && tag != reinterpret_cast<void*>(3)) {
   }
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
-  EXPECT_NE(status.error_message().find("not a hvcast.v1.ClientUpdate"), std::string::npos);
   cq.Shutdown();
   while (cq.Next(&tag, &ok)) {
   }
+  return status;
+}
+
+const std::string kGarbage = "\xff\xff\xff\xff\x0f not a protobuf";
+
+TEST(BadInput, MalformedBytesOnInteractEndItWithInvalidArgumentNotACleanEnd) {
+  TestServer server;
+  const grpc::Status status = raw_stream_call(server, "Interact", kGarbage);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_NE(status.error_message().find("not a hvcast.v1.ClientUpdate"), std::string::npos);
+}
+
+// Bytes that are no request of the call's type, on every unary call: INVALID_ARGUMENT.
+TEST(BadInput, MalformedBytesOnAUnaryCallAnswerInvalidArgument) {
+  TestServer server;
+  grpc::GenericStub generic(server.channel());
+  for (const char* method : {"RenderFrame", "CreateSession", "LoadScene", "DescribeScene"}) {
+    grpc::ClientContext ctx;
+    testing::set_deadline(ctx, 20);
+    grpc::Slice slice(kGarbage);
+    grpc::ByteBuffer request(&slice, 1), response;
+    std::promise<grpc::Status> done;
+    generic.UnaryCall(&ctx, std::string("/hvcast.v1.HvcastService/") + method, grpc::StubOptions(),
+                      &request, &response, [&](grpc::Status s) { done.set_value(s); });
+    const grpc::Status s = done.get_future().get();
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << method << ": " << s.error_code() << " " << s.error_message();
+    EXPECT_NE(s.error_message().find("not a hvcast.v1."), std::string::npos) << s.error_message();
+  }
+  const grpc::Status sequence = raw_stream_call(server, "RenderSequence", kGarbage);
+  EXPECT_EQ(sequence.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << sequence.error_message();
+  EXPECT_NE(sequence.error_message().find("hvcast.v1.SequenceRequest"), std::string::npos);
 }
 
 TEST(BadInput, SharedSessionTokensAreChecked) {

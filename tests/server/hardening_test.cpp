@@ -224,6 +224,38 @@ TEST(SharedSessions, ASecondPresenterIsRefusedUnlessItTakesOverAndThenTheFirstIs
   EXPECT_TRUE(viewer.status.ok()) << viewer.status.error_message();
 }
 
+// A gateway names the browser it calls for; each browser has its own quota, and the gateway's
+// host a bound over all of them.
+TEST(SharedSessions, CallsOnBehalfOfBrowsersCountPerBrowserAndTogetherPerHost) {
+  server::ServerConfig config;
+  config.max_unattached_per_client = 2;
+  config.max_unattached_per_host = 5;
+  TestServer server(config);
+  auto stub = server.stub();
+  auto create_for = [&](const std::string& browser) {
+    grpc::ClientContext ctx;
+    if (!browser.empty()) ctx.AddMetadata("hvcast-on-behalf-of", browser);
+    v1::CreateSessionRequest create;
+    create.set_scene("hcn-hnc");
+    v1::SessionTokens tokens;
+    return stub->CreateSession(&ctx, create, &tokens);
+  };
+  EXPECT_TRUE(create_for("192.0.2.1").ok());
+  EXPECT_TRUE(create_for("192.0.2.1").ok());
+  const grpc::Status third = create_for("192.0.2.1");
+  EXPECT_EQ(third.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << third.error_message();
+  EXPECT_TRUE(create_for("192.0.2.2").ok()) << "another browser has its own quota";
+  EXPECT_TRUE(create_for("192.0.2.2").ok());
+  EXPECT_TRUE(create_for("").ok()) << "the host's own calls, as before";
+  const grpc::Status over_host = create_for("192.0.2.3");
+  EXPECT_EQ(over_host.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(over_host.error_message().find("for one host is 5"), std::string::npos)
+      << over_host.error_message();
+  const grpc::Status bad = create_for(std::string(65, 'b'));
+  EXPECT_EQ(bad.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(bad.error_message().find("hvcast-on-behalf-of"), std::string::npos);
+}
+
 TEST(SharedSessions, SessionsNobodyJoinsExpireFastAndCountAgainstTheirCreator) {
   server::ServerConfig config;
   config.unattached_session_ms = 300;

@@ -332,10 +332,10 @@ class Client:
         from hvcast.interaction import Interaction
 
         if isinstance(session, SessionTokens):
-            session_id = session.session_id
+            session_id = _metadata_value(session.session_id, "session.session_id")
             token = token if token is not None else session.viewer_token
         else:
-            session_id = _name(session, "session")
+            session_id = _metadata_value(session, "session")
         if not token:
             raise ValueError("join needs the session's presenter or viewer token")
         attach = pb.Attach(session_id=session_id, token=token, audio=bool(audio), take_over=take_over)
@@ -461,6 +461,26 @@ def _time(value: Any, name: str) -> float:
 def _name(value: Any, name: str) -> str:
     if not isinstance(value, str) or not value:
         raise ValueError(f"{name} must be a non-empty string, not {value!r}")
+    return value
+
+
+# Values sent as gRPC metadata (a session id routes the stream behind a proxy): printable ASCII
+# and a bound, as client/connection.h checks them, so a bad id is a ValueError, not a failed call.
+_MAX_METADATA_VALUE_BYTES = 256
+
+
+def _metadata_value(value: Any, name: str) -> str:
+    value = _name(value, name)
+    if len(value) > _MAX_METADATA_VALUE_BYTES:
+        raise ValueError(
+            f"{name}: {len(value)} characters, more than the {_MAX_METADATA_VALUE_BYTES} "
+            "a value sent as gRPC metadata may have"
+        )
+    for i, c in enumerate(value):
+        if not " " <= c <= "~":
+            raise ValueError(
+                f"{name}: character {i} ({c!r}) is not printable ASCII, which gRPC metadata must be"
+            )
     return value
 
 

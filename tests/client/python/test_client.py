@@ -177,6 +177,11 @@ def test_bad_arguments_are_python_errors_naming_the_argument(client):
         (lambda: client.audio("hcn-hnc", seconds=0), "seconds"),
         (lambda: client.load_scene(), "exactly one"),
         (lambda: hvcast.Client("127.0.0.1:1", tls=hvcast.TLS(ca="/no/such/ca.pem")), "CA"),
+        # A session id travels as gRPC metadata: printable ASCII, at most 256 characters.
+        (lambda: client.join("a\tb", token="t"), "session"),
+        (lambda: client.join("\u00e9", token="t"), "printable ASCII"),
+        (lambda: client.join("x" * 300, token="t"), "metadata"),
+        (lambda: client.join(hvcast.SessionTokens("a\x00b", "p", "v")), "session_id"),
     ]
     for call, named in cases:
         with pytest.raises((ValueError, TypeError)) as e:

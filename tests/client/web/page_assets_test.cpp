@@ -41,13 +41,6 @@ TEST(HttpSession, ServerStatusesMapToTheirHttpCounterparts) {
   EXPECT_EQ(http_status_for(13), 500);
 }
 
-TEST(HttpSession, OnlyTheGatewaysOwnPagesOrAllowedOnesOpenTabs) {
-  EXPECT_TRUE(origin_allowed("", "127.0.0.1:8080", {}));  // not a browser
-  EXPECT_TRUE(origin_allowed("http://127.0.0.1:8080", "127.0.0.1:8080", {}));
-  EXPECT_FALSE(origin_allowed("http://evil.example", "127.0.0.1:8080", {}));
-  EXPECT_TRUE(origin_allowed("https://class.example", "127.0.0.1:8080", {"https://class.example"}));
-}
-
 TEST(Gateway, AListenAddressIsHostColonPort) {
   EXPECT_EQ(parse_listen_address("127.0.0.1:8080")->port, 8080);
   EXPECT_EQ(parse_listen_address("[::1]:0")->host, "::1");

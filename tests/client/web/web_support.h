@@ -41,11 +41,17 @@ struct HttpReply {
   std::string body;
 };
 
-inline HttpReply http_request(
-    int port, beast::http::verb verb, const std::string& target, const std::string& body = "",
-    const std::vector<std::pair<std::string, std::string>>& headers = {}) {
+// `source`: the loopback address the request comes from (127.0.0.2 is another browser's).
+inline HttpReply http_request(int port, beast::http::verb verb, const std::string& target,
+                              const std::string& body = "",
+                              const std::vector<std::pair<std::string, std::string>>& headers = {},
+                              const std::string& source = "") {
   asio::io_context io;
   beast::tcp_stream stream(io);
+  if (!source.empty()) {
+    stream.socket().open(asio::ip::tcp::v4());
+    stream.socket().bind(asio::ip::tcp::endpoint(asio::ip::make_address(source), 0));
+  }
   stream.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
   beast::http::request<beast::http::string_body> req{verb, target, 11};
   req.set(beast::http::field::host, "127.0.0.1:" + std::to_string(port));
@@ -63,14 +69,17 @@ inline HttpReply http_get(int port, const std::string& target) {
   return http_request(port, beast::http::verb::get, target);
 }
 
-// The gateway's answer to a WebSocket upgrade it refuses (a plain HTTP exchange).
-inline HttpReply refused_upgrade(int port, const std::string& origin = "") {
+// The gateway's answer to a WebSocket upgrade it refuses (a plain HTTP exchange); `host`
+// replaces the Host header where given.
+inline HttpReply refused_upgrade(int port, const std::string& origin = "",
+                                 const std::string& host = "") {
   std::vector<std::pair<std::string, std::string>> h = {
       {"Connection", "Upgrade"},
       {"Upgrade", "websocket"},
       {"Sec-WebSocket-Version", "13"},
       {"Sec-WebSocket-Key", "dGhlIHNhbXBsZSBub25jZQ=="}};
   if (!origin.empty()) h.emplace_back("Origin", origin);
+  if (!host.empty()) h.emplace_back("Host", host);
   return http_request(port, beast::http::verb::get, "/ws", "", h);
 }
 
