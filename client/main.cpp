@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "client/connection.h"
+#include "client/uploader.h"
 #include "core/audio/ogg_opus.h"
 #include "core/util/cli_args.h"
 #include "core/util/tool_main.h"
@@ -46,6 +47,10 @@ constexpr const char* kUsage =
     "  present --session ID --token T [--seconds D] [--orbit-deg-per-s D] [--play RATE]\n"
     "         [--take-over]   (take the session over from a presenter already attached)\n"
     "  join   --session ID --token T [--seconds D] [--out DIR]   watch and save what arrives\n"
+    "  load NAME FILE... [--replace]         uploads your files (density and ESP cubes, .gz too,\n"
+    "         and a multi-frame XYZ of the path), makes scene NAME from them and prints what\n"
+    "         it guessed; then frame, sweep and interact take --scene NAME. --save-json FILE\n"
+    "         keeps the made scene's JSON (edit it, load it with LoadScene)\n"
     "  stats                                 the server's counters\n"
     "quality is draft, interactive, final or reference.\n"
     "connection flags:\n";
@@ -83,6 +88,7 @@ const std::map<std::string, std::set<std::string>>& command_flags() {
       {"create", {"scene", "size", "time", "quality", "jpeg-quality"}},
       {"present", {"session", "token", "seconds", "orbit-deg-per-s", "play", "take-over", "out"}},
       {"join", {"session", "token", "seconds", "out"}},
+      {"load", {"replace", "save-json"}},
       {"stats", {}},
   };
   return flags;
@@ -171,6 +177,7 @@ class Client {
     channel_.prepare(ctx, deadline_s);
   }
   v1::HvcastService::Stub& stub() { return *stub_; }
+  const hvc::client::OpenChannel& channel() const { return channel_; }
 
  private:
   hvc::client::OpenChannel channel_;
@@ -448,6 +455,48 @@ int cmd_join(Client& c, const Args& a, bool present) {
   return run_stream(c, a, attach, present, !present);
 }
 
+// A progress line on a terminal: bytes sent of those to send.
+void upload_progress(const hvc::client::UploadProgress& p) {
+  if (!isatty(STDERR_FILENO) || p.total == 0) return;
+  const int width = 40, filled = static_cast<int>(double(p.sent) / double(p.total) * width);
+  std::fprintf(stderr, "\r[%s%s] %.1f of %.1f MiB", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), double(p.sent) / (1 << 20),
+               double(p.total) / (1 << 20));
+  if (p.sent == p.total) std::fputc('\n', stderr);
+}
+
+int cmd_load(Client& c, const Args& a) {
+  if (a.positional.size() < 3) die("load needs a scene name and at least one file");
+  const std::string name = a.positional[1];
+  const std::vector<std::string> paths(a.positional.begin() + 2, a.positional.end());
+  auto files = hvc::client::read_local_files(paths);
+  if (!files.ok()) die(files.status().message(), 1);
+  hvc::client::UploadOptions options;
+  options.progress = upload_progress;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto sent = hvc::client::upload_files(c.stub(), c.channel(), *files, options);
+  if (!sent.ok()) die(sent.status().message(), 1);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("uploaded %zu files: %.2f MiB sent in %.2f s, %.2f MiB the server held already\n",
+              files->size(), double(sent->sent) / (1 << 20), seconds,
+              double(sent->skipped) / (1 << 20));
+  auto made = hvc::client::make_scene(c.stub(), c.channel(), name, *files, a.has("replace"));
+  if (!made.ok()) die(made.status().message(), 1);
+  const auto& d = made->description();
+  std::printf("scene %s: %s\n  %d frames, grid %dx%dx%d\n", d.name().c_str(),
+              d.description().c_str(), d.frame_count(), d.grid_dims(0), d.grid_dims(1),
+              d.grid_dims(2));
+  for (const auto& p : d.probes()) {
+    std::printf("  probe %s: %s, %.3f bohr, %.1f Hz at t=0\n", p.id().c_str(),
+                p.description().c_str(), p.length_bohr_at_start(), p.pitch_hz_at_start());
+  }
+  std::printf("guesses:\n");
+  for (const auto& g : made->guesses()) std::printf("  - %s\n", g.c_str());
+  if (a.has("save-json")) write_file(a.get("save-json"), made->scene_json());
+  return 0;
+}
+
 int cmd_stats(Client& c) {
   grpc::ClientContext ctx;
   c.prepare(ctx, 10);
@@ -471,14 +520,15 @@ int cmd_stats(Client& c) {
 int main(int argc, char** argv) {
   Args a;
   hvc::client::ServerConnection connection;
-  static const std::set<std::string> kCommands = {
-      "list", "describe", "frame", "sweep", "interact", "create", "present", "join", "stats"};
+  static const std::set<std::string> kCommands = {"list",     "describe", "frame",   "sweep",
+                                                  "interact", "create",   "present", "join",
+                                                  "load",     "stats"};
   auto parse = [&]() -> hvc::Status {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg.rfind("--", 0) == 0) {
         const std::string key = arg.substr(2);
-        const bool is_switch = key == "audio" || key == "take-over";
+        const bool is_switch = key == "audio" || key == "take-over" || key == "replace";
         if (is_switch) {
           a.values[key] = "1";
           continue;
@@ -513,6 +563,7 @@ int main(int argc, char** argv) {
     if (cmd == "create") return cmd_create(c, a);
     if (cmd == "present") return cmd_join(c, a, true);
     if (cmd == "join") return cmd_join(c, a, false);
+    if (cmd == "load") return cmd_load(c, a);
     return cmd_stats(c);
   };
   return hvc::tool_main("hvcast-client", usage(), argc, argv, parse, run);

@@ -27,9 +27,11 @@ add_library(hvcast_core STATIC
   series/field_series.cpp
   series/path_maxima.cpp
   series/manifest_files.cpp
+  series/series_from_files.cpp
   series/density_atoms.cpp
   data/builtin.cpp
   scene/scene.cpp
+  scene/made_scene.cpp
   scene/evaluator.cpp
   scene/look.cpp
   backend/backend.cpp

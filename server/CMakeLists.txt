@@ -7,6 +7,8 @@ add_library(hvcast_server STATIC
   session.cpp
   service.cpp
   malformed_request_status.cpp
+  upload_store.cpp
+  upload_calls.cpp
   interact_stream.cpp
   frame_bytes.cpp
   reflection_v1.cpp
@@ -16,8 +18,9 @@ add_library(hvcast_server STATIC
 )
 add_library(hvcast::server ALIAS hvcast_server)
 target_include_directories(hvcast_server PUBLIC "${PROJECT_SOURCE_DIR}")
+find_package(OpenSSL REQUIRED)  # SHA-256 of uploads (libcrypto, which gRPC's TLS links anyway)
 target_link_libraries(hvcast_server PUBLIC hvcast::core hvcast::proto grpc++_reflection
-  PRIVATE Boost::headers)
+  PRIVATE Boost::headers OpenSSL::Crypto)
 hvcast_warnings(hvcast_server)
 
 add_executable(hvcast-server main.cpp)

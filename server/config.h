@@ -71,7 +71,13 @@ struct ServerConfig {
   // first, else a load is refused.
   std::size_t max_resident_bytes_per_scene = std::size_t(1) << 30;
   std::size_t max_scene_bytes_total = std::size_t(8) << 30;
-  int max_scenes_per_client = 8;   // scenes one client host may hold loaded
+  int max_scenes_per_client = 8;  // scenes one client host may hold loaded
+  // Uploads (server/upload_store.h), in memory: per identity, in all (with the scenes, also
+  // within max_scene_bytes_total), files per identity, and when a file no scene uses goes.
+  std::size_t max_upload_bytes_per_client = std::size_t(1) << 30;
+  std::size_t max_upload_bytes = std::size_t(4) << 30;
+  int max_upload_files_per_client = 1000;
+  int upload_expiry_s = 3600;
   int scene_idle_unload_s = 3600;  // a client scene nobody used this long is unloaded
   bool pool_buffers = true;        // reuse frame buffers (off only to measure what the pool saves)
   bool planar_jpeg = true;  // 4:2:0 frames as YUV planes from the backend (off: RGB, to measure)

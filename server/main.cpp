@@ -21,6 +21,8 @@ constexpr const char* kUsage =
     "                     [--max-side PX] [--max-pixels N] [--max-sessions N] [--max-viewers N]\n"
     "                     [--max-message-mb N] [--max-update-rate N] [--encode-threads N]\n"
     "                     [--render-workers N] [--batch-workers N] [--max-frame-gsamples G]\n"
+    "                     [--max-upload-mb-per-client N] [--max-upload-mb N]\n"
+    "                     [--max-upload-files-per-client N] [--upload-expiry-s S]\n"
     "                     [--api-token-file FILE | --api-token TOKEN]\n"
     "                     [--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]]\n"
     "                     [--log-level debug|info|warn]\n"
@@ -35,6 +37,8 @@ constexpr const char* kUsage =
     "  --replica-id NAME: this server behind a proxy; shared sessions are routed to it by name.\n"
     "  Each flag may come from the environment instead: HVCAST_LISTEN, HVCAST_TLS_CERT, ...\n"
     "  --max-frame-gsamples: frames whose cost bound is higher are refused (0: the backend's).\n"
+    "  Uploads (Upload, MakeScene) live in memory: per client 1024 MiB and 1000 files, 4096 MiB\n"
+    "  in all; a file no loaded scene uses goes after --upload-expiry-s (3600).\n"
     "  SIGINT/SIGTERM end every stream with UNAVAILABLE and stop.\n";
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -46,13 +50,19 @@ void on_signal(int) { g_stop = 1; }
 // --listen, HVCAST_TLS_CERT for --tls-cert, and so on (the token from $HVCAST_API_TOKEN or
 // HVCAST_API_TOKEN_FILE, a mounted secret). Flags on the command line come after, and win.
 static std::vector<std::string> environment_flags() {
-  static const char* const kFlags[] = {
-      "listen",         "metrics-listen", "backend",        "devices",
-      "scenes",         "replica-id",     "max-side",       "max-pixels",
-      "max-sessions",   "max-viewers",    "max-message-mb", "max-update-rate",
-      "encode-threads", "render-workers", "batch-workers",  "max-frame-gsamples",
-      "api-token-file", "tls-cert",       "tls-key",        "tls-client-ca",
-      "log-level"};
+  static const char* const kFlags[] = {"listen",         "metrics-listen",
+                                       "backend",        "devices",
+                                       "scenes",         "replica-id",
+                                       "max-side",       "max-pixels",
+                                       "max-sessions",   "max-viewers",
+                                       "max-message-mb", "max-update-rate",
+                                       "encode-threads", "render-workers",
+                                       "batch-workers",  "max-frame-gsamples",
+                                       "api-token-file", "tls-cert",
+                                       "tls-key",        "tls-client-ca",
+                                       "log-level",      "max-upload-mb-per-client",
+                                       "max-upload-mb",  "max-upload-files-per-client",
+                                       "upload-expiry-s"};
   std::vector<std::string> out;
   for (const char* flag : kFlags) {
     std::string name = "HVCAST_";
@@ -125,6 +135,16 @@ int main(int argc, char** argv) {
           return hvc::invalid_argument("--max-frame-gsamples must be in [0, 1e6]");
         }
         config.max_frame_samples = g * 1e9;
+      } else if (flag == "--max-upload-mb-per-client" || flag == "--max-upload-mb") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 1 << 20));
+        (flag == "--max-upload-mb" ? config.max_upload_bytes : config.max_upload_bytes_per_client) =
+            static_cast<std::size_t>(n) << 20;
+      } else if (flag == "--max-upload-files-per-client") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 1000000));
+        config.max_upload_files_per_client = static_cast<int>(n);
+      } else if (flag == "--upload-expiry-s") {
+        HVC_ASSIGN_OR_RETURN(const long long n, hvc::parse_integer_arg(flag, v, 1, 86400 * 365));
+        config.upload_expiry_s = static_cast<int>(n);
       } else if (flag == "--api-token") {
         token_flag = v;
       } else if (flag == "--api-token-file") {

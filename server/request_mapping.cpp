@@ -23,8 +23,7 @@ StatusOr<CameraSpec> camera_from_proto(const hvcast::v1::Camera& c, const Scene&
     if (!std::isfinite(c.azimuth_deg()) || !std::isfinite(c.elevation_deg())) {
       return invalid_argument(f + ".azimuth_deg/elevation_deg must be finite");
     }
-    spec = framing_camera(volume_layout(scene.series->grid()), c.azimuth_deg(), c.elevation_deg(),
-                          fov);
+    spec = scene_framing_camera(scene, c.azimuth_deg(), c.elevation_deg(), fov);
   } else {
     if (!c.has_eye() || !c.has_target()) {
       return invalid_argument(f + ": give eye and target (bohr), or set frame_scene");

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/image/image_io.h"
 #include "core/util/json_message.h"
 #include "core/util/log.h"
 #include "server/frame_pipeline.h"
@@ -120,6 +121,15 @@ StatusOr<std::string> SceneRegistry::confined_path(const std::string& name) cons
   return f;
 }
 
+StatusOr<std::shared_ptr<const std::string>> SceneRegistry::read_folder_file(
+    const std::string& name) const {
+  HVC_ASSIGN_OR_RETURN(const std::string path, confined_path(name));
+  if (!fs::is_regular_file(path))
+    return not_found("no file " + quote_input(name) + " in the scene folder");
+  HVC_ASSIGN_OR_RETURN(auto bytes, read_binary_file(path));
+  return std::make_shared<const std::string>(bytes.begin(), bytes.end());
+}
+
 StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_file(const std::string& name,
                                                                 bool replace,
                                                                 const std::string& owner) {
@@ -154,24 +164,46 @@ Status check_client_series(const std::string& series) {
 
 }  // namespace
 
-StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_json(const std::string& json,
-                                                                bool replace,
-                                                                const std::string& owner) {
+StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_json(
+    const std::string& json, bool replace, const std::string& owner,
+    const FieldSeries::CubeLoader& load) {
   if (json.size() > config_.max_scene_bytes) {
     return invalid_argument("scene JSON is " + std::to_string(json.size()) +
                             " bytes, over the limit of " + std::to_string(config_.max_scene_bytes));
   }
   hvcast::v1::Scene spec;
   HVC_RETURN_IF_ERROR(parse_json_message(json, spec, "scene JSON"));
-  return load_spec(spec, replace, owner);
+  return load_spec(spec, replace, owner, load);
 }
 
-StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_spec(const hvcast::v1::Scene& spec,
-                                                                bool replace,
-                                                                const std::string& owner) {
+StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_spec(
+    const hvcast::v1::Scene& spec, bool replace, const std::string& owner,
+    const FieldSeries::CubeLoader& load) {
   if (spec.ByteSizeLong() > config_.max_scene_bytes) {
     return invalid_argument("scene is larger than " + std::to_string(config_.max_scene_bytes) +
                             " bytes");
+  }
+  if (spec.has_series_manifest()) {
+    const std::string where = "scene '" + spec.name() + "': series_manifest";
+    if (!spec.series().empty()) {
+      return invalid_argument("scene '" + spec.name() +
+                              "': give 'series' or 'series_manifest', not both");
+    }
+    if (!load) return failed_precondition(where + ": this call cannot read its files");
+    std::vector<std::string> uploads;
+    for (const auto& f : spec.series_manifest().frames()) {
+      for (const std::string& ref : {f.density(), f.esp()}) {
+        if (ref.rfind("sha256:", 0) == 0) uploads.push_back(ref.substr(7));
+      }
+    }
+    HVC_ASSIGN_OR_RETURN(SeriesManifestContents contents,
+                         FieldSeries::read_manifest_frames(spec.series_manifest(), where, load));
+    auto series = FieldSeries::create(std::move(contents.frames), contents.options);
+    if (!series.ok()) return series.status().with_context(where);
+    auto scene =
+        compile_scene(spec, std::make_shared<const FieldSeries>(std::move(series).value()));
+    if (!scene.ok()) return scene.status().with_context("scene '" + spec.name() + "'");
+    return add(std::move(scene).value(), false, replace, owner, std::move(uploads));
   }
   HVC_RETURN_IF_ERROR(check_client_series(spec.series()));
   const std::string origin =
@@ -185,8 +217,21 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::load_spec(const hvcast::v1
   return add(std::move(scene), false, replace, owner);
 }
 
+StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add_client_scene(
+    Scene scene, bool replace, const std::string& owner, std::vector<std::string> uploads) {
+  return add(std::move(scene), false, replace, owner, std::move(uploads));
+}
+
+std::set<std::string> SceneRegistry::uploads_in_use() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::set<std::string> out;
+  for (const auto& [_, s] : scenes_) out.insert(s->uploads.begin(), s->uploads.end());
+  return out;
+}
+
 StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool builtin, bool replace,
-                                                          const std::string& owner) {
+                                                          const std::string& owner,
+                                                          std::vector<std::string> uploads) {
   if (scene.name.empty()) return invalid_argument("scene has no name");
   auto served = std::make_shared<ServedScene>();
   served->scene = std::make_shared<const Scene>(std::move(scene));
@@ -194,6 +239,7 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool buil
   served->max_resident_bytes = config_.max_resident_bytes_per_scene;
   served->builtin = builtin;
   served->owner = owner;
+  served->uploads = std::move(uploads);
   served->charge_bytes = scene_charge(*served->scene, config_.max_resident_bytes_per_scene);
   served->last_used_us = steady_now_us();
   const std::string& name = served->scene->name;
@@ -232,6 +278,13 @@ StatusOr<std::shared_ptr<ServedScene>> SceneRegistry::add(Scene scene, bool buil
 }
 
 std::size_t SceneRegistry::charged_locked() const {
+  std::size_t total = extra_bytes_ ? extra_bytes_() : 0;
+  for (const auto& [n, s] : scenes_) total += s->charge_bytes;
+  return total;
+}
+
+std::size_t SceneRegistry::scene_bytes() {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::size_t total = 0;
   for (const auto& [n, s] : scenes_) total += s->charge_bytes;
   return total;

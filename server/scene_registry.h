@@ -5,9 +5,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,8 @@ struct ServedScene {
   std::string owner;
   // What it may hold: its series' fields plus the evaluator's cache bound.
   std::size_t charge_bytes = 0;
+  // The uploads (SHA-256 digests) its inline series reads: kept while it is loaded.
+  std::vector<std::string> uploads;
   std::atomic<std::int64_t> last_used_us{0};  // steady clock, updated by find()
 
  private:
@@ -109,19 +113,36 @@ class SceneRegistry {
   // JSON text or a message from a client; a relative series manifest resolves in the scene
   // folder and must stay inside it.
   StatusOr<std::shared_ptr<ServedScene>> load_json(const std::string& json, bool replace,
-                                                   const std::string& owner = "");
+                                                   const std::string& owner = "",
+                                                   const FieldSeries::CubeLoader& load = {});
+  // A scene whose series is inline (spec.series_manifest) reads its cubes through `load`
+  // ("sha256:HEX": the caller's uploads; a name: the scene folder), which is required for it.
   StatusOr<std::shared_ptr<ServedScene>> load_spec(const hvcast::v1::Scene& spec, bool replace,
-                                                   const std::string& owner = "");
+                                                   const std::string& owner = "",
+                                                   const FieldSeries::CubeLoader& load = {});
+  // A scene already compiled (MakeScene's), charged to `owner`, reading `uploads`.
+  StatusOr<std::shared_ptr<ServedScene>> add_client_scene(Scene scene, bool replace,
+                                                          const std::string& owner,
+                                                          std::vector<std::string> uploads);
+  // A file of the scene folder (relative, no '..', no links out), for MakeScene.
+  StatusOr<std::shared_ptr<const std::string>> read_folder_file(const std::string& name) const;
+  // The digests the loaded scenes read (uploads never expire while one does).
+  std::set<std::string> uploads_in_use();
+  // Bytes held beside the scenes and charged with them against max_scene_bytes_total (the
+  // uploads): a load that does not fit with them unloads idle scenes or is refused.
+  void charge_also(std::function<std::size_t()> bytes) { extra_bytes_ = std::move(bytes); }
   // Stops serving a loaded scene (built-in ones are refused); sessions on it keep it until they
   // end.
   Status unload(const std::string& name);
-  // Bytes charged by the scenes served now.
+  // Bytes charged by the scenes served now, with what charge_also() adds; and without it.
   std::size_t charged_bytes();
+  std::size_t scene_bytes();
 
  private:
   StatusOr<std::string> confined_path(const std::string& name) const;
   StatusOr<std::shared_ptr<ServedScene>> add(Scene scene, bool builtin, bool replace,
-                                             const std::string& owner);
+                                             const std::string& owner,
+                                             std::vector<std::string> uploads = {});
   // Drops client scenes idle past scene_idle_unload_s. Call with mutex_.
   void unload_idle_locked();
   // That, then, while `needed` more bytes do not fit, the least recently used idle client
@@ -133,6 +154,7 @@ class SceneRegistry {
   const ServerConfig& config_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<ServedScene>> scenes_;
+  std::function<std::size_t()> extra_bytes_;
 };
 
 }  // namespace hvc::server

@@ -100,6 +100,16 @@ HvcastServiceImpl::HvcastServiceImpl(const ServerConfig& config, DevicePool& dev
   pipeline_ = std::make_unique<FramePipeline>(renderers, config_.batch_workers, encoders, metrics_,
                                               pool_, config_.planar_jpeg);
   sessions_ = std::make_unique<SessionManager>(*pipeline_, metrics_, config_, devices_);
+  UploadLimits limits;
+  limits.max_bytes_per_client = config_.max_upload_bytes_per_client;
+  limits.max_bytes_total = config_.max_upload_bytes;
+  limits.max_files_per_client = config_.max_upload_files_per_client;
+  limits.expiry_s = config_.upload_expiry_s;
+  limits.max_bytes_with_scenes = config_.max_scene_bytes_total;
+  uploads_ = std::make_unique<UploadStore>(
+      limits, [this] { return scenes_.scene_bytes(); },
+      [this] { return scenes_.uploads_in_use(); });
+  scenes_.charge_also([this] { return uploads_->bytes(); });
   log::get("server")->info("frames encoded by {}", pipeline_->jpeg_encoder(devices_.backend(0)));
   log::get("server")->info("backend {}; {} render worker(s), {} JPEG encoder(s)",
                            devices.describe(), renderers, encoders);
@@ -145,7 +155,7 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::ListScenes(grpc::CallbackServerCont
 namespace {
 
 void describe_framing(const Scene& scene, hvcast::v1::Camera* out) {
-  const CameraSpec c = framing_camera(volume_layout(scene.series->grid()), 0.0, 0.0);
+  const CameraSpec c = scene_framing_camera(scene, 0.0, 0.0);
   *out->mutable_eye() = to_proto(c.eye);
   *out->mutable_target() = to_proto(c.target);
   *out->mutable_up() = to_proto(c.up);
@@ -232,6 +242,10 @@ void describe(const ServedScene& served, hvcast::v1::SceneDescription* out) {
 
 }  // namespace
 
+void describe_scene(const ServedScene& served, hvcast::v1::SceneDescription* out) {
+  describe(served, out);
+}
+
 grpc::ServerUnaryReactor* HvcastServiceImpl::DescribeScene(
     grpc::CallbackServerContext* ctx, const hvcast::v1::DescribeSceneRequest* request,
     hvcast::v1::SceneDescription* response) {
@@ -249,15 +263,18 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::LoadScene(grpc::CallbackServerConte
   StatusOr<std::shared_ptr<ServedScene>> loaded =
       invalid_argument("LoadScene: give file, json or scene");
   const std::string owner = client_host(ctx->peer());
+  auto identity = upload_identity(ctx);
+  if (!identity.ok()) return finish(ctx, to_grpc(identity.status()));
+  const FieldSeries::CubeLoader load = cube_loader(*identity);
   switch (request->source_case()) {
     case hvcast::v1::LoadSceneRequest::kFile:
       loaded = scenes_.load_file(request->file(), request->replace(), owner);
       break;
     case hvcast::v1::LoadSceneRequest::kJson:
-      loaded = scenes_.load_json(request->json(), request->replace(), owner);
+      loaded = scenes_.load_json(request->json(), request->replace(), owner, load);
       break;
     case hvcast::v1::LoadSceneRequest::kScene:
-      loaded = scenes_.load_spec(request->scene(), request->replace(), owner);
+      loaded = scenes_.load_spec(request->scene(), request->replace(), owner, load);
       break;
     default:
       break;

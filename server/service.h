@@ -10,6 +10,7 @@
 #include "server/frame_pipeline.h"
 #include "server/scene_registry.h"
 #include "server/session.h"
+#include "server/upload_store.h"
 
 namespace hvc::server {
 
@@ -26,7 +27,10 @@ using ServiceBase = api::HvcastService::WithCallbackMethod_ListScenes<
                         api::HvcastService::WithCallbackMethod_CreateSession<
                             api::HvcastService::WithRawCallbackMethod_Interact<
                                 api::HvcastService::WithCallbackMethod_GetStats<
-                                    api::HvcastService::Service>>>>>>>>>;
+                                    api::HvcastService::WithCallbackMethod_CheckUploads<
+                                        api::HvcastService::WithCallbackMethod_Upload<
+                                            api::HvcastService::WithCallbackMethod_MakeScene<
+                                                api::HvcastService::Service>>>>>>>>>>>>;
 
 class HvcastServiceImpl final : public ServiceBase {
  public:
@@ -62,6 +66,15 @@ class HvcastServiceImpl final : public ServiceBase {
   grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* ctx,
                                      const hvcast::v1::StatsRequest* request,
                                      hvcast::v1::ServerStats* response) override;
+  // Uploads and scenes made from them (server/upload_calls.cpp).
+  grpc::ServerUnaryReactor* CheckUploads(grpc::CallbackServerContext* ctx,
+                                         const hvcast::v1::CheckUploadsRequest* request,
+                                         hvcast::v1::CheckUploadsResponse* response) override;
+  grpc::ServerReadReactor<hvcast::v1::UploadChunk>* Upload(
+      grpc::CallbackServerContext* ctx, hvcast::v1::UploadResult* response) override;
+  grpc::ServerUnaryReactor* MakeScene(grpc::CallbackServerContext* ctx,
+                                      const hvcast::v1::MakeSceneRequest* request,
+                                      hvcast::v1::MadeScene* response) override;
 
   // Pieces the reactors share.
   const ServerConfig& config() const { return config_; }
@@ -69,6 +82,14 @@ class HvcastServiceImpl final : public ServiceBase {
   SceneRegistry& scenes() { return scenes_; }
   DevicePool& devices() { return devices_; }
   SessionManager& sessions() { return *sessions_; }
+  UploadStore& uploads() { return *uploads_; }
+  // Whose uploads a call sees: the API token's (every holder of the server's token is one
+  // identity) or, without a token, the peer's host; and the browser a gateway names
+  // (hvcast-on-behalf-of). Refused where that metadata is malformed.
+  StatusOr<std::string> upload_identity(grpc::CallbackServerContext* ctx) const;
+  // How a scene's inline series reads its cubes for `identity`: "sha256:HEX" from its uploads,
+  // any other name from the scene folder.
+  FieldSeries::CubeLoader cube_loader(const std::string& identity);
   FramePipeline& pipeline() { return *pipeline_; }
   grpc::Status authorize(grpc::CallbackServerContext* ctx) const;
   // The counters and gauges in Prometheus' text format (server/metrics_text.h).
@@ -83,6 +104,7 @@ class HvcastServiceImpl final : public ServiceBase {
   SceneRegistry scenes_;
   std::unique_ptr<FramePipeline> pipeline_;
   std::unique_ptr<SessionManager> sessions_;
+  std::unique_ptr<UploadStore> uploads_;
   std::atomic<bool> shutting_down_{false};
 };
 
@@ -93,5 +115,7 @@ void fill_frame(const EncodedFrame& f, std::uint64_t sequence, std::uint64_t ski
 void fill_frame_fields(const EncodedFrame& f, std::uint64_t sequence, std::uint64_t skipped,
                        hvcast::v1::Frame* out);
 void fill_audio(const StampedAudio& a, hvcast::v1::AudioPacket* out);
+// DescribeScene's reply for a served scene.
+void describe_scene(const ServedScene& served, hvcast::v1::SceneDescription* out);
 
 }  // namespace hvc::server

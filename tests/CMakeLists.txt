@@ -15,6 +15,7 @@ add_executable(hvcast_core_tests
   core/chem/atom_centres_test.cpp
   core/series/field_series_test.cpp
   core/series/world_grid_test.cpp
+  core/series/series_from_files_test.cpp
   core/chem/rigid_fit_test.cpp
   core/backend/backend_test.cpp
   core/backend/distance_transform_test.cpp
@@ -72,6 +73,7 @@ add_executable(hvcast_server_tests
   server/service_test.cpp
   server/bad_input_test.cpp
   server/hardening_test.cpp
+  server/upload_test.cpp
   server/tls_test.cpp
   server/stream_outbox_test.cpp
   server/frame_bytes_test.cpp
@@ -83,7 +85,7 @@ add_executable(hvcast_server_tests
   client/client_cli_test.cpp
 )
 add_dependencies(hvcast_server_tests hvcast-client hvcast-soak hvcast-bench-stream)
-target_link_libraries(hvcast_server_tests PRIVATE hvcast::server Boost::headers hvcast::oggopus hvcast_fuzz_bodies
+target_link_libraries(hvcast_server_tests PRIVATE hvcast::server Boost::headers hvcast::oggopus hvcast::client_upload hvcast_fuzz_bodies
   GTest::gtest_main)
 target_include_directories(hvcast_server_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_server_tests PRIVATE

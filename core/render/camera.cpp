@@ -1,5 +1,8 @@
 #include "core/render/camera.h"
 
+#include "core/field/volume_layout.h"
+#include "core/scene/scene.h"
+
 #include <cmath>
 #include <string>
 
@@ -79,6 +82,26 @@ CameraSpec framing_camera(const VolumeLayout& layout, double azimuth_deg, double
   s.eye = s.target + Vec3d{0, 0, distance};
   s.up = {0, 1, 0};
   return orbit(s, azimuth_deg, elevation_deg);
+}
+
+CameraSpec framing_camera(Vec3d centre, double radius, double azimuth_deg, double elevation_deg,
+                          double fov_deg) {
+  CameraSpec s;
+  s.target = centre;
+  s.fov_deg = fov_deg;
+  s.eye = s.target + Vec3d{0, 0, radius / std::tan(fov_deg * kPi / 360.0)};
+  s.up = {0, 1, 0};
+  return orbit(s, azimuth_deg, elevation_deg);
+}
+
+CameraSpec scene_framing_camera(const Scene& scene, double azimuth_deg, double elevation_deg,
+                                double fov_deg) {
+  const auto& f = scene.spec.framing();
+  if (f.centre_bohr_size() == 3 && f.radius_bohr() > 0) {
+    return framing_camera(Vec3d{f.centre_bohr(0), f.centre_bohr(1), f.centre_bohr(2)},
+                          f.radius_bohr(), azimuth_deg, elevation_deg, fov_deg);
+  }
+  return framing_camera(volume_layout(scene.series->grid()), azimuth_deg, elevation_deg, fov_deg);
 }
 
 CameraSpec orbit(const CameraSpec& spec, double azimuth_deg, double elevation_deg) {

@@ -30,6 +30,17 @@ StatusOr<CameraModel> make_camera_model(const CameraSpec& spec, int width, int h
 CameraSpec framing_camera(const VolumeLayout& layout, double azimuth_deg = 20.0,
                           double elevation_deg = 25.0, double fov_deg = 35.0);
 
+// A camera looking at `centre` from azimuth/elevation, far enough that the sphere of `radius`
+// (bohr) fills the view's height.
+CameraSpec framing_camera(Vec3d centre, double radius, double azimuth_deg, double elevation_deg,
+                          double fov_deg);
+
+struct Scene;
+// A scene's framing camera: its Framing sphere where the scene has one (made scenes frame their
+// atoms), else the grid's box as above.
+CameraSpec scene_framing_camera(const Scene& scene, double azimuth_deg = 20.0,
+                                double elevation_deg = 25.0, double fov_deg = 35.0);
+
 // `spec` turned about its target by azimuth/elevation increments (degrees): an orbit path.
 CameraSpec orbit(const CameraSpec& spec, double azimuth_deg, double elevation_deg);
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -177,7 +178,75 @@ Status apply_atom_source(hvcast::v1::SeriesManifest::AtomSource source,
   return ok_status();
 }
 
+// One frame from its cubes; without an ESP cube (an inline manifest's density-only frame) the
+// ESP is zero on the density's grid.
+StatusOr<SeriesFrame> frame_from_cubes(CubeFile density, std::optional<CubeFile> esp,
+                                       const std::string& where) {
+  if (density.values_per_voxel() != 1 || (esp && esp->values_per_voxel() != 1)) {
+    return invalid_argument(where + ": density and esp cubes must hold one value per voxel");
+  }
+  SeriesFrame frame;
+  if (esp) HVC_RETURN_IF_ERROR(check_atoms_match(density.atoms, esp->atoms, where + " esp"));
+  frame.atoms = density.atoms;
+  frame.density = std::move(density.fields.front());
+  frame.density.name = "density";
+  if (esp) {
+    frame.esp = std::move(esp->fields.front());
+  } else {
+    frame.esp.grid = frame.density.grid;
+    frame.esp.values.assign(frame.density.values.size(), 0.0);
+  }
+  frame.esp.name = "esp";
+  return frame;
+}
+
+Status check_world_points(const hvcast::v1::SeriesManifest& manifest, const std::string& where,
+                          SeriesOptions& options) {
+  options.align_frames = !manifest.keep_frame_orientation();
+  if (manifest.max_world_points() < 0) {
+    return invalid_argument(where + ": max_world_points must be 0 (the default) or more");
+  }
+  if (manifest.max_world_points() > 0) {
+    options.max_world_voxels = static_cast<std::size_t>(manifest.max_world_points());
+  }
+  return ok_status();
+}
+
 }  // namespace
+
+StatusOr<SeriesManifestContents> FieldSeries::read_manifest_frames(
+    const hvcast::v1::SeriesManifest& manifest, const std::string& where, const CubeLoader& load) {
+  if (!manifest.density_files().empty() || !manifest.esp_files().empty() ||
+      !manifest.coordinate_table().empty() || !manifest.coordinate_xyz().empty()) {
+    return invalid_argument(where +
+                            ": an inline series lists its frames one by one (no file patterns, "
+                            "coordinate tables or XYZ files)");
+  }
+  if (manifest.frames_size() == 0) return invalid_argument(where + ": no frames");
+  std::vector<SeriesFrame> frames;
+  for (int i = 0; i < manifest.frames_size(); ++i) {
+    const auto& entry = manifest.frames(i);
+    const std::string at = where + ": frames[" + std::to_string(i) + "]";
+    if (entry.density().empty()) return invalid_argument(at + ": 'density' is required");
+    HVC_ASSIGN_OR_RETURN(CubeFile density, load(entry.density()));
+    std::optional<CubeFile> esp;
+    if (!entry.esp().empty()) {
+      HVC_ASSIGN_OR_RETURN(esp, load(entry.esp()));
+    }
+    HVC_ASSIGN_OR_RETURN(SeriesFrame frame,
+                         frame_from_cubes(std::move(density), std::move(esp), at));
+    frame.name = entry.name();
+    frame.label = entry.label();
+    frame.reaction_coordinate = entry.reaction_coordinate();
+    frame.energy_hartree = entry.energy_hartree();
+    frames.push_back(std::move(frame));
+  }
+  SeriesManifestContents out;
+  HVC_RETURN_IF_ERROR(apply_atom_source(manifest.atom_source(), frames, out.options.notes));
+  HVC_RETURN_IF_ERROR(check_world_points(manifest, where, out.options));
+  out.frames = std::move(frames);
+  return out;
+}
 
 const char* time_interpolation_name(TimeInterpolation how) {
   switch (how) {
@@ -436,16 +505,13 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
     frame.energy_hartree = entry.energy;
     HVC_ASSIGN_OR_RETURN(CubeFile density, read_cube_file(entry.density.string(), options));
     HVC_ASSIGN_OR_RETURN(CubeFile esp, read_cube_file(entry.esp.string(), options));
-    if (density.values_per_voxel() != 1 || esp.values_per_voxel() != 1) {
-      return invalid_argument(where + ": density and esp cubes must hold one value per voxel");
-    }
-    HVC_RETURN_IF_ERROR(check_atoms_match(density.atoms, esp.atoms, where + " esp"));
-    frame.atoms = density.atoms;
-    frame.density = std::move(density.fields.front());
-    frame.density.name = "density";
-    frame.esp = std::move(esp.fields.front());
-    frame.esp.name = "esp";
-    frames.push_back(std::move(frame));
+    HVC_ASSIGN_OR_RETURN(SeriesFrame read,
+                         frame_from_cubes(std::move(density), std::move(esp), where));
+    read.name = frame.name;
+    read.label = frame.label;
+    read.reaction_coordinate = frame.reaction_coordinate;
+    read.energy_hartree = frame.energy_hartree;
+    frames.push_back(std::move(read));
   }
   std::vector<std::string> notes;
   HVC_RETURN_IF_ERROR(apply_atom_source(manifest.atom_source(), frames, notes));
@@ -495,13 +561,7 @@ StatusOr<SeriesManifestContents> FieldSeries::read_manifest(const std::string& p
   }
   SeriesManifestContents out;
   out.options.notes = std::move(notes);
-  out.options.align_frames = !manifest.keep_frame_orientation();
-  if (manifest.max_world_points() < 0) {
-    return invalid_argument(path + ": max_world_points must be 0 (the default) or more");
-  }
-  if (manifest.max_world_points() > 0) {
-    out.options.max_world_voxels = static_cast<std::size_t>(manifest.max_world_points());
-  }
+  HVC_RETURN_IF_ERROR(check_world_points(manifest, path, out.options));
   out.frames = std::move(frames);
   return out;
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "core/chem/molecule.h"
 #include "core/field/cube_io.h"
 #include "core/field/scalar_field.h"
+#include "hvcast/v1/series.pb.h"
 #include "kernels/field/motion_warp.h"
 
 namespace hvc {
@@ -81,6 +83,12 @@ class FieldSeries {
                                              const CubeReadOptions& options = {});
   static StatusOr<SeriesManifestContents> read_manifest(const std::string& path,
                                                         const CubeReadOptions& options = {});
+  // Reads a cube an inline manifest names ("sha256:HEX", a scene-folder name); errors name it.
+  using CubeLoader = std::function<StatusOr<CubeFile>(const std::string& name)>;
+  // A scene's inline series manifest: frames listed one by one, each file through `load`; a
+  // frame without an ESP gets a zero one (density only). `where` begins every message.
+  static StatusOr<SeriesManifestContents> read_manifest_frames(
+      const hvcast::v1::SeriesManifest& manifest, const std::string& where, const CubeLoader& load);
 
   int frame_count() const { return static_cast<int>(frames_.size()); }
   const SeriesFrame& frame(int index) const { return frames_[static_cast<std::size_t>(index)]; }

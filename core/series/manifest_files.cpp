@@ -70,10 +70,15 @@ StatusOr<std::vector<double>> table_column(const std::filesystem::path& file, in
 StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) return not_found(file.string() + ": cannot open the XYZ trajectory");
+  return read_xyz_trajectory(in, file.string());
+}
+
+StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(std::istream& in,
+                                                             const std::string& name) {
   std::vector<std::vector<Atom>> frames;
   std::string line;
   int number = 0;
-  auto where = [&] { return file.string() + ":" + std::to_string(number); };
+  auto where = [&] { return name + ":" + std::to_string(number); };
   while (std::getline(in, line)) {
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -99,7 +104,7 @@ StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(const std::filesyst
     }
     frames.push_back(std::move(atoms));
   }
-  if (frames.empty()) return invalid_argument(file.string() + ": no frame");
+  if (frames.empty()) return invalid_argument(name + ": no frame");
   return frames;
 }
 

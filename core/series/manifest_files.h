@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ StatusOr<std::vector<double>> table_column(const std::filesystem::path& file, in
 // The frames of an XYZ trajectory (atom count line, comment line, "El x y z" lines in angstrom,
 // repeated), in bohr; errors name the file and line.
 StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(const std::filesystem::path& file);
+// The same from a stream; `name` begins messages.
+StatusOr<std::vector<std::vector<Atom>>> read_xyz_trajectory(std::istream& in,
+                                                             const std::string& name);
 
 // Cumulative mass-weighted distance between consecutive geometries after removing their rigid
 // motion: sqrt(sum m_i |dx_i|^2), amu^1/2 bohr, from 0.

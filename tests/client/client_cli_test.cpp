@@ -102,6 +102,39 @@ TEST(ClientCli, ReportsAnUnreachableServerAndBadArguments) {
   EXPECT_NE(r.err.find("--frames"), std::string::npos) << r.err;
 }
 
+TEST(ClientCli, LoadUploadsFilesMakesASceneAndFrameRendersIt) {
+  testing::TestServer server;
+  testing::TempDir dir;
+  const std::string at = "--server " + server.address() + " ";
+  const std::string data = testing::test_data("uploads/psi4-water/");
+  std::string files;
+  for (const char* name : {"a-far", "b-late", "c-early", "w-start"}) {
+    files += " " + data + name + ".density.cube.gz " + data + name + ".esp.cube.gz";
+  }
+  auto load = run_tool("hvcast-client", at + "load water" + files + " " + data +
+                                            "path.xyz --save-json " + dir.file("water.json"));
+  ASSERT_EQ(load.exit_code, 0) << load.err;
+  EXPECT_NE(load.out.find("uploaded 9 files"), std::string::npos) << load.out;
+  EXPECT_NE(load.out.find("scene water"), std::string::npos) << load.out;
+  EXPECT_NE(load.out.find("guesses:"), std::string::npos) << load.out;
+  EXPECT_NE(load.out.find("path.xyz"), std::string::npos) << load.out;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("water.json")));
+  auto again = run_tool("hvcast-client", at + "load water --replace" + files);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("0.00 MiB sent"), std::string::npos) << "held already: " << again.out;
+  auto frame = run_tool("hvcast-client", at +
+                                             "frame --scene water --size 48x36 --quality draft "
+                                             "--out " +
+                                             dir.file("w.jpg"));
+  ASSERT_EQ(frame.exit_code, 0) << frame.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("w.jpg")));
+  auto bad = run_tool("hvcast-client", at + "load notes " + data + "../make_upload_data.py");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("make_upload_data.py"), std::string::npos) << bad.err;
+  auto missing = run_tool("hvcast-client", at + "load nothing /no/such/file.cube");
+  EXPECT_NE(missing.err.find("/no/such/file.cube"), std::string::npos) << missing.err;
+}
+
 TEST(ClientCli, ASessionIdThatMetadataCannotCarryIsAnErrorNotAnAbort) {
   testing::TestServer server;
   const std::string at = "--server " + server.address() + " ";
