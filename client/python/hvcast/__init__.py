@@ -8,7 +8,7 @@
 See client/python/README.md for the guide.
 """
 
-from hvcast.client import TLS, AudioTrack, Client, SessionTokens, look_at, orbit
+from hvcast.client import TLS, AudioTrack, Client, MadeScene, SessionTokens, look_at, orbit
 from hvcast.errors import (
     FailedPrecondition,
     HvcastError,
@@ -31,6 +31,7 @@ __all__ = [
     "HvcastError",
     "Interaction",
     "InvalidArgument",
+    "MadeScene",
     "NotFound",
     "ResourceExhausted",
     "SessionTokens",

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import hashlib
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -174,6 +175,70 @@ class Client:
         d = self._unary("LoadScene", request)
         self._effects_of[d.name] = d.effects
         return d
+
+    def load_files(
+        self,
+        name: str,
+        paths: Sequence[PathLike],
+        replace: bool = False,
+        progress: Optional[bool] = None,
+    ) -> "MadeScene":
+        """Uploads files from this machine (density and ESP cubes, .gz too, and a multi-frame XYZ
+        of the path) and makes scene ``name`` from them. Only the bytes the server lacks are
+        sent (files are named by their SHA-256; a cut upload resumes where it stopped), with a
+        tqdm progress bar where tqdm is installed (``progress=False``: none). Returns the made
+        scene's description, the guesses the server made and the scene's JSON to edit."""
+        name = _name(name, "name")
+        if isinstance(paths, (str, Path)) or not paths:
+            raise ValueError("paths must be a non-empty list of file paths")
+        files = []
+        for p in paths:
+            path = Path(p)
+            if not path.is_file():
+                raise ValueError(f"{path}: no such file")
+            data = path.read_bytes()
+            if not data:
+                raise ValueError(f"{path}: the file is empty")
+            files.append((path.name, data, hashlib.sha256(data).hexdigest()))
+        self._upload(files, progress)
+        request = pb.MakeSceneRequest(name=name, replace=bool(replace))
+        for file_name, _, digest in files:
+            request.files.add(sha256=digest, name=file_name)
+        made = self._unary("MakeScene", request)
+        self._effects_of[made.description.name] = made.description.effects
+        return MadeScene(made.description, list(made.guesses), made.scene_json)
+
+    def _upload(self, files: Sequence[Tuple[str, bytes, str]], progress: Optional[bool]) -> int:
+        distinct = {digest: (file_name, data) for file_name, data, digest in files}
+        held = self._unary("CheckUploads", pb.CheckUploadsRequest(sha256=list(distinct)))
+        start = {}
+        for h in held.files:
+            size = len(distinct[h.sha256][1])
+            start[h.sha256] = size if h.complete else (h.received if h.size == size else 0)
+        total = sum(len(data) - start[d] for d, (_, data) in distinct.items())
+        if total == 0:
+            return 0
+        bar = _progress_bar(total, "upload", unit="B") if progress is not False else None
+        chunk = 1 << 20
+
+        def chunks() -> Iterator[pb.UploadChunk]:
+            for digest, (file_name, data) in distinct.items():
+                for at in range(start[digest], len(data), chunk):
+                    piece = data[at : at + chunk]
+                    yield pb.UploadChunk(
+                        sha256=digest, size=len(data), offset=at, data=piece, name=file_name
+                    )
+                    if bar is not None:
+                        bar.update(len(piece))
+
+        try:
+            self._stub.Upload(chunks(), metadata=self._metadata)
+        except grpc.RpcError as e:
+            raise from_rpc_error(e, "Upload") from None
+        finally:
+            if bar is not None:
+                bar.close()
+        return total
 
     def unload_scene(self, scene: str) -> None:
         """Unloads a scene loaded earlier (built-in scenes stay)."""
@@ -400,6 +465,25 @@ class Client:
         target.effects.CopyFrom(chosen)
 
 
+@dataclass(frozen=True)
+class MadeScene:
+    """What ``Client.load_files`` made: the scene's description, every guess the server made
+    (each file's role, the frame order, the isovalue, the colour range, the probe, ...), and the
+    scene as JSON: edit it and load it again with ``Client.load_scene(json=...)``."""
+
+    description: pb.SceneDescription
+    guesses: List[str] = field(default_factory=list)
+    scene_json: str = ""
+
+    @property
+    def name(self) -> str:
+        return self.description.name
+
+    def __repr__(self) -> str:
+        d = self.description
+        return f"MadeScene({d.name!r}, {d.frame_count} frames, {len(self.guesses)} guesses)"
+
+
 class AudioTrack:
     """A probe's sound as the server sent it: Opus packets with the probe's length and pitch."""
 
@@ -584,10 +668,11 @@ def _channel_credentials(tls: Union[None, bool, PathLike, TLS]) -> Optional[grpc
     )
 
 
-def _progress_bar(total: int, description: str) -> Any:
+def _progress_bar(total: int, description: str, unit: str = "frame") -> Any:
     try:
         from tqdm.auto import tqdm
     except ImportError:
         return None
     # disable=None: shown on a terminal (and in Jupyter), silent in logs and pipes.
-    return tqdm(total=total, desc=description, unit="frame", disable=None)
+    scale = {"unit_scale": True, "unit_divisor": 1024} if unit == "B" else {}
+    return tqdm(total=total, desc=description, unit=unit, disable=None, **scale)

@@ -240,3 +240,36 @@ def test_tls_with_the_servers_ca_connects_and_plain_text_does_not(fresh_server, 
         assert c.frame("hcn-hnc", size=(16, 16), quality="draft").jpeg.startswith(JPEG_START)
     with hvcast.Client(server.address, timeout=3) as c, pytest.raises(hvcast.Unavailable):
         c.scenes()
+
+
+UPLOADS = pathlib.Path(__file__).resolve().parents[2] / "data" / "uploads"
+
+
+def test_load_files_uploads_a_psi4_path_and_makes_a_scene_that_renders(fresh_server):
+    server = fresh_server()
+    files = sorted((UPLOADS / "psi4-water").glob("*.cube.gz")) + [UPLOADS / "psi4-water" / "path.xyz"]
+    with hvcast.Client(server.address) as c:
+        made = c.load_files("water", files, progress=False)
+        assert isinstance(made, hvcast.MadeScene)
+        assert made.name == "water" and made.description.frame_count == 4
+        assert any("path.xyz" in g for g in made.guesses)
+        assert any("isovalue" in g for g in made.guesses)
+        assert "series_manifest" in made.scene_json
+        frame = c.frame("water", time=0.5, size=(64, 48), quality="draft")
+        assert frame.jpeg.startswith(JPEG_START)
+        pitches = [p for _, _, p in c.audio("water", seconds=1.0).pitch()]
+        assert pitches[0] > pitches[-1] * 1.2, "the O-H bond stretches: the pitch falls"
+        # Everything is held now: a second load sends nothing and replaces the scene.
+        again = c.load_files("water", files, replace=True, progress=False)
+        assert again.description.frame_count == 4
+        edited = made.scene_json.replace('"name": "water"', '"name": "water-copy"', 1)
+        assert c.load_scene(json=edited).name == "water-copy"
+        one = c.load_files("hf", [UPLOADS / "nwchem-hf" / "hf-total.cube"], progress=False)
+        assert any("no ESP" in g for g in one.guesses)
+        with pytest.raises(ValueError, match="no such file"):
+            c.load_files("x", [UPLOADS / "missing.cube"])
+        with pytest.raises(ValueError, match="non-empty list"):
+            c.load_files("x", [])
+        with pytest.raises(hvcast.InvalidArgument) as bad:
+            c.load_files("notes", [UPLOADS / "make_upload_data.py"], progress=False)
+        assert "make_upload_data.py" in str(bad.value)

@@ -11,8 +11,12 @@ import pytest
 from conftest import BIN_DIR, EXAMPLES
 
 
+UPLOADS = EXAMPLES.parents[2] / "tests" / "data" / "uploads"
+
+
 def run_example(server, tmp_path, *args: str) -> str:
     env = dict(os.environ, HVCAST_SERVER=server.address, HVCAST_OUT=str(tmp_path),
+               HVCAST_FILES=str(UPLOADS / "psi4-water"),
                PYTHONPATH=os.pathsep.join([str(BIN_DIR / "python"), str(EXAMPLES)]))
     done = subprocess.run([sys.executable, *args], env=env, capture_output=True, text=True,
                           timeout=300, cwd=tmp_path)
@@ -51,10 +55,12 @@ def test_bond_pitch_reads_the_pitch_along_the_path(server, tmp_path):
     assert "pitch Hz" in out
 
 
-def test_the_notebook_runs_cell_by_cell(server, tmp_path):
+def test_the_notebook_runs_cell_by_cell(server, client, tmp_path):
     pytest.importorskip("nbformat")
     pytest.importorskip("PIL")
     out = run_example(server, tmp_path, str(EXAMPLES / "run_notebook.py"),
                       str(EXAMPLES / "reaction_path.ipynb"))
     assert "image/jpeg" in out
     assert (tmp_path / "path.gif").exists() and (tmp_path / "nc-bond.opus").exists()
+    assert "- frame order: the order of the geometries in path.xyz" in out, "its own files loaded"
+    client.unload_scene("my-path")
