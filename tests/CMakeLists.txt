@@ -127,6 +127,10 @@ else()
   add_test(NAME BrowserClient.InChromium
     COMMAND sh -c "echo 'SKIP: the browser tests need Node.js (node), which is not on PATH'; exit 77")
 endif()
+if(HVCAST_NODE)
+  add_test(NAME BrowserClient.PageSha256 COMMAND "${HVCAST_NODE}" --test sha256.test.mjs
+    WORKING_DIRECTORY "${browser_tests_dir}")
+endif()
 set_tests_properties(BrowserClient.InChromium PROPERTIES
   ENVIRONMENT "HVCAST_BIN_DIR=${PROJECT_BINARY_DIR}"
   SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

@@ -24,6 +24,7 @@ add_library(hvcast_web STATIC
   tab_bridge.cpp
   url_path.cpp
   http_session.cpp
+  upload_chunk.cpp
   gateway.cpp
   "${page_cpp}"
 )

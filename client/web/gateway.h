@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct GatewayConfig {
   // gateway is served under. Any other name is refused (DNS rebinding).
   std::vector<std::string> allowed_hosts;
   TabLimits tab_limits;  // what one tab may ask for
+  // The largest file a page may upload through the gateway (the server has its own bounds).
+  std::uint64_t max_upload_bytes = std::uint64_t(512) << 20;
   // Messages waiting for one tab (frames replace each other; audio drops its oldest past 50):
   // notices, errors and audio together beyond either bound close the tab, which is not reading.
   std::size_t max_waiting_messages = 256;

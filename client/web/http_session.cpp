@@ -27,6 +27,7 @@ namespace {
 
 constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 constexpr int kUnaryDeadlineSeconds = 15;
+constexpr int kMakeSceneDeadlineSeconds = 300;  // reading and resampling a user's cubes
 
 HttpResponse response(http::status status, const HttpRequest& request, std::string content_type,
                       std::string body) {
@@ -41,6 +42,8 @@ HttpResponse response(http::status status, const HttpRequest& request, std::stri
   return res;
 }
 
+}  // namespace
+
 HttpResponse error_response(int http_status, int grpc_code, const HttpRequest& request,
                             std::string_view message) {
   JsonWriter w;
@@ -51,8 +54,6 @@ HttpResponse error_response(int http_status, int grpc_code, const HttpRequest& r
 HttpResponse json_response(const HttpRequest& request, std::string json) {
   return response(http::status::ok, request, "application/json", std::move(json));
 }
-
-}  // namespace
 
 int http_status_for(int grpc_code) {
   switch (static_cast<grpc::StatusCode>(grpc_code)) {
@@ -97,11 +98,29 @@ void HttpSession::run() {
 
 void HttpSession::read_request() {
   parser_.emplace();
-  parser_->body_limit(kMaxBodyBytes);
+  // The header first, under the largest body any request may have (an upload chunk's): Beast
+  // compares a Content-Length with the limit as the header ends. Every other request's body is
+  // then held to kMaxBodyBytes.
+  parser_->body_limit(kMaxUploadChunkBytes + 1024);
   stream_.expires_after(std::chrono::seconds(30));
-  http::async_read(
-      stream_, buffer_, *parser_,
-      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  http::async_read_header(
+      stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+        if (ec) {
+          self->on_read(ec);
+          return;
+        }
+        const auto target = self->parser_->get().target();
+        if (!std::string_view(target.data(), target.size()).starts_with(kUploadChunkPath)) {
+          const auto length = self->parser_->content_length();
+          if (length && *length > kMaxBodyBytes) {
+            self->on_read(http::error::body_limit);
+            return;
+          }
+          self->parser_->body_limit(kMaxBodyBytes);
+        }
+        http::async_read(self->stream_, self->buffer_, *self->parser_,
+                         [self](beast::error_code e, std::size_t) { self->on_read(e); });
+      });
 }
 
 void HttpSession::on_read(beast::error_code ec) {
@@ -173,7 +192,8 @@ bool HttpSession::from_allowed_origin(const HttpRequest& request, const std::str
 }
 
 template <typename Request, typename Response, typename Start>
-void HttpSession::unary(const HttpRequest& http_request, Request request, Start start) {
+void HttpSession::unary(const HttpRequest& http_request, Request request, Start start,
+                        int deadline_seconds) {
   struct Call : CancellableCall {
     Request request;
     Response response;
@@ -188,7 +208,8 @@ void HttpSession::unary(const HttpRequest& http_request, Request request, Start 
     send(error_response(503, 14, call->http, "the gateway is stopping"));
     return;
   }
-  gateway.channel.prepare(call->context, kUnaryDeadlineSeconds);
+  gateway.channel.prepare(call->context,
+                          deadline_seconds > 0 ? deadline_seconds : kUnaryDeadlineSeconds);
   if (!peer_address_.empty()) call->context.AddMetadata(kOnBehalfOfMetadata, peer_address_);
   // The callback runs on a gRPC thread. It hands the connection to the io_context and lets go
   // of everything before it ends the call: once the last call has ended, the gateway may
@@ -229,6 +250,39 @@ void HttpSession::route(HttpRequest request) {
         request, create, [stub](auto* ctx, auto* req, auto* res, auto done) {
           stub->async()->CreateSession(ctx, req, res, std::move(done));
         });
+    return;
+  }
+  if (path == kUploadChunkPath || path == "/api/uploads/check" || path == "/api/scenes/make") {
+    if (request.method() != http::verb::post) {
+      send(error_response(405, 12, request, "POST to " + path));
+      return;
+    }
+    if (!from_allowed_origin(request, "upload files")) return;
+    if (path == kUploadChunkPath) {
+      upload_chunk(request);
+    } else if (path == "/api/uploads/check") {
+      v1::CheckUploadsRequest check;
+      if (auto s = parse_json_message(request.body(), check, "CheckUploadsRequest"); !s.ok()) {
+        send(error_response(400, 3, request, s.message()));
+        return;
+      }
+      unary<v1::CheckUploadsRequest, v1::CheckUploadsResponse>(
+          request, check, [stub](auto* ctx, auto* req, auto* res, auto done) {
+            stub->async()->CheckUploads(ctx, req, res, std::move(done));
+          });
+    } else {
+      v1::MakeSceneRequest make;
+      if (auto s = parse_json_message(request.body(), make, "MakeSceneRequest"); !s.ok()) {
+        send(error_response(400, 3, request, s.message()));
+        return;
+      }
+      unary<v1::MakeSceneRequest, v1::MadeScene>(
+          request, make,
+          [stub](auto* ctx, auto* req, auto* res, auto done) {
+            stub->async()->MakeScene(ctx, req, res, std::move(done));
+          },
+          kMakeSceneDeadlineSeconds);
+    }
     return;
   }
   if (!get) {

@@ -7,6 +7,12 @@
 //   GET  /api/stats[?reset_delays=1]            the gateway's counters (the frame delays since
 //                                               the last reset; the gRPC calls in flight)
 //   GET  /api/server-stats                      GetStats
+//   POST /api/uploads/check                     CheckUploads (body: CheckUploadsRequest JSON)
+//   POST /api/uploads/chunk?sha256=&size=&offset=&name=
+//                                               one chunk of a file (the body: its bytes, at
+//                                               most 1 MiB) through to Upload; the reply is the
+//                                               file's UploadedFile state
+//   POST /api/scenes/make                       MakeScene (body: MakeSceneRequest JSON)
 //   GET  /healthz                               200 "ok"
 //   GET  /ws                                    WebSocket: one tab (tab_bridge.h)
 // Errors are JSON {"error": MESSAGE, "code": GRPC_CODE} with the matching HTTP status.
@@ -42,7 +48,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // True when the request's Origin may do `what` here; else answers 403 and returns false.
   bool from_allowed_origin(const HttpRequest& request, const std::string& what);
   template <typename Request, typename Response, typename Start>
-  void unary(const HttpRequest& http, Request request, Start start);
+  void unary(const HttpRequest& http, Request request, Start start, int deadline_seconds = 0);
+  // One upload chunk through to the server's Upload call (upload_chunk.cpp).
+  void upload_chunk(const HttpRequest& request);
   void send(HttpResponse response);
 
   boost::beast::tcp_stream stream_;
@@ -54,9 +62,16 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
 // The gRPC status's HTTP counterpart (NOT_FOUND 404, INVALID_ARGUMENT 400, ...).
 int http_status_for(int grpc_code);
+// {"error": MESSAGE, "code": GRPC_CODE} with that HTTP status; and a JSON reply.
+HttpResponse error_response(int http_status, int grpc_code, const HttpRequest& request,
+                            std::string_view message);
+HttpResponse json_response(const HttpRequest& request, std::string json);
 
 // The metadata key under which the gateway names the browser's address to the server, which
 // counts a client's unjoined shared sessions by it (server/client_identity.h).
 inline constexpr const char* kOnBehalfOfMetadata = "hvcast-on-behalf-of";
+
+inline constexpr std::string_view kUploadChunkPath = "/api/uploads/chunk";
+inline constexpr std::size_t kMaxUploadChunkBytes = 1 << 20;
 
 }  // namespace hvc::web

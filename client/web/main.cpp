@@ -17,6 +17,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: hvcast-web [--listen HOST:PORT] [--web-root DIR] [--threads N] [--max-tabs N]\n"
     "                  [--allow-origin ORIGIN]... [--allow-host NAME]... [--max-tab-pixels N]\n"
+    "                  [--max-upload-mb N]\n"
     "                  [--log-level L] [CONNECTION FLAGS]\n"
     "  --listen HOST:PORT   where browsers connect (127.0.0.1:8080; port 0 picks one)\n"
     "  --web-root DIR       serve the page from DIR instead of the built-in copy\n"
@@ -28,6 +29,7 @@ constexpr const char* kUsage =
     "                       always are); requests naming any other host are refused (DNS\n"
     "                       rebinding)\n"
     "  --max-tab-pixels N   the most pixels one tab's frames may have (1920x1080 = 2073600)\n"
+    "  --max-upload-mb N    the largest file a page may upload (512)\n"
     "  --log-level L        trace, debug, info (the default), warn, error\n"
     "Open http://HOST:PORT/?scene=hcn-hnc for a private session.\n"
     "connection flags (to the hvcast server):\n";
@@ -56,6 +58,9 @@ int main(int argc, char** argv) {
                                        hvc::quote_input(v));
         }
         config.allowed_hosts.push_back(v);
+      } else if (flag == "--max-upload-mb") {
+        HVC_ASSIGN_OR_RETURN(const long long mb, hvc::parse_integer_arg(flag, v, 1, 1 << 20));
+        config.max_upload_bytes = static_cast<std::uint64_t>(mb) << 20;
       } else if (flag == "--max-tab-pixels") {
         HVC_ASSIGN_OR_RETURN(config.tab_limits.max_pixels,
                              hvc::parse_integer_arg(flag, v, 1, 3840LL * 2160));

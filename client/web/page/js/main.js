@@ -5,6 +5,7 @@ import {drawLegend} from './legend.js';
 import {codeName, Link, nowUs} from './link.js';
 import {attachPointerControls, Orbit} from './orbit.js';
 import {PagePerf, percentile} from './perf.js';
+import {makeScene, sceneNameFor, uploadFiles} from './upload.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -340,6 +341,83 @@ async function share() {
 }
 
 // The camera goes out at most once per animation frame, however fast the pointer moves.
+// ---- scenes: the server's, and one made from your files -----------------------------------
+
+function openScene(name) {
+  const q = new URLSearchParams(location.search);
+  q.set('scene', name);
+  for (const key of ['session', 'token', 'time']) q.delete(key);
+  location.search = q.toString();
+}
+
+async function setUpScenes() {
+  const picker = $('scene-picker');
+  try {
+    const r = await fetch('/api/scenes');
+    const j = await r.json();
+    for (const s of j.scenes || []) {
+      const option = new Option(s.name, s.name, false, s.name === state.scene);
+      option.title = s.description || '';
+      picker.add(option);
+    }
+  } catch (e) {
+    picker.add(new Option(state.scene, state.scene, true, true));
+  }
+  picker.addEventListener('change', () => openScene(picker.value));
+  const input = $('file-input');
+  $('open-files').addEventListener('click', () => input.click());
+  input.addEventListener('change', () => { if (input.files.length) loadFiles(input.files); });
+  const view = $('view');
+  view.addEventListener('dragover', (e) => {
+    e.preventDefault();
+    view.classList.add('dropping');
+  });
+  view.addEventListener('dragleave', () => view.classList.remove('dropping'));
+  view.addEventListener('drop', (e) => {
+    e.preventDefault();
+    view.classList.remove('dropping');
+    if (e.dataTransfer?.files?.length) loadFiles(e.dataTransfer.files);
+  });
+  showMadeScene();
+}
+
+async function loadFiles(fileList) {
+  const files = [...fileList];
+  const bar = $('upload-progress'), status = $('upload-status');
+  const mib = (n) => (n / 1048576).toFixed(2);
+  bar.hidden = false;
+  bar.value = 0;
+  try {
+    status.textContent = `reading ${files.length} files…`;
+    const uploaded = await uploadFiles(files, {onProgress: (sent, total) => {
+      bar.value = total ? sent / total : 1;
+      status.textContent = total ? `uploading ${mib(sent)} of ${mib(total)} MiB`
+                                 : 'the server has these files already';
+    }});
+    status.textContent = 'making the scene…';
+    const name = sceneNameFor(files);
+    const made = await makeScene(name, uploaded);
+    sessionStorage.setItem('hvcast-made', JSON.stringify({name, guesses: made.guesses || []}));
+    openScene(name);
+  } catch (e) {
+    bar.hidden = true;
+    status.textContent = '';
+    showError(`open files: ${e.message}`, true);
+  }
+}
+
+// After a scene was made from files: what the server guessed, once.
+function showMadeScene() {
+  const made = JSON.parse(sessionStorage.getItem('hvcast-made') || 'null');
+  if (!made || made.name !== state.scene) return;
+  sessionStorage.removeItem('hvcast-made');
+  window.hvcast.made = made;
+  $('made-title').textContent = `Scene ${made.name}, made from your files. The server guessed:`;
+  const list = $('made-guesses');
+  for (const g of made.guesses) list.append(Object.assign(document.createElement('li'), {textContent: g}));
+  $('made-dialog').showModal();
+}
+
 function animationLoop() {
   if (state.cameraDirty && link?.connected()) {
     state.cameraDirty = false;
@@ -403,6 +481,7 @@ async function main() {
   drawLegend($('legend'), d.legend);
   state.orbit = new Orbit(d.framing ?? {});
   setUpControls();
+  await setUpScenes();
   connect();
   requestAnimationFrame(animationLoop);
   setInterval(showPerf, 250);

@@ -1,9 +1,11 @@
 // The browser client in a real browser, against a real server and gateway on loopback (CPU
 // backend). Screenshots go to the artifacts folder (harness.mjs).
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
 import {after, before, describe, test} from 'node:test';
 
-import {launchBrowser, missingPrerequisite, openPage, screenshot, sleep, startGateway,
+import {launchBrowser, missingPrerequisite, openPage, repoRoot, screenshot, sleep, startGateway,
         startServer, stopChild} from './harness.mjs';
 
 const missing = await missingPrerequisite();
@@ -199,6 +201,60 @@ describe('the browser client', () => {
     assert.match(banner.text, /PERMISSION_DENIED/);
     assert.match(banner.text, /token/);
     assert.equal(await page.evaluate(() => window.hvcast.state.closed.permanent), true);
+    await page.close();
+  });
+
+  const uploads = path.join(repoRoot, 'tests', 'data', 'uploads');
+
+  test('files chosen with "open files" become a scene on screen, with its guesses', async () => {
+    const page = await privatePage();
+    const dir = path.join(uploads, 'psi4-water');
+    const files = fs.readdirSync(dir).filter((f) => /\.(cube\.gz|xyz)$/.test(f))
+      .map((f) => path.join(dir, f));
+    const input = await page.$('#file-input');
+    const navigated = page.waitForNavigation({timeout: 60000});
+    await input.uploadFile(...files);
+    await navigated;
+    await waitFor(page, () => window.hvcast?.state.lastFrame && window.hvcast.made, undefined,
+                  30000);
+    assert.equal(await page.$eval('#scene-name', (e) => e.textContent), 'a-far-upload');
+    const made = await page.evaluate(() => window.hvcast.made);
+    assert.ok(made.guesses.some((g) => /path\.xyz/.test(g)), made.guesses.join('\n'));
+    assert.equal(await page.$eval('#made-dialog', (e) => e.open), true);
+    assert.ok((await page.$$eval('#made-guesses li', (l) => l.length)) >= 10);
+    await screenshot(page, 'made-scene-guesses');
+    await page.$eval('#made-dialog', (e) => e.close());
+    await waitFor(page, () => window.hvcast.state.lastFrame.quality === 'FINAL');
+    await sleep(200);
+    await screenshot(page, 'made-scene');
+    const share = await moleculeShare(page);
+    assert.ok(share > 0.03, `the made scene's molecule covers ${share} of the view`);
+    const picked = await page.$$eval('#scene-picker option', (o) => o.map((x) => x.value));
+    assert.ok(picked.includes('a-far-upload') && picked.includes('hcn-hnc'), picked.join(','));
+    assert.deepEqual(page.pageErrors, []);
+    await page.close();
+  });
+
+  test('a file dropped on the view is uploaded and shown; a bad one is named', async () => {
+    const page = await privatePage();
+    const cube = fs.readFileSync(path.join(uploads, 'nwchem-hf', 'hf-total.cube'), 'latin1');
+    const drop = (name, text) => page.evaluate((n, t) => {
+      const bytes = Uint8Array.from(t, (c) => c.charCodeAt(0));
+      const dt = new DataTransfer();
+      dt.items.add(new File([bytes], n));
+      document.getElementById('view').dispatchEvent(
+        new DragEvent('drop', {dataTransfer: dt, bubbles: true, cancelable: true}));
+    }, name, text);
+    await drop('notes.txt', 'not a cube\n');
+    await waitFor(page, () => /open files:/.test(document.getElementById('banner').textContent));
+    assert.match(await page.$eval('#banner', (e) => e.textContent), /notes\.txt/);
+    const navigated = page.waitForNavigation({timeout: 60000});
+    await drop('hf-total.cube', cube);
+    await navigated;
+    await waitFor(page, () => window.hvcast?.state.lastFrame && window.hvcast.made, undefined,
+                  30000);
+    assert.equal(await page.$eval('#scene-name', (e) => e.textContent), 'hf-total-upload');
+    assert.ok((await page.evaluate(() => window.hvcast.made.guesses)).some((g) => /no ESP/.test(g)));
     await page.close();
   });
 
