@@ -31,6 +31,10 @@ add_executable(hvcast-bench-stream tools/bench_stream.cpp)
 target_link_libraries(hvcast-bench-stream PRIVATE hvcast::server)
 hvcast_warnings(hvcast-bench-stream)
 
+add_executable(hvcast-bench-upload tools/bench_upload.cpp)
+target_link_libraries(hvcast-bench-upload PRIVATE hvcast::server hvcast::client_upload Boost::headers)
+hvcast_warnings(hvcast-bench-upload)
+
 add_executable(hvcast-soak tools/soak.cpp)
 target_link_libraries(hvcast-soak PRIVATE hvcast::server)
 hvcast_warnings(hvcast-soak)

@@ -105,9 +105,11 @@ add_executable(hvcast_web_tests
   client/web/gateway_test.cpp
   client/web/gateway_hardening_test.cpp
   client/web/input_checks_test.cpp
+  client/web/gateway_upload_test.cpp
   client/web/grpc_calls_in_flight_test.cpp
 )
-target_link_libraries(hvcast_web_tests PRIVATE hvcast::web hvcast::server GTest::gtest_main)
+target_link_libraries(hvcast_web_tests PRIVATE hvcast::web hvcast::server hvcast::client_upload
+  GTest::gtest_main)
 target_include_directories(hvcast_web_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hvcast_web_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

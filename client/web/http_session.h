@@ -68,7 +68,8 @@ HttpResponse error_response(int http_status, int grpc_code, const HttpRequest& r
 HttpResponse json_response(const HttpRequest& request, std::string json);
 
 // The metadata key under which the gateway names the browser's address to the server, which
-// counts a client's unjoined shared sessions by it (server/client_identity.h).
+// counts a client's unjoined shared sessions and keeps its uploads by it (server/session.h's
+// Creator, server/upload_store.h).
 inline constexpr const char* kOnBehalfOfMetadata = "hvcast-on-behalf-of";
 
 inline constexpr std::string_view kUploadChunkPath = "/api/uploads/chunk";
