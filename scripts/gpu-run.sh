@@ -8,7 +8,7 @@
 #   memcheck.log   compute-sanitizer memcheck over the CUDA tests (memcheck part)
 #   profile.log    ncu over the EDT's and the light sweep's kernels (profile part)
 #   render-profile.log  ncu over the 720p render kernel at the default register cap (renderprofile)
-#   bash scripts/gpu-run.sh [BUNDLE_DIR|BUNDLE.tar.xz] [tests,memcheck,quick,bench,cpubench,stream,pool,workers,accuracy,devices,profile,renderprofile]
+#   bash scripts/gpu-run.sh [BUNDLE_DIR|BUNDLE.tar.xz] [tests,memcheck,quick,bench,cpubench,stream,pool,upload,workers,accuracy,devices,profile,renderprofile]
 # (bench: the CUDA benchmarks with their same-run baselines; cpubench: the CPU backend's figures
 # on the GPU host)
 set -uo pipefail
@@ -103,6 +103,14 @@ if has stream; then
     done
   fi
   grep -E '^=====|one client|sessions sustained|viewers fed|buffer pool|not sustained' "$out/bench.log"
+fi
+
+if has upload; then
+  # Uploads (docs/upload.md): throughput against a plain socket copy in the same run, and the
+  # last byte to the new scene's first frame, on CUDA and, for comparison, the CPU backend.
+  run "$bin/hvcast-bench-upload" --backend cuda --mib 256 --repeat 5
+  run "$bin/hvcast-bench-upload" --backend cuda --mib 16 --repeat 5 --size 1920x1080
+  run "$bin/hvcast-bench-upload" --backend cpu --mib 16 --repeat 3
 fi
 
 if has workers; then

@@ -346,6 +346,33 @@ TEST(Uploads, BadFilesAndRequestsAreRefusedNamingWhatWasWrong) {
   EXPECT_NE(bad.error_message().find("64 lowercase hex"), std::string::npos);
 }
 
+TEST(Uploads, FilesOfTheServersSceneFolderMakeASceneAndNoPathLeadsOutOfIt) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir.file("scenes/hf"));
+  std::filesystem::copy_file(testing::test_data("uploads/nwchem-hf/hf-total.cube"),
+                             dir.file("scenes/hf/hf-total.cube"));
+  server::ServerConfig config;
+  config.scenes_dir = dir.file("scenes");
+  TestServer server(config);
+  Uploader up(server);
+  auto make = [&](const std::string& file) {
+    grpc::ClientContext ctx;
+    v1::MakeSceneRequest request;
+    request.set_name("from-folder");
+    request.set_replace(true);
+    request.add_files()->set_server_file(file);
+    v1::MadeScene made;
+    return up.stub->MakeScene(&ctx, request, &made);
+  };
+  const grpc::Status ok = make("hf/hf-total.cube");
+  EXPECT_TRUE(ok.ok()) << ok.error_message();
+  for (const std::string& escape : {std::string("../scenes/hf/hf-total.cube"),
+                                    testing::test_data("uploads/nwchem-hf/hf-total.cube")}) {
+    const grpc::Status s = make(escape);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << escape;
+  }
+}
+
 TEST(Uploads, AnNwchemDensityAloneMakesAOneFrameSceneWithoutColour) {
   TestServer server;
   Uploader up(server);
