@@ -122,6 +122,7 @@ Status HvcastServiceImpl::start() { return scenes_.load_startup_scenes(); }
 void HvcastServiceImpl::begin_shutdown() {
   if (shutting_down_.exchange(true)) return;
   sessions_->stop(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down"));
+  slow_calls_.stop();
   pipeline_->stop();
 }
 
@@ -260,28 +261,36 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::LoadScene(grpc::CallbackServerConte
                                                        const hvcast::v1::LoadSceneRequest* request,
                                                        hvcast::v1::SceneDescription* response) {
   if (auto s = authorize(ctx); !s.ok()) return finish(ctx, s);
-  StatusOr<std::shared_ptr<ServedScene>> loaded =
-      invalid_argument("LoadScene: give file, json or scene");
-  const std::string owner = client_host(ctx->peer());
   auto identity = upload_identity(ctx);
   if (!identity.ok()) return finish(ctx, to_grpc(identity.status()));
-  const FieldSeries::CubeLoader load = cube_loader(*identity);
-  switch (request->source_case()) {
-    case hvcast::v1::LoadSceneRequest::kFile:
-      loaded = scenes_.load_file(request->file(), request->replace(), owner);
-      break;
-    case hvcast::v1::LoadSceneRequest::kJson:
-      loaded = scenes_.load_json(request->json(), request->replace(), owner, load);
-      break;
-    case hvcast::v1::LoadSceneRequest::kScene:
-      loaded = scenes_.load_spec(request->scene(), request->replace(), owner, load);
-      break;
-    default:
-      break;
+  // Reading a series takes seconds for large cubes: off the reactor's thread.
+  auto* reactor = ctx->DefaultReactor();
+  const bool queued =
+      slow_calls_.submit([this, reactor, request, response, load = cube_loader(*identity),
+                          owner = client_host(ctx->peer())] {
+        StatusOr<std::shared_ptr<ServedScene>> loaded =
+            invalid_argument("LoadScene: give file, json or scene");
+        switch (request->source_case()) {
+          case hvcast::v1::LoadSceneRequest::kFile:
+            loaded = scenes_.load_file(request->file(), request->replace(), owner);
+            break;
+          case hvcast::v1::LoadSceneRequest::kJson:
+            loaded = scenes_.load_json(request->json(), request->replace(), owner, load);
+            break;
+          case hvcast::v1::LoadSceneRequest::kScene:
+            loaded = scenes_.load_spec(request->scene(), request->replace(), owner, load);
+            break;
+          default:
+            break;
+        }
+        if (loaded.ok()) describe(**loaded, response);
+        reactor->Finish(to_grpc(loaded.status()));
+      });
+  if (!queued) {
+    reactor->Finish(to_grpc(resource_exhausted(
+        "LoadScene: the server is busy loading other scenes; try again in a moment")));
   }
-  if (!loaded.ok()) return finish(ctx, to_grpc(loaded.status()));
-  describe(**loaded, response);
-  return finish(ctx, grpc::Status::OK);
+  return reactor;
 }
 
 grpc::ServerUnaryReactor* HvcastServiceImpl::UnloadScene(

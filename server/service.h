@@ -10,6 +10,7 @@
 #include "server/frame_pipeline.h"
 #include "server/scene_registry.h"
 #include "server/session.h"
+#include "server/slow_calls.h"
 #include "server/upload_store.h"
 
 namespace hvc::server {
@@ -90,6 +91,9 @@ class HvcastServiceImpl final : public ServiceBase {
   // How a scene's inline series reads its cubes for `identity`: "sha256:HEX" from its uploads,
   // any other name from the scene folder.
   FieldSeries::CubeLoader cube_loader(const std::string& identity);
+  // MakeScene's work, on a SlowCalls thread.
+  Status make_scene(const hvcast::v1::MakeSceneRequest& request, const std::string& identity,
+                    const std::string& owner, hvcast::v1::MadeScene* response);
   FramePipeline& pipeline() { return *pipeline_; }
   grpc::Status authorize(grpc::CallbackServerContext* ctx) const;
   // The counters and gauges in Prometheus' text format (server/metrics_text.h).
@@ -105,6 +109,8 @@ class HvcastServiceImpl final : public ServiceBase {
   std::unique_ptr<FramePipeline> pipeline_;
   std::unique_ptr<SessionManager> sessions_;
   std::unique_ptr<UploadStore> uploads_;
+  // Last: stopped (its queue run) before the members its jobs use go.
+  SlowCalls slow_calls_;
   std::atomic<bool> shutting_down_{false};
 };
 

@@ -1,6 +1,8 @@
 // The upload calls (CheckUploads, Upload) and MakeScene: a client's files into a scene.
 #include <google/protobuf/util/json_util.h>
 
+#include <chrono>
+
 #include "core/scene/made_scene.h"
 #include "core/series/series_from_files.h"
 #include "core/util/log.h"
@@ -135,62 +137,84 @@ grpc::ServerUnaryReactor* HvcastServiceImpl::MakeScene(grpc::CallbackServerConte
   if (auto s = authorize(ctx); !s.ok()) return finish_unary(ctx, s);
   auto identity = upload_identity(ctx);
   if (!identity.ok()) return finish_unary(ctx, to_grpc(identity.status()));
-  auto made = [&]() -> Status {
-    if (request->name().empty()) return invalid_argument("MakeScene: name the scene");
-    if (request->files_size() == 0) {
-      return invalid_argument("MakeScene: no files (upload density and ESP cubes first)");
+  // The work (seconds for large cubes) runs off the reactor's thread.
+  auto* reactor = ctx->DefaultReactor();
+  const bool queued = slow_calls_.submit(
+      [this, reactor, request, response, identity = *identity, owner = client_host(ctx->peer())] {
+        reactor->Finish(to_grpc(make_scene(*request, identity, owner, response)));
+      });
+  if (!queued) {
+    reactor->Finish(to_grpc(resource_exhausted(
+        "MakeScene: the server is busy making other scenes; try again in a moment")));
+  }
+  return reactor;
+}
+
+Status HvcastServiceImpl::make_scene(const api::MakeSceneRequest& request,
+                                     const std::string& identity, const std::string& owner,
+                                     api::MadeScene* response) {
+  if (request.name().empty()) return invalid_argument("MakeScene: name the scene");
+  if (request.files_size() == 0) {
+    return invalid_argument("MakeScene: no files (upload density and ESP cubes first)");
+  }
+  std::vector<InputFile> files;
+  std::vector<std::string> uploads;
+  for (int i = 0; i < request.files_size(); ++i) {
+    const auto& f = request.files(i);
+    InputFile in;
+    const std::string field = "files[" + std::to_string(i) + "]";
+    if (f.source_case() == api::SceneFile::kSha256) {
+      auto bytes = uploads_->get(identity, f.sha256());
+      if (!bytes.ok())
+        return bytes.status().with_context(field + (f.name().empty() ? "" : " (" + f.name() + ")"));
+      in.bytes = *bytes;
+      in.ref = "sha256:" + f.sha256();
+      in.name = f.name().empty() ? f.sha256().substr(0, 12) : f.name();
+      uploads.push_back(f.sha256());
+    } else if (f.source_case() == api::SceneFile::kServerFile) {
+      auto bytes = scenes_.read_folder_file(f.server_file());
+      if (!bytes.ok()) return bytes.status().with_context(field);
+      in.bytes = *bytes;
+      in.ref = f.server_file();
+      in.name = f.name().empty() ? f.server_file() : f.name();
+    } else {
+      return invalid_argument(field + ": give sha256 or server_file");
     }
-    std::vector<InputFile> files;
-    std::vector<std::string> uploads;
-    for (int i = 0; i < request->files_size(); ++i) {
-      const auto& f = request->files(i);
-      InputFile in;
-      const std::string field = "files[" + std::to_string(i) + "]";
-      if (f.source_case() == api::SceneFile::kSha256) {
-        auto bytes = uploads_->get(*identity, f.sha256());
-        if (!bytes.ok())
-          return bytes.status().with_context(field +
-                                             (f.name().empty() ? "" : " (" + f.name() + ")"));
-        in.bytes = *bytes;
-        in.ref = "sha256:" + f.sha256();
-        in.name = f.name().empty() ? f.sha256().substr(0, 12) : f.name();
-        uploads.push_back(f.sha256());
-      } else if (f.source_case() == api::SceneFile::kServerFile) {
-        auto bytes = scenes_.read_folder_file(f.server_file());
-        if (!bytes.ok()) return bytes.status().with_context(field);
-        in.bytes = *bytes;
-        in.ref = f.server_file();
-        in.name = f.name().empty() ? f.server_file() : f.name();
-      } else {
-        return invalid_argument(field + ": give sha256 or server_file");
-      }
-      files.push_back(std::move(in));
-    }
-    HVC_ASSIGN_OR_RETURN(MadeSeries series_files, make_series_from_files(files));
-    auto series = FieldSeries::create(std::move(series_files.frames), series_files.options);
-    if (!series.ok()) return series.status().with_context("MakeScene");
-    auto shared = std::make_shared<const FieldSeries>(std::move(series).value());
-    MadeSceneSpec spec = make_default_scene(request->name(), series_files, *shared);
-    HVC_ASSIGN_OR_RETURN(Scene scene, compile_scene(spec.spec, shared));
-    HVC_ASSIGN_OR_RETURN(auto served,
-                         scenes_.add_client_scene(std::move(scene), request->replace(),
-                                                  client_host(ctx->peer()), std::move(uploads)));
-    describe_scene(*served, response->mutable_description());
-    google::protobuf::util::JsonPrintOptions options;
-    options.preserve_proto_field_names = true;
-    options.add_whitespace = true;
-    if (!google::protobuf::util::MessageToJsonString(spec.spec, response->mutable_scene_json(),
-                                                     options)
-             .ok()) {
-      return internal_error("MakeScene: the scene would not print as JSON");
-    }
-    for (auto& g : series_files.guesses) response->add_guesses(std::move(g));
-    for (auto& g : spec.guesses) response->add_guesses(std::move(g));
-    log::get("scenes")->info("made scene '{}' from {} files for {}", request->name(),
-                             request->files_size(), *identity);
-    return ok_status();
-  }();
-  return finish_unary(ctx, to_grpc(made));
+    files.push_back(std::move(in));
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  HVC_ASSIGN_OR_RETURN(MadeSeries series_files, make_series_from_files(files));
+  const auto t_read = Clock::now();
+  auto series = FieldSeries::create(std::move(series_files.frames), series_files.options);
+  if (!series.ok()) return series.status().with_context("MakeScene");
+  const auto t_series = Clock::now();
+  auto shared = std::make_shared<const FieldSeries>(std::move(series).value());
+  MadeSceneSpec spec = make_default_scene(request.name(), series_files, *shared);
+  HVC_ASSIGN_OR_RETURN(Scene scene, compile_scene(spec.spec, shared));
+  const auto ms = [](auto a, auto b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  log::get("scenes")->info(
+      "MakeScene '{}': files read, classified and paired in {:.0f} ms, the series aligned and "
+      "resampled in {:.0f} ms, the scene made in {:.0f} ms",
+      request.name(), ms(t0, t_read), ms(t_read, t_series), ms(t_series, Clock::now()));
+  HVC_ASSIGN_OR_RETURN(auto served, scenes_.add_client_scene(std::move(scene), request.replace(),
+                                                             owner, std::move(uploads)));
+  describe_scene(*served, response->mutable_description());
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.add_whitespace = true;
+  if (!google::protobuf::util::MessageToJsonString(spec.spec, response->mutable_scene_json(),
+                                                   options)
+           .ok()) {
+    return internal_error("MakeScene: the scene would not print as JSON");
+  }
+  for (auto& g : series_files.guesses) response->add_guesses(std::move(g));
+  for (auto& g : spec.guesses) response->add_guesses(std::move(g));
+  log::get("scenes")->info("made scene '{}' from {} files for {}", request.name(),
+                           request.files_size(), identity);
+  return ok_status();
 }
 
 }  // namespace hvc::server

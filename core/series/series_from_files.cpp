@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include "core/chem/elements.h"
 #include "core/chem/rigid_fit.h"
@@ -232,6 +234,40 @@ std::string short_name(const std::string& file) {
   return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
 }
 
+// One file as read: a cube, or else an XYZ trajectory.
+struct ParsedFile {
+  std::optional<CubeFile> cube;
+  std::vector<std::vector<Atom>> trajectory;
+};
+
+StatusOr<ParsedFile> parse_file(const InputFile& file, const CubeReadOptions& options) {
+  HVC_ASSIGN_OR_RETURN(std::string text, inflate_if_gzip(*file.bytes, file.name));
+  auto cube = read_cube_text(text, file.name, options);
+  ParsedFile out;
+  if (cube.ok()) {
+    if (cube->values_per_voxel() != 1) {
+      return invalid_argument(file.name + ": a cube of " +
+                              std::to_string(cube->values_per_voxel()) +
+                              " values per voxel (orbitals?); give one density or ESP per file");
+    }
+    if (cube->atoms.empty()) {
+      return invalid_argument(file.name +
+                              ": a cube that states no atoms (frames are made by pairing the "
+                              "cubes' atoms; write the cube with its molecule)");
+    }
+    out.cube = std::move(cube).value();
+    return out;
+  }
+  std::istringstream in(text);
+  auto trajectory = read_xyz_trajectory(in, file.name);
+  if (!trajectory.ok()) {
+    return invalid_argument(file.name + ": neither a cube (" + cube.status().message() +
+                            ") nor a multi-frame XYZ (" + trajectory.status().message() + ")");
+  }
+  out.trajectory = std::move(trajectory).value();
+  return out;
+}
+
 }  // namespace
 
 StatusOr<MadeSeries> make_series_from_files(const std::vector<InputFile>& files,
@@ -242,21 +278,29 @@ StatusOr<MadeSeries> make_series_from_files(const std::vector<InputFile>& files,
   cubes.reserve(files.size());
   const InputFile* xyz_file = nullptr;
   std::vector<std::vector<Atom>> xyz;
-  for (const InputFile& file : files) {
-    HVC_ASSIGN_OR_RETURN(std::string text, inflate_if_gzip(*file.bytes, file.name));
-    auto cube = read_cube_text(text, file.name, options);
-    if (cube.ok()) {
-      if (cube->values_per_voxel() != 1) {
-        return invalid_argument(file.name + ": a cube of " +
-                                std::to_string(cube->values_per_voxel()) +
-                                " values per voxel (orbitals?); give one density or ESP per file");
-      }
-      if (cube->atoms.empty()) {
-        return invalid_argument(file.name +
-                                ": a cube that states no atoms (frames are made by pairing the "
-                                "cubes' atoms; write the cube with its molecule)");
-      }
-      ReadCube c{&file, std::move(cube).value()};
+  // Each file parsed on its own thread (reading the cubes is most of the work), then taken in
+  // the files' order, so that the first bad file named is always the same one.
+  std::vector<StatusOr<ParsedFile>> parsed(files.size(), internal_error("not parsed"));
+  {
+    std::atomic<std::size_t> next{0};
+    const std::size_t threads =
+        std::min<std::size_t>(files.size(), std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t) {
+      pool.emplace_back([&] {
+        for (std::size_t i = next++; i < files.size(); i = next++) {
+          parsed[i] = parse_file(files[i], options);
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const InputFile& file = files[i];
+    if (!parsed[i].ok()) return parsed[i].status();
+    ParsedFile& p = *parsed[i];
+    if (p.cube) {
+      ReadCube c{&file, std::move(*p.cube)};
       classify(c);
       c.coordinate = title_coordinate(c.cube);
       out.guesses.push_back(file.name + ": " + (c.role == Role::kEsp ? "an ESP" : "a density") +
@@ -264,18 +308,12 @@ StatusOr<MadeSeries> make_series_from_files(const std::vector<InputFile>& files,
       cubes.push_back(std::move(c));
       continue;
     }
-    std::istringstream in(text);
-    auto trajectory = read_xyz_trajectory(in, file.name);
-    if (!trajectory.ok()) {
-      return invalid_argument(file.name + ": neither a cube (" + cube.status().message() +
-                              ") nor a multi-frame XYZ (" + trajectory.status().message() + ")");
-    }
     if (xyz_file != nullptr) {
       return invalid_argument(file.name + ": a second XYZ trajectory (" + xyz_file->name +
                               " is the first); give one");
     }
     xyz_file = &file;
-    xyz = std::move(trajectory).value();
+    xyz = std::move(p.trajectory);
     out.guesses.push_back(file.name + ": the path's geometries, " + std::to_string(xyz.size()) +
                           " frames of an XYZ trajectory (angstrom)");
   }
