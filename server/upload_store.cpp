@@ -79,7 +79,10 @@ void UploadStore::expire() {
       ++it;
     }
   }
-  // Partial uploads stay for a resume; a fresh start of the same digest replaces one.
+  // A cut upload waits for its resume as long as a file waits for its use.
+  for (auto it = partial_.begin(); it != partial_.end();) {
+    it = now - it->second.last_chunk > limit ? partial_.erase(it) : std::next(it);
+  }
 }
 
 StatusOr<UploadState> UploadStore::receive(const std::string& identity, const std::string& sha256,
@@ -159,6 +162,7 @@ StatusOr<UploadState> UploadStore::receive(const std::string& identity, const st
         mib(limits_.max_bytes_with_scenes) + " (--max-scene-bytes-total); unload a scene first");
   }
   partial.bytes += data;
+  partial.last_chunk = std::chrono::steady_clock::now();
   state.received = partial.bytes.size();
   if (state.received < size) return state;
   // Whole: the digest must match, else nothing of it stays.

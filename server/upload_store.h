@@ -1,7 +1,8 @@
 // Files clients upload (proto: Upload, CheckUploads), held in the server's memory under their
 // SHA-256 digest for the identity that sent them: a client sees and uses only its own. The bytes
 // of one digest are stored once however many identities send them. A partial upload stays (for
-// a resume) until it completes, a newer upload of the digest restarts it, or it expires.
+// a resume) until it completes, a newer upload of the digest restarts it, or no chunk of it came
+// for the expiry time.
 // Bounds: bytes and files per identity, bytes in all (with the loaded scenes' charge, the same
 // bound as theirs), and an expiry for files no loaded scene uses. Thread-safe.
 #pragma once
@@ -75,6 +76,7 @@ class UploadStore {
     std::string bytes;
     std::uint64_t size = 0;
     std::string name;
+    std::chrono::steady_clock::time_point last_chunk;
   };
   struct Owned {  // one identity's view of one digest
     std::string name;

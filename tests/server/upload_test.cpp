@@ -255,15 +255,35 @@ TEST(Uploads, LimitsPerClientInAllAndExpiryAreKept) {
   auto four = other.upload(small);
   ASSERT_FALSE(four.ok());
   EXPECT_NE(four.status().message().find("--max-upload-files-per-client"), std::string::npos);
-  // Unused by any scene, they go after the expiry.
+  // Unused by any scene, they go after the expiry; so does a cut upload never resumed.
   small.resize(2);
   Uploader third(server, "192.0.2.3");
   ASSERT_TRUE(third.upload(small).ok());
   EXPECT_TRUE(third.check(small).files(0).complete());
+  client::LocalFile cut;
+  cut.name = "cut";
+  cut.bytes = "a file of twenty bytes";
+  cut.sha256 = client::sha256_hex(cut.bytes);
+  {
+    grpc::ClientContext ctx;
+    for (const auto& [k, v] : third.options.metadata) ctx.AddMetadata(k, v);
+    v1::UploadResult result;
+    auto writer = third.stub->Upload(&ctx, &result);
+    v1::UploadChunk chunk;
+    chunk.set_sha256(cut.sha256);
+    chunk.set_size(static_cast<std::int64_t>(cut.bytes.size()));
+    chunk.set_data(cut.bytes.substr(0, 6));
+    chunk.set_name(cut.name);
+    ASSERT_TRUE(writer->Write(chunk));
+    writer->WritesDone();
+    ASSERT_TRUE(writer->Finish().ok());
+  }
+  EXPECT_EQ(third.check({cut}).files(0).received(), 6);
   std::this_thread::sleep_for(std::chrono::milliseconds(2200));
   Uploader fourth(server, "192.0.2.4");
   (void)fourth.upload({small[1]});  // any upload runs the expiry
   EXPECT_FALSE(third.check(small).files(0).complete()) << "expired";
+  EXPECT_EQ(third.check({cut}).files(0).received(), 0) << "the cut upload expired too";
 }
 
 TEST(Uploads, TheTotalBoundIsKeptAcrossClients) {
