@@ -14,6 +14,9 @@ target_link_libraries(hvcast_base PUBLIC hvcast_status protobuf::libprotobuf)
 hvcast_warnings(hvcast_base)
 
 add_library(hvcast_core STATIC
+  chem/wavefunction.cpp
+  chem/molden_io.cpp
+  chem/fchk_io.cpp
   util/text_source.cpp
   util/log.cpp
   field/grid.cpp

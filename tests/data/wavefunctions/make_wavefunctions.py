@@ -1,0 +1,40 @@
+#!/usr/bin/python3
+"""Writes the wavefunction readers' test data (tests/data/wavefunctions/) with Debian's psi4
+1.3.2: each calculation as Molden (psi4.molden) and as a formatted checkpoint (psi4.fchk), so
+that the two readers can be held to the same molecule, basis and orbitals.
+
+  water-ccpvdz     RHF/cc-pVDZ, spherical d (psi4's default for Dunning sets)
+  water-631gs      RHF/6-31G*, Cartesian d (psi4's default for Pople sets)
+  oh-uhf-ccpvdz    UHF/cc-pVDZ of the OH radical: an open shell, alpha and beta orbitals
+  hf-ccpvqz        RHF/cc-pVQZ of hydrogen fluoride: f and g functions on F
+
+Run: python3 tests/data/wavefunctions/make_wavefunctions.py (needs psi4).
+"""
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, "/usr/lib/x86_64-linux-gnu")  # Debian installs psi4's module here
+import psi4  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+WATER = "O 0.0 0.0 0.0\nH 0.0 0.757 0.587\nH 0.0 -0.757 0.587"
+CASES = [
+    ("water-ccpvdz", WATER, 0, 1, "cc-pvdz", "rhf"),
+    ("water-631gs", WATER, 0, 1, "6-31g*", "rhf"),
+    ("oh-uhf-ccpvdz", "O 0.0 0.0 0.0\nH 0.0 0.0 0.97", 0, 2, "cc-pvdz", "uhf"),
+    ("hf-ccpvqz", "F 0.0 0.0 0.0\nH 0.0 0.0 0.917", 0, 1, "cc-pvqz", "rhf"),
+]
+
+if __name__ == "__main__":
+    psi4.core.set_output_file(os.path.join(tempfile.gettempdir(), "hvcast-wavefunctions.log"),
+                              False)
+    for name, atoms, charge, multiplicity, basis, reference in CASES:
+        psi4.core.clean()
+        psi4.core.clean_options()
+        mol = psi4.geometry(f"{charge} {multiplicity}\n{atoms}\nsymmetry c1\n")
+        psi4.set_options({"basis": basis, "reference": reference, "scf_type": "pk"})
+        _, wfn = psi4.energy("scf", molecule=mol, return_wfn=True)
+        psi4.molden(wfn, os.path.join(HERE, f"{name}.molden"))
+        psi4.fchk(wfn, os.path.join(HERE, f"{name}.fchk"))
