@@ -17,6 +17,8 @@ add_library(hvcast_core STATIC
   chem/wavefunction.cpp
   chem/molden_io.cpp
   chem/fchk_io.cpp
+  chem/basis_evaluation.cpp
+  chem/basis_overlap.cpp
   util/text_source.cpp
   util/log.cpp
   field/grid.cpp

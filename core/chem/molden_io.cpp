@@ -4,6 +4,7 @@
 #include <cctype>
 #include <memory>
 
+#include "core/chem/basis_overlap.h"
 #include "core/chem/elements.h"
 #include "core/util/numbers.h"
 #include "core/util/text_source.h"
@@ -93,6 +94,7 @@ class MoldenParser {
       }
       c.resize(functions, 0.0);  // Molden may leave out zero coefficients
     }
+    choose_cartesian_normalisation();
     return std::move(out_);
   }
 
@@ -223,6 +225,37 @@ class MoldenParser {
     }
     if (out_.orbitals.empty()) return error("[MO] lists no orbital");
     return ok_status();
+  }
+
+  // Molden's convention normalises each Cartesian function on its own; psi4 1.3.2 and older
+  // wrote coefficients for functions that share x^l's normalisation. The occupied orbitals have
+  // unit norm in the convention they were written for: that one is taken.
+  void choose_cartesian_normalisation() {
+    bool cartesian = false;
+    for (const GaussianShell& s : out_.shells) {
+      if (s.l >= 2 && s.pure) return;  // the question is about Cartesian files only
+      cartesian = cartesian || s.l >= 2;
+    }
+    if (!cartesian) return;
+    const double own = largest_norm_error(out_, cartesian_overlap_matrix(out_, false));
+    if (own < 1e-4) return;
+    const double axial = largest_norm_error(out_, cartesian_overlap_matrix(out_, true));
+    char text[300];
+    if (axial < 1e-4) {
+      out_.axial_cartesian = true;
+      std::snprintf(text, sizeof text,
+                    "the orbitals are normalised for Cartesian functions that share x^l's "
+                    "normalisation (as psi4 1.3.2 writes Molden files; largest norm error %.1e, "
+                    "against %.1e with each function normalised on its own)",
+                    axial, own);
+    } else {
+      std::snprintf(text, sizeof text,
+                    "the orbitals are not normalised with each Cartesian function normalised on "
+                    "its own (largest norm error %.1e) nor with x^l's shared (%.1e): the fields "
+                    "will be off",
+                    own, axial);
+    }
+    out_.notes.push_back(text);
   }
 
   TextSource& src_;

@@ -51,6 +51,12 @@ struct Wavefunction {
   // The total density matrix over the basis functions, lower triangle packed row by row
   // (FCHK's "Total SCF Density"); empty where the file has none (Molden: from the orbitals).
   std::vector<double> total_density;
+  // The Cartesian functions of each shell share x^l's normalisation instead of each having its
+  // own (the Molden files of psi4 1.3.2 and older: xy, xz, yz come sqrt(3) too large otherwise).
+  // The Molden reader tells by the orbitals' norms (core/chem/basis_overlap.h).
+  bool axial_cartesian = false;
+  // What reading found worth saying (the normalisation it chose, and why).
+  std::vector<std::string> notes;
 
   int function_count() const;
   int max_l() const;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/chem/basis_overlap.h"
 #include "core/chem/elements.h"
 #include "core/chem/fchk_io.h"
 #include "core/chem/molden_io.h"
@@ -101,6 +102,24 @@ void expect_refused(StatusOr<Wavefunction> w, const std::vector<std::string>& na
     EXPECT_NE(w.status().message().find(n), std::string::npos)
         << w.status().message() << " should name " << n;
   }
+}
+
+TEST(WavefunctionReaders, Psi4sCartesianMoldenIsToldApartByTheOrbitalsNorms) {
+  auto molden = read_molden_file(data("water-631gs.molden"));
+  ASSERT_TRUE(molden.ok());
+  EXPECT_TRUE(molden->axial_cartesian) << "psi4 1.3.2 writes xy, xz, yz sqrt(3) too large";
+  ASSERT_EQ(molden->notes.size(), 1u);
+  EXPECT_NE(molden->notes[0].find("psi4"), std::string::npos) << molden->notes[0];
+  EXPECT_LT(largest_norm_error(*molden, cartesian_overlap_matrix(*molden, true)), 1e-6);
+  auto fchk = read_fchk_file(data("water-631gs.fchk"));
+  ASSERT_TRUE(fchk.ok());
+  EXPECT_FALSE(fchk->axial_cartesian);
+  EXPECT_LT(largest_norm_error(*fchk, cartesian_overlap_matrix(*fchk, false)), 1e-6)
+      << "the FCHK's orbitals are normalised with each function on its own";
+  EXPECT_GT(largest_norm_error(*fchk, cartesian_overlap_matrix(*fchk, true)), 1e-3);
+  EXPECT_TRUE(
+      cartesian_overlap_matrix(*read_molden_file(data("water-ccpvdz.molden")), false).empty())
+      << "pure shells are not this check's";
 }
 
 TEST(WavefunctionReaders, BadMoldenFilesAreRefusedNamingTheLine) {

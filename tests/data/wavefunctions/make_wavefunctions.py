@@ -8,9 +8,14 @@ that the two readers can be held to the same molecule, basis and orbitals.
   oh-uhf-ccpvdz    UHF/cc-pVDZ of the OH radical: an open shell, alpha and beta orbitals
   hf-ccpvqz        RHF/cc-pVQZ of hydrogen fluoride: f and g functions on F
 
+Beside each, psi4's own density on a grid (cubeprop's Dt, NAME.density.cube.gz, a 0.3 bohr
+grid 2 bohr beyond the atoms) as the reference the evaluated density is held to.
+
 Run: python3 tests/data/wavefunctions/make_wavefunctions.py (needs psi4).
 """
+import gzip
 import os
+import shutil
 import sys
 import tempfile
 
@@ -34,7 +39,17 @@ if __name__ == "__main__":
         psi4.core.clean()
         psi4.core.clean_options()
         mol = psi4.geometry(f"{charge} {multiplicity}\n{atoms}\nsymmetry c1\n")
-        psi4.set_options({"basis": basis, "reference": reference, "scf_type": "pk"})
+        tmp = tempfile.mkdtemp(prefix="hvcast-wfn-")
+        psi4.set_options({"basis": basis, "reference": reference, "scf_type": "pk",
+                          "cubeprop_tasks": ["density"], "cubeprop_filepath": tmp,
+                          "cubic_grid_spacing": [0.3, 0.3, 0.3],
+                          "cubic_grid_overage": [2.0, 2.0, 2.0]})
         _, wfn = psi4.energy("scf", molecule=mol, return_wfn=True)
         psi4.molden(wfn, os.path.join(HERE, f"{name}.molden"))
         psi4.fchk(wfn, os.path.join(HERE, f"{name}.fchk"))
+        psi4.cubeprop(wfn)
+        with open(os.path.join(tmp, "Dt.cube"), "rb") as f_in:
+            with gzip.GzipFile(os.path.join(HERE, f"{name}.density.cube.gz"), "wb",
+                               mtime=0) as f_out:
+                shutil.copyfileobj(f_in, f_out)
+        shutil.rmtree(tmp)

@@ -1,0 +1,36 @@
+// A wavefunction's basis made ready for evaluation (kernels/chem/gaussian_basis.h): the shells
+// as flat arrays with each primitive's normalisation and the contraction's folded into its
+// coefficient, and the occupied orbitals. The density on a grid from it, on this machine's cores
+// (the CPU reference; the backends' evaluators come with the fields issue's next part).
+#pragma once
+
+#include <vector>
+
+#include "core/chem/wavefunction.h"
+#include "core/field/grid.h"
+#include "core/field/scalar_field.h"
+#include "core/util/status.h"
+#include "kernels/chem/gaussian_basis.h"
+
+namespace hvc {
+
+struct EvaluationBasis {
+  std::vector<BasisShell> shells;
+  std::vector<double> exponents, coefficients;  // by primitive
+  int functions = 0;
+  // Occupied orbitals: occupation[i], and their coefficients, orbital-major.
+  std::vector<double> occupation;
+  std::vector<double> orbital_coefficients;
+};
+
+// Refuses a wavefunction with no occupied orbital, a shell with no primitive or a contraction of
+// zero norm, naming the source and the shell.
+StatusOr<EvaluationBasis> prepare_evaluation(const Wavefunction& w);
+
+// rho(r) = sum_i occ_i psi_i(r)^2 at one point (e/bohr^3).
+double density_at(const EvaluationBasis& b, Vec3d p);
+
+// The density on every point of `grid` (e/bohr^3), over `threads` threads (0: one a core).
+ScalarField density_on_grid(const EvaluationBasis& b, const Grid& grid, int threads = 0);
+
+}  // namespace hvc
