@@ -42,6 +42,7 @@ add_executable(hvcast_core_tests
   core/audio/probe_test.cpp
   core/audio/string_voice_test.cpp
   core/tools/sonify_cli_test.cpp
+  core/tools/fields_cli_test.cpp
   kernels/plucked_string_test.cpp
   kernels/fast_math_test.cpp
   kernels/yuv420_test.cpp
@@ -64,7 +65,7 @@ target_include_directories(hvcast_core_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(hvcast_core_tests PRIVATE
   HVCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HVCAST_TOOLS_DIR="$<TARGET_FILE_DIR:hvcast-inspect>")
-add_dependencies(hvcast_core_tests hvcast-inspect hvcast-render hvcast-sonify)
+add_dependencies(hvcast_core_tests hvcast-inspect hvcast-render hvcast-sonify hvcast-fields)
 hvcast_warnings(hvcast_core_tests)
 gtest_discover_tests(hvcast_core_tests DISCOVERY_TIMEOUT 60)
 

@@ -14,3 +14,7 @@ hvcast_warnings(hvcast-render)
 add_executable(hvcast-sonify sonify_main.cpp)
 target_link_libraries(hvcast-sonify PRIVATE hvcast::core)
 hvcast_warnings(hvcast-sonify)
+
+add_executable(hvcast-fields fields_main.cpp)
+target_link_libraries(hvcast-fields PRIVATE hvcast::core)
+hvcast_warnings(hvcast-fields)
