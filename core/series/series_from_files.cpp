@@ -52,7 +52,7 @@ namespace {
 enum class Role { kDensity, kEsp };
 
 struct ReadCube {
-  const InputFile* file;
+  const InputFile* file = nullptr;
   CubeFile cube;
   Role role = Role::kDensity;
   std::string why;                   // the rule that decided the role
@@ -300,7 +300,9 @@ StatusOr<MadeSeries> make_series_from_files(const std::vector<InputFile>& files,
     if (!parsed[i].ok()) return parsed[i].status();
     ParsedFile& p = *parsed[i];
     if (p.cube) {
-      ReadCube c{&file, std::move(*p.cube)};
+      ReadCube c;
+      c.file = &file;
+      c.cube = std::move(*p.cube);
       classify(c);
       c.coordinate = title_coordinate(c.cube);
       out.guesses.push_back(file.name + ": " + (c.role == Role::kEsp ? "an ESP" : "a density") +
