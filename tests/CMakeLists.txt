@@ -19,6 +19,7 @@ add_executable(hvcast_core_tests
   core/chem/rigid_fit_test.cpp
   core/chem/wavefunction_io_test.cpp
   core/chem/basis_evaluation_test.cpp
+  core/chem/esp_test.cpp
   core/backend/backend_test.cpp
   core/backend/distance_transform_test.cpp
   core/backend/light_sweep_test.cpp

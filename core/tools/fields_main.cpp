@@ -23,11 +23,13 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: hvcast-fields WAVEFUNCTION [--quantity density] (--like CUBE | [--margin BOHR]\n"
+    "usage: hvcast-fields WAVEFUNCTION [--quantity density|esp] (--like CUBE | [--margin BOHR]\n"
     "                     [--spacing BOHR]) [--threads N] --out FILE.cube\n"
-    "  Evaluates the electron density of a Molden or FCHK file on the grid of CUBE, or on a box\n"
+    "  Evaluates the electron density (or the electrostatic potential) of a Molden or FCHK file\n"
+    "  on the grid of CUBE, or on a box\n"
     "  around the atoms (4 bohr beyond them, 0.2 bohr apart by default), on this machine's cores,\n"
-    "  and writes it as a cube (.gz compresses). The ESP is not evaluated by this version.\n";
+    "  and writes it as a cube (.gz compresses). The ESP takes every shell pair's integrals at\n"
+    "  every point (no screening yet): use coarse grids.\n";
 
 hvc::StatusOr<hvc::Wavefunction> read_wavefunction(const std::string& path) {
   HVC_ASSIGN_OR_RETURN(auto src, hvc::TextSource::open_file(path));
@@ -79,9 +81,8 @@ int main(int argc, char** argv) {
     }
     if (input.empty()) return hvc::invalid_argument("give a Molden or FCHK file");
     if (out.empty()) return hvc::invalid_argument("--out FILE.cube is required");
-    if (quantity != "density") {
-      return hvc::invalid_argument("--quantity: this version evaluates the density only, not '" +
-                                   quantity + "'");
+    if (quantity != "density" && quantity != "esp") {
+      return hvc::invalid_argument("--quantity: density or esp, not '" + quantity + "'");
     }
     return hvc::ok_status();
   };
@@ -92,8 +93,10 @@ int main(int argc, char** argv) {
     auto basis = hvc::prepare_evaluation(*w);
     if (!basis.ok()) return hvc::tool_failure("hvcast-fields", basis.status());
     hvc::CubeFile cube;
-    cube.comment1 = "hvcast-fields: electron density from " + input;
-    cube.comment2 = "Property: density [e/bohr^3]";
+    const bool esp = quantity == "esp";
+    cube.comment1 = std::string("hvcast-fields: ") +
+                    (esp ? "electrostatic potential" : "electron density") + " from " + input;
+    cube.comment2 = esp ? "Property: ESP [hartree/e]" : "Property: density [e/bohr^3]";
     cube.atoms = w->atoms;
     if (!like.empty()) {
       auto reference = hvc::read_cube_file(like);
@@ -116,7 +119,8 @@ int main(int argc, char** argv) {
       cube.grid = *grid;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    cube.fields.push_back(hvc::density_on_grid(*basis, cube.grid, threads));
+    cube.fields.push_back(esp ? hvc::esp_on_grid(*basis, cube.grid, threads)
+                              : hvc::density_on_grid(*basis, cube.grid, threads));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto d = cube.grid.dims;

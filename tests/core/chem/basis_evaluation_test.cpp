@@ -56,8 +56,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"water-631gs", "molden"}, Case{"water-631gs", "fchk"},
                       Case{"oh-uhf-ccpvdz", "molden"}, Case{"oh-uhf-ccpvdz", "fchk"},
                       Case{"hf-ccpvqz", "molden"}, Case{"hf-ccpvqz", "fchk"}),
-    [](const auto& info) {
-      std::string n = std::string(info.param.name) + "_" + info.param.format;
+    [](const auto& test) {
+      std::string n = std::string(test.param.name) + "_" + test.param.format;
       for (char& ch : n) ch = ch == '-' ? '_' : ch;
       return n;
     });

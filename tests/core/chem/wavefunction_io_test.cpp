@@ -49,7 +49,9 @@ TEST_P(BothFormats, GiveTheSameMoleculeBasisAndOrbitals) {
     EXPECT_EQ(w->max_l(), e.max_l);
     EXPECT_NEAR(w->electron_count(), e.electrons, 1e-9);
     for (const auto& s : w->shells) {
-      if (s.l >= 2) EXPECT_EQ(s.pure, e.pure) << "l=" << s.l;
+      if (s.l >= 2) {
+        EXPECT_EQ(s.pure, e.pure) << "l=" << s.l;
+      }
     }
     for (const auto& o : w->orbitals)
       ASSERT_EQ(static_cast<int>(o.coefficients.size()), e.functions);
@@ -90,8 +92,8 @@ INSTANTIATE_TEST_SUITE_P(Psi4, BothFormats,
                                            Expected{"water-631gs", 3, 10, 19, 2, false, 10, false},
                                            Expected{"oh-uhf-ccpvdz", 2, 9, 19, 2, true, 9, true},
                                            Expected{"hf-ccpvqz", 2, 25, 85, 4, true, 10, false}),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
+                         [](const auto& test) {
+                           std::string n = test.param.name;
                            for (char& c : n) c = c == '-' ? '_' : c;
                            return n;
                          });

@@ -42,9 +42,17 @@ TEST(FieldsCli, MakesABoxAroundTheAtomsAndRefusesWhatItCannotDo) {
   auto cube = read_cube_file(dir.file("w.cube.gz"));
   ASSERT_TRUE(cube.ok()) << cube.status().to_string();
   EXPECT_NEAR(cube->grid.axis(0).x, 0.25, 1e-12);
-  auto esp = run_tool("hvcast-fields", fchk + " --quantity esp --out " + dir.file("e.cube"));
-  EXPECT_EQ(esp.exit_code, 2);
-  EXPECT_NE(esp.err.find("--quantity"), std::string::npos) << esp.err;
+  auto esp = run_tool("hvcast-fields", fchk + " --quantity esp --spacing 1.0 --margin 2 --out " +
+                                           dir.file("e.cube"));
+  ASSERT_EQ(esp.exit_code, 0) << esp.err;
+  auto potential = read_cube_file(dir.file("e.cube"));
+  ASSERT_TRUE(potential.ok());
+  EXPECT_NE(potential->comment2.find("ESP"), std::string::npos);
+  EXPECT_GT(potential->fields[0].stats().max, 0.1) << "positive near the nuclei";
+  auto quantity =
+      run_tool("hvcast-fields", fchk + " --quantity orbital --out " + dir.file("o.cube"));
+  EXPECT_EQ(quantity.exit_code, 2);
+  EXPECT_NE(quantity.err.find("--quantity"), std::string::npos) << quantity.err;
   auto text = run_tool("hvcast-fields", testing::test_data("uploads/psi4-water/path.xyz") +
                                             " --out " + dir.file("x.cube"));
   EXPECT_EQ(text.exit_code, 1);
