@@ -85,9 +85,19 @@ TEST_F(GatewayUploads, TheGatewaysBoundsAndOtherSitesAreRefused) {
   const auto big = page.chunk(sha, std::size_t(3) << 20, 0, "x", "big.cube");
   EXPECT_EQ(big.status, 429) << big.body;
   EXPECT_NE(big.body.find("--max-upload-mb"), std::string::npos) << big.body;
-  const auto over =
-      page.chunk(sha, std::size_t(2) << 20, 0, std::string((1 << 20) + 4096, 'x'), "over.cube");
-  EXPECT_EQ(over.status, 400) << "a chunk over 1 MiB: " << over.body;
+  // A body over the bound is refused as its header arrives: the gateway answers 400 and closes,
+  // often before the client has written it all (then the client's write fails).
+  auto refused_while_sending = [&](const std::string& target, const std::string& body) {
+    try {
+      return page.post(target, body).status == 400;
+    } catch (const boost::system::system_error&) {
+      return http_get(gateway_->port(), "/healthz").status == 200;  // closed on us, still serving
+    }
+  };
+  EXPECT_TRUE(refused_while_sending("/api/uploads/chunk?sha256=" + sha + "&size=" +
+                                        std::to_string(2 << 20) + "&offset=0&name=over.cube",
+                                    std::string((1 << 20) + 4096, 'x')))
+      << "a chunk over 1 MiB";
   const auto bad_offset = page.chunk(sha, 10, 20, "x", "a.cube");
   EXPECT_EQ(bad_offset.status, 400);
   EXPECT_NE(bad_offset.body.find("offset"), std::string::npos) << bad_offset.body;
@@ -98,8 +108,7 @@ TEST_F(GatewayUploads, TheGatewaysBoundsAndOtherSitesAreRefused) {
   const auto get = http_get(gateway_->port(), "/api/uploads/check");
   EXPECT_EQ(get.status, 405);
   // Other requests keep their 64 KiB bound.
-  const auto large_json = page.post("/api/uploads/check", std::string(70000, ' '));
-  EXPECT_EQ(large_json.status, 400) << large_json.body;
+  EXPECT_TRUE(refused_while_sending("/api/uploads/check", std::string(70000, ' ')));
 }
 
 }  // namespace
