@@ -211,7 +211,14 @@ ScalarField density_on_grid(const EvaluationBasis& b, const Grid& grid, int thre
 }
 
 ScalarField esp_on_grid(const EvaluationBasis& b, const Grid& grid, int threads) {
-  return on_grid(grid, "esp", threads, [&b] { return [&b](Vec3d p) { return esp_at(b, p); }; });
+  // A grid point on a nucleus would hold +inf, which no cube reader takes: it gets the value
+  // 1e-3 bohr beside the nucleus instead (large and finite, as the field is there).
+  return on_grid(grid, "esp", threads, [&b] {
+    return [&b](Vec3d p) {
+      const double v = esp_at(b, p);
+      return std::isfinite(v) ? v : esp_at(b, p + Vec3d{1e-3, 0, 0});
+    };
+  });
 }
 
 double esp_at(const EvaluationBasis& b, Vec3d c) {

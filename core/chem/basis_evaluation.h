@@ -48,8 +48,9 @@ ScalarField density_on_grid(const EvaluationBasis& b, const Grid& grid, int thre
 // kernels/chem/nuclear_attraction.h. On a nucleus the nuclear term is infinite: returned as +inf.
 double esp_at(const EvaluationBasis& b, Vec3d c);
 
-// The ESP on every point of `grid` (hartree/e), over `threads` threads (0: one a core). No shell
-// pair is screened yet: every point costs every pair's integrals.
+// The ESP on every point of `grid` (hartree/e), over `threads` threads (0: one a core); a point on
+// a nucleus gets the value 1e-3 bohr beside it (a cube holds no infinity). No shell pair is
+// screened yet: every point costs every pair's integrals.
 ScalarField esp_on_grid(const EvaluationBasis& b, const Grid& grid, int threads = 0);
 
 }  // namespace hvc

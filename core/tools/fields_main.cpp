@@ -130,10 +130,16 @@ int main(int argc, char** argv) {
     double electrons = 0;
     for (double v : cube.fields.front().values) electrons += v * voxel;
     std::printf(
-        "density of %s (%d functions, %zu shells) on %dx%dx%d points in %.3f s on the CPU: "
-        "%.3g points/s; %.4f electrons on the grid (%.0f in the orbitals)\n",
-        input.c_str(), basis->functions, basis->shells.size(), d.nx, d.ny, d.nz, seconds,
-        points / seconds, electrons, w->electron_count());
+        "%s of %s (%d functions, %zu shells) on %dx%dx%d points in %.3f s on the CPU: "
+        "%.3g points/s",
+        quantity.c_str(), input.c_str(), basis->functions, basis->shells.size(), d.nx, d.ny, d.nz,
+        seconds, points / seconds);
+    if (esp) {
+      std::printf("\n");
+    } else {
+      std::printf("; %.4f electrons on the grid (%.0f in the orbitals)\n", electrons,
+                  w->electron_count());
+    }
     if (auto s = hvc::write_cube_file(out, cube, {.significant_digits = 8}); !s.ok()) {
       return hvc::tool_failure("hvcast-fields", s);
     }

@@ -132,6 +132,13 @@ TEST(EspHardCases, ANucleusIsInfiniteAFarPointIsTheMoleculesChargeOverR) {
   // A neutral radical far away: the dipole's 1/r^2 is all that is left.
   const double far = esp_at(*basis, Vec3d{0, 0, 1000});
   EXPECT_LT(std::abs(far), 1e-5);
+  // A grid whose first point is the oxygen nucleus: finite there (the value 1e-3 bohr beside it).
+  const Vec3d o = w->atoms[0].pos_bohr;
+  auto grid = Grid::create({2, 2, 2}, o, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0, 0.5});
+  ASSERT_TRUE(grid.ok());
+  const ScalarField field = esp_on_grid(*basis, *grid, 1);
+  EXPECT_TRUE(std::isfinite(field.values[0]));
+  EXPECT_NEAR(field.values[0], esp_at(*basis, o + Vec3d{1e-3, 0, 0}), 1e-9);
   // Just beside a nucleus: large, positive and finite.
   const double near = esp_at(*basis, w->atoms[0].pos_bohr + Vec3d{1e-6, 0, 0});
   EXPECT_TRUE(std::isfinite(near));

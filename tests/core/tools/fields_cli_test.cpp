@@ -49,6 +49,8 @@ TEST(FieldsCli, MakesABoxAroundTheAtomsAndRefusesWhatItCannotDo) {
   ASSERT_TRUE(potential.ok());
   EXPECT_NE(potential->comment2.find("ESP"), std::string::npos);
   EXPECT_GT(potential->fields[0].stats().max, 0.1) << "positive near the nuclei";
+  for (double v : potential->fields[0].values) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_NE(esp.out.find("esp of"), std::string::npos) << esp.out;
   auto quantity =
       run_tool("hvcast-fields", fchk + " --quantity orbital --out " + dir.file("o.cube"));
   EXPECT_EQ(quantity.exit_code, 2);
