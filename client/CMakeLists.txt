@@ -7,10 +7,9 @@ target_link_libraries(hvcast_client_connection PUBLIC hvcast::proto hvcast::base
 hvcast_warnings(hvcast_client_connection)
 
 # hvcast::client_upload: uploads by digest with resume, and MakeScene (client/uploader.h).
-find_package(OpenSSL REQUIRED)
 add_library(hvcast_client_upload STATIC uploader.cpp)
 add_library(hvcast::client_upload ALIAS hvcast_client_upload)
-target_link_libraries(hvcast_client_upload PUBLIC hvcast::client_connection PRIVATE OpenSSL::Crypto)
+target_link_libraries(hvcast_client_upload PUBLIC hvcast::client_connection)
 hvcast_warnings(hvcast_client_upload)
 
 # hvcast-client: the command-line client (and the Ogg writer, for saved audio).

@@ -1,7 +1,5 @@
 #include "client/uploader.h"
 
-#include <openssl/evp.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -12,19 +10,6 @@
 namespace hvc::client {
 
 namespace v1 = hvcast::v1;
-
-std::string sha256_hex(const std::string& bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int n = 0;
-  EVP_Digest(bytes.data(), bytes.size(), digest, &n, EVP_sha256(), nullptr);
-  std::string out;
-  char hex[3];
-  for (unsigned int i = 0; i < n; ++i) {
-    std::snprintf(hex, sizeof hex, "%02x", digest[i]);
-    out += hex;
-  }
-  return out;
-}
 
 StatusOr<std::vector<LocalFile>> read_local_files(const std::vector<std::string>& paths) {
   if (paths.empty()) return invalid_argument("no files given");

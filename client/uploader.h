@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "client/connection.h"
+#include "core/util/sha256.h"
 #include "core/util/status.h"
 #include "hvcast/v1/service.grpc.pb.h"
 
@@ -23,7 +24,7 @@ struct LocalFile {
 
 // Reads each file and its digest; errors name the path.
 StatusOr<std::vector<LocalFile>> read_local_files(const std::vector<std::string>& paths);
-std::string sha256_hex(const std::string& bytes);
+using hvc::sha256_hex;  // core/util/sha256.h
 
 struct UploadProgress {
   std::uint64_t sent = 0, total = 0;  // bytes this upload sends, and all it has to send

@@ -6,11 +6,12 @@ hvcast_warnings(hvcast_status)
 
 # hvcast::base: what every program shares, thin clients included: number and command-line
 # parsing, the API token, protobuf JSON with located errors, a JSON writer.
+find_package(OpenSSL REQUIRED)  # SHA-256 (libcrypto, which gRPC's TLS links anyway)
 add_library(hvcast_base STATIC util/numbers.cpp util/cli_args.cpp util/api_token.cpp util/tool_main.cpp
-  util/json_message.cpp util/json_writer.cpp)
+  util/json_message.cpp util/json_writer.cpp util/sha256.cpp)
 add_library(hvcast::base ALIAS hvcast_base)
 target_include_directories(hvcast_base PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(hvcast_base PUBLIC hvcast_status protobuf::libprotobuf)
+target_link_libraries(hvcast_base PUBLIC hvcast_status protobuf::libprotobuf PRIVATE OpenSSL::Crypto)
 hvcast_warnings(hvcast_base)
 
 add_library(hvcast_core STATIC

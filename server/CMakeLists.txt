@@ -18,9 +18,8 @@ add_library(hvcast_server STATIC
 )
 add_library(hvcast::server ALIAS hvcast_server)
 target_include_directories(hvcast_server PUBLIC "${PROJECT_SOURCE_DIR}")
-find_package(OpenSSL REQUIRED)  # SHA-256 of uploads (libcrypto, which gRPC's TLS links anyway)
 target_link_libraries(hvcast_server PUBLIC hvcast::core hvcast::proto grpc++_reflection
-  PRIVATE Boost::headers OpenSSL::Crypto)
+  PRIVATE Boost::headers)
 hvcast_warnings(hvcast_server)
 
 add_executable(hvcast-server main.cpp)

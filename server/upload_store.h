@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/util/sha256.h"
 #include "core/util/status.h"
 
 namespace hvc::server {
@@ -39,8 +40,6 @@ struct UploadState {
   std::string name;
 };
 
-// SHA-256 of bytes, as 64 lowercase hex digits.
-std::string sha256_hex(const std::string& bytes);
 // Whether `text` is 64 lowercase hex digits.
 bool is_sha256_hex(const std::string& text);
 

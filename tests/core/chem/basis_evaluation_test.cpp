@@ -7,26 +7,21 @@
 
 #include <cmath>
 
-#include "core/chem/fchk_io.h"
-#include "core/chem/molden_io.h"
 #include "core/field/cube_io.h"
+#include "psi4_wavefunctions.h"
 #include "test_support.h"
 
 namespace hvc {
 namespace {
 
-struct Case {
-  const char* name;
-  const char* format;
-};
+using testing::WavefunctionCase;
 
-class DensityFromWavefunction : public ::testing::TestWithParam<Case> {};
+class DensityFromWavefunction : public ::testing::TestWithParam<WavefunctionCase> {};
 
 TEST_P(DensityFromWavefunction, MatchesPsi4sCubepropWhereTheDensityIsAbove1e4) {
-  const Case c = GetParam();
-  const std::string base = testing::test_data(std::string("wavefunctions/") + c.name);
-  auto w = std::string(c.format) == "molden" ? read_molden_file(base + ".molden")
-                                             : read_fchk_file(base + ".fchk");
+  const WavefunctionCase c = GetParam();
+  const std::string base = c.base();
+  auto w = c.read();
   ASSERT_TRUE(w.ok()) << w.status().to_string();
   auto reference = read_cube_file(base + ".density.cube.gz");
   ASSERT_TRUE(reference.ok()) << reference.status().to_string();
@@ -50,17 +45,8 @@ TEST_P(DensityFromWavefunction, MatchesPsi4sCubepropWhereTheDensityIsAbove1e4) {
   EXPECT_GT(integral, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Psi4, DensityFromWavefunction,
-    ::testing::Values(Case{"water-ccpvdz", "molden"}, Case{"water-ccpvdz", "fchk"},
-                      Case{"water-631gs", "molden"}, Case{"water-631gs", "fchk"},
-                      Case{"oh-uhf-ccpvdz", "molden"}, Case{"oh-uhf-ccpvdz", "fchk"},
-                      Case{"hf-ccpvqz", "molden"}, Case{"hf-ccpvqz", "fchk"}),
-    [](const auto& test) {
-      std::string n = std::string(test.param.name) + "_" + test.param.format;
-      for (char& ch : n) ch = ch == '-' ? '_' : ch;
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Psi4, DensityFromWavefunction, testing::psi4_wavefunction_cases(),
+                         testing::wavefunction_case_name);
 
 }  // namespace
 }  // namespace hvc

@@ -10,26 +10,21 @@
 #include <sstream>
 
 #include "core/chem/basis_evaluation.h"
-#include "core/chem/fchk_io.h"
-#include "core/chem/molden_io.h"
 #include "kernels/chem/nuclear_attraction.h"
+#include "psi4_wavefunctions.h"
 #include "test_support.h"
 
 namespace hvc {
 namespace {
 
-struct Case {
-  const char* name;
-  const char* format;
-};
+using testing::WavefunctionCase;
 
-class EspFromWavefunction : public ::testing::TestWithParam<Case> {};
+class EspFromWavefunction : public ::testing::TestWithParam<WavefunctionCase> {};
 
 TEST_P(EspFromWavefunction, MatchesPsi4sExactGridEspWithin1e6) {
-  const Case c = GetParam();
-  const std::string base = testing::test_data(std::string("wavefunctions/") + c.name);
-  auto w = std::string(c.format) == "molden" ? read_molden_file(base + ".molden")
-                                             : read_fchk_file(base + ".fchk");
+  const WavefunctionCase c = GetParam();
+  const std::string base = c.base();
+  auto w = c.read();
   ASSERT_TRUE(w.ok()) << w.status().to_string();
   auto basis = prepare_evaluation(*w);
   ASSERT_TRUE(basis.ok()) << basis.status().to_string();
@@ -53,17 +48,8 @@ TEST_P(EspFromWavefunction, MatchesPsi4sExactGridEspWithin1e6) {
   EXPECT_LT(worst, 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Psi4, EspFromWavefunction,
-    ::testing::Values(Case{"water-ccpvdz", "molden"}, Case{"water-ccpvdz", "fchk"},
-                      Case{"water-631gs", "molden"}, Case{"water-631gs", "fchk"},
-                      Case{"oh-uhf-ccpvdz", "molden"}, Case{"oh-uhf-ccpvdz", "fchk"},
-                      Case{"hf-ccpvqz", "molden"}, Case{"hf-ccpvqz", "fchk"}),
-    [](const auto& test) {
-      std::string n = std::string(test.param.name) + "_" + test.param.format;
-      for (char& ch : n) ch = ch == '-' ? '_' : ch;
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Psi4, EspFromWavefunction, testing::psi4_wavefunction_cases(),
+                         testing::wavefunction_case_name);
 
 TEST(BoysFunction, MatchesItsClosedFormsAcrossTheSeriesAndAsymptoticBranches) {
   double f[kMaxBoysOrder + 1];
