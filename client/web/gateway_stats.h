@@ -19,7 +19,8 @@ class GatewayStats {
   std::atomic<std::uint64_t> tabs_closed_unread{0};
   // HTTP requests refused for their Host or Origin.
   std::atomic<std::uint64_t> requests_refused{0};
-  // Connections to the server (one a tab with a stream, one for the HTTP API).
+  // Connections to the server: one for the HTTP API, and the tabs' (one a tab with a stream,
+  // kept for the next tab when it goes).
   std::atomic<int> server_connections{1};
   std::atomic<std::uint64_t> frames_forwarded{0}, frames_dropped{0};
   std::atomic<std::uint64_t> audio_forwarded{0}, audio_dropped{0};

@@ -294,6 +294,7 @@ void HttpSession::route(HttpRequest request) {
     send(response(http::status::ok, request, "text/plain", "ok\n"));
   } else if (path == "/api/stats") {
     if (target.find("reset_delays=1") != std::string::npos) gateway_->stats.reset_frame_delays();
+    gateway_->stats.server_connections = 1 + gateway_->tab_connections.made();
     send(json_response(request, gateway_->stats.json(gateway_->calls.count())));
   } else if (path == "/api/server-stats") {
     unary<v1::StatsRequest, v1::ServerStats>(

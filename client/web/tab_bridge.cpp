@@ -36,7 +36,7 @@ class TabBridge::Call : public grpc::ClientBidiReactor<v1::ClientUpdate, v1::Ser
     if (!tab_->peer_address_.empty()) {
       ctx_.AddMetadata(kOnBehalfOfMetadata, tab_->peer_address_);
     }
-    tab_->stub_->async()->Interact(&ctx_, this);
+    tab_->connection_->stub->async()->Interact(&ctx_, this);
     StartRead(&event_);
     AddHold();
     StartCall();
@@ -122,7 +122,7 @@ TabBridge::TabBridge(beast::tcp_stream stream, std::shared_ptr<GatewayContext> g
 
 TabBridge::~TabBridge() {
   if (counted_) --gateway_->stats.tabs_open;
-  if (channel_) --gateway_->stats.server_connections;
+  if (connection_) gateway_->tab_connections.give_back(std::move(*connection_));
   std::lock_guard lock(gateway_->tabs_mutex);
   gateway_->tabs.erase(this);
 }
@@ -212,11 +212,7 @@ void TabBridge::forward_update(const std::string& json) {
     if (call_ == nullptr && !call_ended_) {
       if (gateway_->calls.begin()) {  // the Call ends it
         const std::string session = update->has_attach() ? update->attach().session_id() : "";
-        if (!channel_) {
-          channel_ = gateway_->channel.own_connection();
-          stub_ = v1::HvcastService::NewStub(channel_);
-          ++gateway_->stats.server_connections;
-        }
+        if (!connection_) connection_ = gateway_->tab_connections.take(gateway_->channel);
         call_ = new Call(shared_from_this(), session);
       } else {
         stopping = call_ended_ = true;

@@ -59,9 +59,9 @@ class TabBridge : public std::enable_shared_from_this<TabBridge> {
   bool counted_ = false;  // in stats.tabs_open
 
   std::mutex call_mutex_;
-  // The tab's own connection to the server, made with its stream.
-  std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<hvcast::v1::HvcastService::Stub> stub_;
+  // The tab's own connection to the server (GatewayContext::tab_connections), taken with its
+  // stream and given back when the tab goes.
+  std::optional<TabConnections::Connection> connection_;
   Call* call_ = nullptr;     // null before the tab's first update and after the stream's OnDone
   bool call_ended_ = false;  // the stream ran and ended: later updates go nowhere
 };

@@ -80,6 +80,23 @@ TEST_F(GatewayHardening, OneTabsBadAttachEndsNoOtherTabsStreamAndEachTabHasItsOw
   const auto stats = http_get(port(), "/api/stats").body;
   // The HTTP API's connection, and one for each tab with a stream (good, other).
   EXPECT_NE(stats.find("\"server_connections\":3"), std::string::npos) << stats;
+  // A tab that goes gives its connection to the next tab; none is made or destroyed meanwhile.
+  {
+    TabClient passing(port());
+    passing.send(attach_json());
+    ASSERT_TRUE(passing.read_until(is_frame).has_value());
+  }
+  for (int i = 0;
+       i < 100 && http_get(port(), "/api/stats").body.find("\"tabs_open\":3,") == std::string::npos;
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  TabClient next(port());
+  next.send(attach_json());
+  ASSERT_TRUE(next.read_until(is_frame).has_value());
+  const auto after = http_get(port(), "/api/stats").body;
+  EXPECT_NE(after.find("\"server_connections\":4"), std::string::npos)
+      << "the passing tab's connection was made once and reused: " << after;
 }
 
 // A tab that never reads and sends 1-byte binary messages, each of which the gateway answers

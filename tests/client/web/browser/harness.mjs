@@ -66,10 +66,16 @@ export async function startServer(extra = []) {
 }
 
 export async function startGateway(serverAddress, listen = '127.0.0.1:0', extra = []) {
-  const {child, match} = await startProcess(
+  const {child, match, output} = await startProcess(
     binary('hvcast-web'), ['--server', serverAddress, '--listen', listen, ...extra],
     /serving (http:\/\/[^/]+\/)/, 'hvcast-web');
   child.removeAllListeners('exit');
+  // HVCAST_DEBUG_GATEWAY=1: say how the gateway ended, with its last output (a crash's trace).
+  child.on('exit', (code, signal) => {
+    if (process.env.HVCAST_DEBUG_GATEWAY) {
+      console.log(`DEBUG hvcast-web exited ${code} ${signal}: ${output().slice(-3000)}`);
+    }
+  });
   const url = match[1];
   return {child, url, port: Number(new URL(url).port), stop: () => stopChild(child)};
 }
