@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Fuzzes the cube reader, the scene JSON loader, the server's request validation and the
-# gateway's handling of what browsers send (WebSocket updates, HTTP requests) with
+# gateway's handling of what browsers send (WebSocket updates, HTTP requests) and the wavefunction
+# readers (Molden, FCHK, XYZ trajectories) with
 # libFuzzer (Debian's clang-14), each for FUZZ_SECONDS (default 30), from the seed corpora in
 # tests/data/fuzz/. Builds in build-fuzz/ with AddressSanitizer and UBSan. A crash fails the run
 # and leaves the input in out/fuzz/: copy it into tests/data/fuzz-regressions/TARGET/ (the test
 # suite replays those, tests/fuzz/replay_test.cpp) and fix the code.
-#   bash scripts/fuzz.sh [TARGET...]   (cube_reader scene_json request gateway)
+#   bash scripts/fuzz.sh [TARGET...]   (cube_reader scene_json request gateway wavefunction)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(cube_reader scene_json request gateway)
+[ ${#targets[@]} -gt 0 ] || targets=(cube_reader scene_json request gateway wavefunction)
 seconds=${FUZZ_SECONDS:-30}
 bash scripts/setup-debian.sh fuzz
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \

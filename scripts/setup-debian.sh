@@ -14,7 +14,7 @@ packages=(
   libopus-dev libogg-dev opus-tools
   libspdlog-dev libfmt-dev libboost-dev
   libgtest-dev libgmock-dev googletest
-  openssl python3
+  openssl libssl-dev python3
   python3-grpcio python3-protobuf python3-pytest python3-pip python3-venv python3-setuptools
   python3-numpy python3-pil python3-tqdm python3-nbformat
   prometheus nginx buildah podman runc catatonit python3-yaml

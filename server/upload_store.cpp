@@ -88,7 +88,7 @@ StatusOr<UploadState> UploadStore::receive(const std::string& identity, const st
                             " bytes, where files of 1 to " +
                             std::to_string(limits_.max_file_bytes) + " bytes are taken");
   }
-  expire();
+  if (offset == 0) expire();  // once a file, not once a chunk
   const std::size_t others = other_bytes_ ? other_bytes_() : 0;
   std::lock_guard lock(mutex_);
   const auto key = std::make_pair(identity, sha256);

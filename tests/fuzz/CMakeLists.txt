@@ -6,7 +6,7 @@ target_include_directories(hvcast_fuzz_bodies PUBLIC "${PROJECT_SOURCE_DIR}/test
 hvcast_warnings(hvcast_fuzz_bodies)
 
 if(HVCAST_FUZZ)
-  foreach(body cube_reader scene_json request gateway)
+  foreach(body cube_reader scene_json request gateway wavefunction)
     add_executable(hvcast-fuzz-${body} fuzz_main.cpp)
     target_compile_definitions(hvcast-fuzz-${body} PRIVATE HVCAST_FUZZ_BODY=${body})
     target_link_libraries(hvcast-fuzz-${body} PRIVATE hvcast_fuzz_bodies)

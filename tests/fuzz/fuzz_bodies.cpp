@@ -4,6 +4,7 @@
 #include <boost/beast/http/parser.hpp>
 #include <boost/beast/http/string_body.hpp>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "client/web/input_checks.h"
@@ -11,8 +12,12 @@
 #include "client/web/url_path.h"
 #include "client/web/wire.h"
 #include "core/audio/probe_sonifier.h"
+#include "core/chem/basis_evaluation.h"
+#include "core/chem/fchk_io.h"
+#include "core/chem/molden_io.h"
 #include "core/field/cube_io.h"
 #include "core/scene/scene.h"
+#include "core/series/manifest_files.h"
 #include "core/util/json_message.h"
 #include "core/util/log.h"
 #include "server/request_mapping.h"
@@ -202,6 +207,28 @@ void gateway(const std::uint8_t* data, std::size_t size) {
       (void)web::host_allowed(bytes, {"class.example"});
       break;
   }
+}
+
+void wavefunction(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  const std::uint8_t which = data[0] % 3;
+  std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
+  if (which == 2) {
+    std::istringstream in(text);
+    (void)read_xyz_trajectory(in, "fuzz.xyz");
+    return;
+  }
+  auto w = which == 0 ? read_molden_text(std::move(text), "fuzz.molden")
+                      : read_fchk_text(std::move(text), "fuzz.fchk");
+  // Evaluating is bounded here so that a fuzzer's huge basis cannot time out one input.
+  if (!w.ok() || w->function_count() > 200) return;
+  for (const auto& s : w->shells) {
+    if (s.exponents.size() > 30) return;
+  }
+  auto basis = prepare_evaluation(*w);
+  if (!basis.ok()) return;
+  (void)density_at(*basis, Vec3d{0.3, -0.2, 0.1});
+  (void)esp_at(*basis, Vec3d{0.3, -0.2, 0.1});
 }
 
 }  // namespace hvc::fuzz

@@ -26,6 +26,11 @@ void request(const std::uint8_t* data, std::size_t size);
 // percent-decoding and the page lookup), or a Host header's value alone.
 void gateway(const std::uint8_t* data, std::size_t size);
 
+// A wavefunction file's text: the first byte picks the Molden reader, the FCHK reader or the XYZ
+// trajectory reader; a wavefunction read is then prepared for evaluation and its density and
+// ESP evaluated at one point (the normalisation check included).
+void wavefunction(const std::uint8_t* data, std::size_t size);
+
 // Loads what the bodies share (the built-in scene, aligned and resampled: seconds under the
 // sanitizers) before libFuzzer starts timing inputs.
 void prepare();

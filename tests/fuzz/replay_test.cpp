@@ -45,6 +45,9 @@ TEST(FuzzReplay, TheSceneJsonSeedsAndFoundInputsRunClean) {
 }
 TEST(FuzzReplay, TheRequestSeedsAndFoundInputsRunClean) { replay_target("request", fuzz::request); }
 TEST(FuzzReplay, TheGatewaySeedsAndFoundInputsRunClean) { replay_target("gateway", fuzz::gateway); }
+TEST(FuzzReplay, TheWavefunctionSeedsAndFoundInputsRunClean) {
+  replay_target("wavefunction", fuzz::wavefunction);
+}
 
 }  // namespace
 }  // namespace hvc
